@@ -204,6 +204,23 @@ class BarycentricCodec final : public Codec {
       for (const Vec3& v : weights_[f]) weight_table_.insert(weight_table_.end(), {v.x, v.y, v.z});
       for (const Vec3& v : faces_[f].v) corner_table_.insert(corner_table_.end(), {v.x, v.y, v.z});
     }
+    // The float filter's tables and error constants (paper_simd.cpp).
+    const auto to_floats = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
+    locate_f_ = to_floats(locate_), weights_f_ = to_floats(weight_table_), corners_f_ = to_floats(corner_table_);
+    double weight_norm = 0, plane_distance = 1;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f) {
+      for (const Vec3& w : weights_[f]) weight_norm = std::max(weight_norm, norm(w));
+      const Vec3* v = faces_[f].v;
+      plane_distance = std::min(plane_distance, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
+    }
+    // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
+    // most (vertex, product and two sums, u each per component), and has
+    // length at least d times the plane distance; normalizing adds 8u.
+    tables_.weight_norm_max = static_cast<float>(weight_norm);
+    tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance + 10);
+    tables_.locate_f = locate_f_.data();
+    tables_.weights_f = weights_f_.data();
+    tables_.corners_f = corners_f_.data();
     tables_.resolution = locator_.grid().resolution();
     tables_.offsets = locator_.lists().offsets.data();
     tables_.items = locator_.lists().items.data();
@@ -230,6 +247,7 @@ class BarycentricCodec final : public Codec {
   std::vector<std::array<std::uint32_t, 3>> edge_owner_;  // per face, per slot z: owner of the edge opposite z
   std::vector<std::uint32_t> owner_map_;                  // per face, 7 cases (canonical_code)
   std::vector<double> locate_, weight_table_, corner_table_;
+  std::vector<float> locate_f_, weights_f_, corners_f_;
   simd::BarycentricTables tables_;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;

@@ -9,6 +9,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "codecs/paper_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
 #include "codecs/paper_simd.hpp"
@@ -101,60 +102,194 @@ HWY_INLINE void StoreCodes(V code, std::uint32_t* out) {
   for (std::size_t l = 0; l < hn::Lanes(d); ++l) out[l] = static_cast<std::uint32_t>(tmp[l]);
 }
 
+// ---- float filters ---------------------------------------------------------------
+//
+// The float kernels decide in single precision, 16 lanes on AVX-512, and
+// keep a decision only when its rounding cannot have changed it: every
+// quantity compared carries a proven error bound (below), and a lane whose
+// decision lies within that bound of a boundary is deferred to the double
+// reference. So the codes are the reference's, on every target, and the
+// float path only decides which lanes need the reference.
+
+using DF32 = hn::ScalableTag<float>;
+using VF = hn::Vec<DF32>;
+using MF = hn::Mask<DF32>;
+using DI32F = hn::RebindToSigned<DF32>;
+using VI = hn::Vec<DI32F>;
+
+constexpr float kUnitRoundoff = 0x1p-24f;  // u: |fl(x) - x| <= u |x|
+
+// Appends the indices (base + lane) of the true lanes of m.
+HWY_INLINE std::size_t DeferF(DF32 df, MF m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
+  if (hn::AllFalse(df, m)) return k;
+  uint8_t bits[(HWY_MAX_BYTES / 4 + 7) / 8 + 8] = {};
+  hn::StoreMaskBits(df, m, bits);
+  for (std::size_t l = 0; l < hn::Lanes(df); ++l)
+    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
+  return k;
+}
+
+// Raw float triples, their float unit vectors and the cube-map cell, or
+// `defer` where the float cell might differ from CubeGrid::cell of the
+// reference's double unit vector. Lanes deferred here get the direction
+// (1, 0, 0) so that their lookups stay in range.
+//
+// The cell: comparing raw |components| is exact, and the reference's scaled
+// components keep every order that is strict by more than a relative 2^-20,
+// so the major axis agrees unless the two largest are that close. The cell
+// coordinate t = (p / |major| + 1) R / 2 in [0, R] is off by at most
+// (3 R / 2 + R) u in float (and 1e-15 R in the reference), so floor(t)
+// agrees unless t is within 8 R u of an integer.
+HWY_INLINE VI LoadCellF(const float* xyz, float resolution, VF& x, VF& y, VF& z, MF& defer) {
+  const DF32 df;
+  const DI32F di;
+  hn::LoadInterleaved3(df, xyz, x, y, z);
+  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df);
+  const MF finite = hn::And(hn::And(hn::IsFinite(x), hn::IsFinite(y)), hn::IsFinite(z));
+  x = hn::IfThenElseZero(finite, x), y = hn::IfThenElseZero(finite, y), z = hn::IfThenElseZero(finite, z);
+  VF ax = hn::Abs(x), ay = hn::Abs(y), az = hn::Abs(z);
+  const VF m = hn::Max(hn::Max(ax, ay), az);
+  const VF second = hn::Max(hn::Min(ax, ay), hn::Min(hn::Max(ax, ay), az));
+  // Magnitudes in [2^-40, 2^40]: the squares below neither overflow nor
+  // lose the largest component to underflow.
+  defer = hn::Not(hn::And(finite, hn::And(hn::Ge(m, hn::Set(df, 0x1p-40f)), hn::Le(m, hn::Set(df, 0x1p40f)))));
+  defer = hn::Or(defer, hn::Ge(second, hn::Mul(m, hn::Set(df, 1.0f - 0x1p-20f))));
+  x = hn::IfThenElse(defer, one, x), y = hn::IfThenElseZero(hn::Not(defer), y),
+  z = hn::IfThenElseZero(hn::Not(defer), z);
+  ax = hn::Abs(x), ay = hn::Abs(y), az = hn::Abs(z);
+
+  const MF mx = hn::And(hn::Ge(ax, ay), hn::Ge(ax, az));
+  const MF my = hn::AndNot(mx, hn::Ge(ay, az));
+  const VF major = hn::IfThenElse(mx, x, hn::IfThenElse(my, y, z));
+  const VF p = hn::IfThenElse(mx, y, hn::IfThenElse(my, z, x));
+  const VF q = hn::IfThenElse(mx, z, hn::IfThenElse(my, x, y));
+  const VI axis = hn::IfThenElse(hn::RebindMask(di, mx), hn::Zero(di),
+                                 hn::IfThenElse(hn::RebindMask(di, my), hn::Set(di, 1), hn::Set(di, 2)));
+  const VI face = hn::Add(hn::ShiftLeft<1>(axis), hn::IfThenElseZero(hn::RebindMask(di, hn::Lt(major, zero)),
+                                                                     hn::Set(di, 1)));
+  const VF inv = hn::Div(one, hn::Abs(major));
+  const VF half = hn::Set(df, 0.5f * resolution);
+  const VF tp = hn::Mul(hn::Add(hn::Mul(p, inv), one), half), tq = hn::Mul(hn::Add(hn::Mul(q, inv), one), half);
+  const VF fp = hn::Floor(tp), fq = hn::Floor(tq);
+  const VF eps = hn::Set(df, 8 * resolution * kUnitRoundoff), near1 = hn::Sub(one, eps);
+  const VF rp = hn::Sub(tp, fp), rq = hn::Sub(tq, fq);
+  defer = hn::Or(defer, hn::Or(hn::Or(hn::Lt(rp, eps), hn::Gt(rp, near1)), hn::Or(hn::Lt(rq, eps), hn::Gt(rq, near1))));
+  const VF top = hn::Set(df, resolution - 1);
+  const VI i = hn::ConvertTo(di, hn::Min(hn::Max(fp, zero), top));
+  const VI j = hn::ConvertTo(di, hn::Min(hn::Max(fq, zero), top));
+  const VI r = hn::Set(di, static_cast<std::int32_t>(resolution));
+  return hn::Add(hn::Mul(hn::Add(hn::Mul(face, r), i), r), j);
+}
+
+// Unit vectors in float: each component within 8u of the exact unit vector's
+// (squares and sums 3u, sqrt and division 2.5u, the product u, with room).
+HWY_INLINE void NormalizeF(VF& x, VF& y, VF& z) {
+  const DF32 df;
+  const VF s = hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
+  const VF k = hn::Div(hn::Set(df, 1.0f), hn::Sqrt(s));
+  x = hn::Mul(x, k), y = hn::Mul(y, k), z = hn::Mul(z, k);
+}
+
+HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
+  const VF dx = hn::Sub(nx, vx), dy = hn::Sub(ny, vy), dz = hn::Sub(nz, vz);
+  return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
+}
+
+// Whether the nearest of two squared chords computed in float (b <= s) is
+// the nearest exactly and in the reference's double arithmetic. The
+// difference vector n - v is off by delta = 16u at most (the unit vector 8u
+// per component, the float vertex u, the subtraction u |n - v|; as vectors,
+// with room), so a computed c2 is off by at most 2 sqrt(c2) delta + 3
+// delta^2 + 4u c2; the double reference is off by under 1e-15.
+HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
+  const DF32 df;
+  const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),
+                                    hn::Mul(hn::Set(df, 4 * kUnitRoundoff), hn::Add(b, s))),
+                            hn::Set(df, 6 * delta * delta + 1e-14f));
+  return hn::Gt(hn::Sub(s, b), margin);
+}
+
 // ---- subdivision --------------------------------------------------------------
 
 std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                               std::uint32_t* deferred) {
-  const D d;
-  const std::size_t N = hn::Lanes(d);
-  const double* vtx = t.vertices;
-  std::size_t k = 0, i = 0;
-  for (; i + N <= count; i += N) {
-    V x, y, z;
-    M bad;
-    LoadUnit(xyz + 3 * i, x, y, z, bad);
-    const V cell = Cell(x, y, z, t.resolution);
-    const V first = GatherU32(t.offsets, cell);
-    const V n = hn::Sub(GatherU32(t.offsets, hn::Add(cell, hn::Set(d, 1.0))), first);
-    const V last = hn::Sub(n, hn::Set(d, 1.0));
-    const double most = hn::GetLane(hn::MaxOfLanes(d, n));
-    V best = hn::Set(d, HUGE_VAL), code = hn::Zero(d);
-    for (double c = 0; c < most; ++c) {
-      const V v = GatherU32(t.items, hn::Add(first, hn::Min(hn::Set(d, c), last)));
-      const V v3 = hn::Mul(v, hn::Set(d, 3.0));
-      const V dd = Chord2(x, y, z, GatherD(vtx, v3), GatherD(vtx + 1, v3), GatherD(vtx + 2, v3));
-      const M better = hn::Lt(dd, best);
-      best = hn::IfThenElse(better, dd, best);
-      code = hn::IfThenElse(better, v, code);
-    }
-    StoreCodes(code, out + i);
-    k = Defer(d, bad, i, deferred, k);
-  }
-  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
-  return k;
-}
-
-std::size_t SubdivisionDecode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                              std::uint32_t* deferred) {
-  const hn::ScalableTag<float> df;
-  const hn::RebindToSigned<decltype(df)> di;
+  const DF32 df;
+  const DI32F di;
   const std::size_t N = hn::Lanes(df);
-  const auto size = hn::Set(di, static_cast<std::int32_t>(t.vertex_count));
+  const float* cand = t.candidates;
+  const VF far = hn::Set(df, 1e30f);
   std::size_t k = 0, i = 0;
-  for (; i + N <= count; i += N) {
-    const auto c = hn::LoadU(di, reinterpret_cast<const std::int32_t*>(codes + i));
-    // Valid codes are below vertex_count < 2^31: as signed, 0 <= c < size.
-    const auto valid = hn::And(hn::Lt(c, size), hn::Gt(c, hn::Set(di, -1)));
-    const auto safe = hn::IfThenElseZero(valid, c);
-    const auto i3 = hn::Add(hn::ShiftLeft<1>(safe), safe);
-    const auto x = hn::GatherIndex(df, t.floats, i3);
-    const auto y = hn::GatherIndex(df, t.floats + 1, i3);
-    const auto z = hn::GatherIndex(df, t.floats + 2, i3);
-    hn::StoreInterleaved3(x, y, z, df, xyz + 3 * i);
-    if (!hn::AllTrue(di, valid)) {
-      for (std::size_t l = 0; l < N; ++l)
-        if (codes[i + l] >= t.vertex_count) deferred[k++] = static_cast<std::uint32_t>(i + l);
+  if (t.slots) {
+    // Two passes over chunks: the first finds every lane's cell and
+    // prefetches its line, so that the table's cache misses (it is L3-sized)
+    // overlap instead of stalling each vector in turn.
+    constexpr std::size_t kChunk = 256;
+    HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
+    HWY_ALIGN std::int32_t cells[kChunk], early[kChunk];
+    const float* slots = t.slots;
+    while (i + N <= count) {
+      const std::size_t m = std::min(kChunk, (count - i) / N * N);
+      for (std::size_t a = 0; a < m; a += N) {
+        VF x, y, z;
+        MF defer;
+        const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
+        NormalizeF(x, y, z);
+        hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+        hn::Store(cell, di, cells + a);
+        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
+        for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(slots + 16 * static_cast<std::size_t>(cells[a + l]));
+      }
+      for (std::size_t a = 0; a < m; a += N) {
+        const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+        MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
+        const VI line = hn::ShiftLeft<4>(hn::Load(di, cells + a));
+        VF best = far, second = far;
+        VI code = hn::Zero(di);
+        for (int c = 0; c < kSlots; ++c) {
+          const VI at = hn::Add(line, hn::Set(di, 4 * c));
+          const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, slots, at), hn::GatherIndex(df, slots + 1, at),
+                                hn::GatherIndex(df, slots + 2, at));
+          if (c == 0) defer = hn::Or(defer, hn::IsNaN(d2));
+          const MF better = hn::Lt(d2, best);
+          second = hn::IfThenElse(better, best, hn::Min(d2, second));
+          best = hn::IfThenElse(better, d2, best);
+          code = hn::IfThenElse(hn::RebindMask(di, better),
+                                hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(slots + 3), at), code);
+        }
+        defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
+        hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
+        k = DeferF(df, defer, i + a, deferred, k);
+      }
+      i += m;
     }
+  }
+  for (; i + N <= count; i += N) {
+    VF x, y, z;
+    MF defer;
+    const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
+    NormalizeF(x, y, z);
+    const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
+    const VI first = hn::GatherIndex(di, offsets, cell);
+    const VI n = hn::Sub(hn::GatherIndex(di, offsets, hn::Add(cell, hn::Set(di, 1))), first);
+    const VI last = hn::Sub(n, hn::Set(di, 1));
+    const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
+    VF best = far, second = far;
+    VI code = hn::Zero(di);
+    for (std::int32_t c = 0; c < most; ++c) {
+      const VI cv = hn::Set(di, c);
+      const VI at = hn::ShiftLeft<2>(hn::Add(first, hn::Min(cv, last)));
+      const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, cand, at), hn::GatherIndex(df, cand + 1, at),
+                            hn::GatherIndex(df, cand + 2, at));
+      const MF live = hn::RebindMask(df, hn::Lt(cv, n));
+      const MF better = hn::And(live, hn::Lt(d2, best));
+      second = hn::IfThenElse(better, best, hn::IfThenElse(hn::And(live, hn::Lt(d2, second)), d2, second));
+      best = hn::IfThenElse(better, d2, best);
+      code = hn::IfThenElse(hn::RebindMask(di, better),
+                            hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(cand + 3), at), code);
+    }
+    defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
+    hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i));
+    k = DeferF(df, defer, i, deferred, k);
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
@@ -169,7 +304,156 @@ HWY_INLINE V Dot3(const double* table, V base, V x, V y, V z) {
   return hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
 }
 
+// The float filter of encode_unit (barycentric_codec.cpp). Each decision
+// is the reference's unless deferred:
+// - FIND_FACE: a cell listing one face takes it, as the reference does; else
+//   the first listed face whose three edge-plane values are all above the
+//   margin (32u |e|, |e| <= 1: the unit vector 8u, the float plane u, the
+//   dot 3u, with room), deferring when any value tested lies within it, or
+//   none passes (the reference's fallback scan).
+// - The floors of w_s d / sum: each weight is off by at most 16u W (W the
+//   largest |weight vector|), the sum by 48u W + 2u sum, so the scaled value
+//   by d (64u W / sum + 4u); within that of an integer, the lane defers.
+// - The nearest of the 1 to 3 lattice points: ClearlyNearer with the float
+//   lattice point's own error bound (point_error_u) added to the unit
+//   vector's.
 std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
+                              std::uint32_t* deferred) {
+  const DF32 df;
+  const DI32F di;
+  const std::size_t N = hn::Lanes(df);
+  const VF zero = hn::Zero(df), one = hn::Set(df, 1.0f);
+  const VI izero = hn::Zero(di), ione = hn::Set(di, 1), itwo = hn::Set(di, 2);
+  const float dflt = static_cast<float>(t.d);
+  const VF dd = hn::Set(df, dflt);
+  const VI di_d = hn::Set(di, static_cast<std::int32_t>(t.d));
+  const VF plane_margin = hn::Set(df, 32 * kUnitRoundoff);
+  const VF eps_w = hn::Set(df, dflt * 64 * kUnitRoundoff * t.weight_norm_max);
+  const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
+  const float delta = (16 + t.point_error_u) * kUnitRoundoff;
+  const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
+  const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
+  const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
+  const auto dot3 = [&](const float* table, VI base, VF x, VF y, VF z) {
+    const VF ex = hn::GatherIndex(df, table, base), ey = hn::GatherIndex(df, table + 1, base),
+             ez = hn::GatherIndex(df, table + 2, base);
+    return hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
+  };
+  std::size_t k = 0, i = 0;
+  for (; i + N <= count; i += N) {
+    VF x, y, z;
+    MF defer;
+    const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
+    NormalizeF(x, y, z);
+    const VI first = hn::GatherIndex(di, offsets, cell);
+    const VI n = hn::Sub(hn::GatherIndex(di, offsets, hn::Add(cell, ione)), first);
+    VI face = hn::GatherIndex(di, items, first);
+    const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
+    if (most > 1) {
+      MF found = hn::RebindMask(df, hn::Eq(n, ione));
+      for (std::int32_t c = 0; c < most; ++c) {
+        const VI cv = hn::Set(di, c);
+        const MF live = hn::AndNot(hn::Or(found, defer), hn::RebindMask(df, hn::Lt(cv, n)));
+        if (hn::AllFalse(df, live)) break;
+        const VI f = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, hn::Sub(n, ione))));
+        const VI b = hn::Mul(f, hn::Set(di, 9));
+        const VF e0 = dot3(t.locate_f, b, x, y, z), e1 = dot3(t.locate_f, hn::Add(b, hn::Set(di, 3)), x, y, z),
+                 e2 = dot3(t.locate_f, hn::Add(b, hn::Set(di, 6)), x, y, z);
+        const VF lo = hn::Min(hn::Min(e0, e1), e2);
+        const MF in = hn::Gt(lo, plane_margin);
+        const MF unsure = hn::And(hn::Not(in), hn::Or(hn::Or(hn::Lt(hn::Abs(e0), plane_margin),
+                                                             hn::Lt(hn::Abs(e1), plane_margin)),
+                                                      hn::Lt(hn::Abs(e2), plane_margin)));
+        // A face the point is clearly outside of may still have one edge
+        // value near zero: that alone does not matter.
+        const MF clearly_out = hn::Lt(lo, hn::Neg(plane_margin));
+        defer = hn::Or(defer, hn::And(live, hn::AndNot(clearly_out, unsure)));
+        const MF take = hn::And(live, in);
+        face = hn::IfThenElse(hn::RebindMask(di, take), f, face);
+        found = hn::Or(found, take);
+      }
+      defer = hn::Or(defer, hn::Not(found));
+    }
+    face = hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face);
+    const VI b = hn::Mul(face, hn::Set(di, 9));
+    VF w[3];
+    for (int s = 0; s < 3; ++s) w[s] = dot3(t.weights_f, hn::Add(b, hn::Set(di, 3 * s)), x, y, z);
+    const VF sum = hn::Add(hn::Add(w[0], w[1]), w[2]);
+    defer = hn::Or(defer, hn::Not(hn::Gt(sum, hn::Set(df, 1e-3f))));
+    const VF safe_sum = hn::IfThenElse(defer, one, sum);
+    const VF eps = hn::Add(hn::Div(eps_w, safe_sum), eps_abs);
+    VI fl[3];
+    for (int s = 0; s < 3; ++s) {
+      const VF scaled = hn::Div(hn::Mul(w[s], dd), safe_sum);
+      const VF f = hn::Floor(scaled);
+      const VF r = hn::Sub(scaled, f);
+      defer = hn::Or(defer, hn::Or(hn::Lt(r, eps), hn::Gt(r, hn::Sub(one, eps))));
+      fl[s] = hn::ConvertTo(di, hn::Min(hn::Max(f, zero), dd));
+    }
+    const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
+    const auto m0 = hn::Eq(deficit, izero), m1 = hn::Eq(deficit, ione), m2 = hn::Eq(deficit, itwo),
+               m3 = hn::Eq(deficit, hn::Set(di, 3)), mm = hn::Eq(deficit, hn::Set(di, -1));
+    defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
+    const auto multi = hn::Or(hn::Or(m1, m2), mm);
+    VF corner[9];
+    for (int a = 0; a < 9; ++a) corner[a] = hn::GatherIndex(df, t.corners_f, hn::Add(b, hn::Set(di, a)));
+    const VF far = hn::Set(df, 1e30f);
+    VF best = far, second = far;
+    VI qb[3] = {izero, izero, izero};
+    for (int c = 0; c < 3; ++c) {
+      auto valid = c == 0 ? hn::Eq(izero, izero) : multi;
+      VI q[3];
+      for (int s = 0; s < 3; ++s) {
+        const std::int32_t e = s == c ? 1 : 0;
+        VI delta_q = hn::IfThenElseZero(m3, ione);
+        delta_q = hn::IfThenElse(m1, hn::Set(di, e), delta_q);
+        delta_q = hn::IfThenElse(m2, hn::Set(di, 1 - e), delta_q);
+        delta_q = hn::IfThenElse(mm, hn::Set(di, -e), delta_q);
+        q[s] = hn::Add(fl[s], delta_q);
+        valid = hn::And(valid, hn::Gt(q[s], hn::Set(di, -1)));
+      }
+      const VF q0 = hn::ConvertTo(df, q[0]), q1 = hn::ConvertTo(df, q[1]), q2 = hn::ConvertTo(df, q[2]);
+      VF p[3];
+      for (int a = 0; a < 3; ++a)
+        p[a] = hn::Add(hn::Add(hn::Mul(q0, corner[a]), hn::Mul(q1, corner[3 + a])), hn::Mul(q2, corner[6 + a]));
+      NormalizeF(p[0], p[1], p[2]);
+      const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
+      const MF live = hn::RebindMask(df, valid);
+      const MF better = hn::And(live, hn::Lt(d2, best));
+      second = hn::IfThenElse(better, best, hn::IfThenElse(live, hn::Min(d2, second), second));
+      best = hn::IfThenElse(better, d2, best);
+      const auto bi = hn::RebindMask(di, better);
+      for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[s], qb[s]);
+    }
+    defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, delta)));
+    // canonical_code.
+    const auto z0 = hn::Eq(qb[0], izero), z1 = hn::Eq(qb[1], izero), z2 = hn::Eq(qb[2], izero);
+    const VI zeros = hn::Add(hn::Add(hn::IfThenElseZero(z0, ione), hn::IfThenElseZero(z1, ione)),
+                             hn::IfThenElseZero(z2, ione));
+    const VI zero_slot = hn::IfThenElse(z0, izero, hn::IfThenElse(z1, ione, itwo));
+    const VI live_slot = hn::IfThenElse(hn::Not(z0), izero, hn::IfThenElse(hn::Not(z1), ione, itwo));
+    VI which = hn::IfThenElse(hn::Eq(zeros, ione), hn::Add(ione, zero_slot), izero);
+    which = hn::IfThenElse(hn::Eq(zeros, itwo), hn::Add(hn::Set(di, 4), live_slot), which);
+    const auto keep = hn::RebindMask(di, hn::Not(defer));
+    which = hn::IfThenElseZero(keep, which);
+    const VI entry = hn::GatherIndex(di, owners, hn::Add(hn::Mul(face, hn::Set(di, 7)), which));
+    const VI owner = hn::And(entry, hn::Set(di, 0xFFFFFF));
+    const VI p0 = hn::And(hn::ShiftRight<24>(entry), hn::Set(di, 3)), p1 = hn::And(hn::ShiftRight<26>(entry), hn::Set(di, 3));
+    const auto pick = [&](VI slot) {
+      return hn::IfThenElse(hn::Eq(slot, izero), qb[0], hn::IfThenElse(hn::Eq(slot, ione), qb[1], qb[2]));
+    };
+    const int cb = static_cast<int>(t.coord_bits);
+    const VI code = hn::Or(hn::Or(hn::ShiftLeftSame(owner, 2 * cb), hn::ShiftLeftSame(pick(p0), cb)), pick(p1));
+    hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i));
+    k = DeferF(df, defer, i, deferred, k);
+  }
+  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
+  return k;
+}
+
+// The double kernel, for lattices too fine for the float filter (d above
+// kFloatFilterMaxD, where its floors would defer too often).
+std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                               std::uint32_t* deferred) {
   const D d;
   const std::size_t N = hn::Lanes(d);
@@ -329,8 +613,8 @@ HWY_AFTER_NAMESPACE();
 namespace normpack::simd {
 
 HWY_EXPORT(SubdivisionEncode);
-HWY_EXPORT(SubdivisionDecode);
 HWY_EXPORT(BarycentricEncode);
+HWY_EXPORT(BarycentricEncodeDouble);
 HWY_EXPORT(BarycentricDecode);
 HWY_EXPORT(Target);
 
@@ -340,11 +624,32 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
 }
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred) {
-  return HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
+  if (t.d <= kFloatFilterMaxD) return HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
+  return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
 }
+// One load and one store per code, no SIMD needed: the padded table entry
+// (16 bytes) is copied whole, its pad overwritten by the next normal's x;
+// only the last normal copies 12 bytes, so nothing beyond xyz[3 count] is
+// written. Bound by memory, not arithmetic; the same on every target.
 std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred) {
-  return HWY_DYNAMIC_DISPATCH(SubdivisionDecode)(t, codes, count, xyz, deferred);
+  std::size_t k = 0;
+  if (count == 0) return 0;
+  const std::uint32_t size = t.vertex_count;
+  // Table entries are fetched a distance ahead: at 16 bits the table (1 MB)
+  // misses L1 and L2 on random codes, and a miss waited for costs more than
+  // the copy.
+  constexpr std::size_t kAhead = 32;
+  for (std::size_t i = 0; i + 1 < count; ++i) {
+    if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(t.floats + 4 * std::size_t{codes[i + kAhead]});
+    const std::uint32_t c = codes[i];
+    if (c < size) std::memcpy(xyz + 3 * i, t.floats + 4 * std::size_t{c}, 4 * sizeof(float));
+    else deferred[k++] = static_cast<std::uint32_t>(i);
+  }
+  const std::uint32_t c = codes[count - 1];
+  if (c < size) std::memcpy(xyz + 3 * (count - 1), t.floats + 4 * std::size_t{c}, 3 * sizeof(float));
+  else deferred[k++] = static_cast<std::uint32_t>(count - 1);
+  return k;
 }
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred) {

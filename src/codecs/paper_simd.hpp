@@ -25,12 +25,24 @@ namespace normpack::simd {
 
 struct SubdivisionTables {
   const double* vertices = nullptr;  // x, y, z of each vertex (Vec3 array)
-  const float* floats = nullptr;     // the same rounded to float (Float3 array)
+  const float* floats = nullptr;     // the same rounded to float, padded: x, y, z, 0 per vertex
   std::uint32_t vertex_count = 0;
   std::int32_t resolution = 0;  // CubeGrid
   const std::uint32_t* offsets = nullptr;
   const std::uint32_t* items = nullptr;  // candidate vertices per cell
+  // The same lists inline for the float kernel: x, y, z (float) and the
+  // vertex index (bits of a uint32) per item.
+  const float* candidates = nullptr;
+  // Or, when every list fits, the lists as fixed slots: kSlots x (x, y, z,
+  // index bits) per cell, one 64-byte line, unused slots at (4, 4, 4) (never
+  // nearest); a cell whose list does not fit has NaN for slot 0's x and its
+  // lanes go to the reference.
+  const float* slots = nullptr;
 };
+constexpr int kSlots = 4;
+// Finest barycentric lattice the float encode filter takes (beyond, its
+// floor margins grow with d and the double kernel is faster).
+constexpr std::uint32_t kFloatFilterMaxD = 1u << 12;
 
 struct BarycentricTables {
   std::int32_t resolution = 0;  // CubeGrid
@@ -41,6 +53,13 @@ struct BarycentricTables {
   const double* corners = nullptr;  // per face: canonical vertices v0, v1, v2 (9 doubles)
   const std::uint32_t* owners = nullptr;  // per face: 7 entries owner | p0 << 24 | p1 << 26
   std::uint32_t faces = 0, coord_bits = 0, d = 0;
+  // The float filter (paper_simd.cpp): locate, weights and corners rounded
+  // to float, the largest |weight vector|, and the error bound of a float
+  // lattice point's unit vector, in units of u = 2^-24.
+  const float* locate_f = nullptr;
+  const float* weights_f = nullptr;
+  const float* corners_f = nullptr;
+  float weight_norm_max = 0, point_error_u = 0;
 };
 
 // Encode `count` float triples (x, y, z interleaved, contiguous).

@@ -22,6 +22,12 @@
 // vertex is at least as near as the nearest vertex of the face holding the
 // input). The grid is built on the first encode (O(cells x candidates),
 // about 0.1 s at 16 bits; a few seconds at 24).
+//
+// The batch kernel (paper_simd.cpp) decides in float and hands every lane
+// whose decision its rounding could have changed to encode_unit, so it
+// returns encode_unit's codes. Where every list has at most 4 candidates
+// (16 bits and below, about), the lists are also laid out as one 64-byte
+// line per cell, fetched ahead of use.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -179,8 +185,11 @@ class SubdivisionCodec final : public Codec {
       : Codec("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
         mesh_(subdivide(base, level)),
         grid_(nearest_grid_resolution(mesh_.vertices.size())) {
-    table_.reserve(mesh_.vertices.size());
-    for (const Vec3& v : mesh_.vertices) table_.push_back(to_float3(v));
+    table_.reserve(4 * mesh_.vertices.size());
+    for (const Vec3& v : mesh_.vertices) {
+      const Float3 f = to_float3(v);
+      table_.insert(table_.end(), {f.x, f.y, f.z, 0.0f});
+    }
   }
 
   int level() const { return mesh_.level(); }
@@ -221,8 +230,8 @@ class SubdivisionCodec final : public Codec {
                       DecodeReport& report) const override {
     simd::SubdivisionTables t;
     t.vertices = &mesh_.vertices[0].x;
-    t.floats = &table_[0].x;
-    t.vertex_count = static_cast<std::uint32_t>(table_.size());
+    t.floats = table_.data();
+    t.vertex_count = static_cast<std::uint32_t>(mesh_.vertices.size());
     simd::decode_blocks(
         in, count, out, stride, report,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred) {
@@ -233,19 +242,53 @@ class SubdivisionCodec final : public Codec {
 
  private:
   const CellLists& nearest_lists() const {
-    std::call_once(built_, [&] { lists_ = build_nearest_lists(grid_, mesh_); });
+    std::call_once(built_, [&] {
+      lists_ = build_nearest_lists(grid_, mesh_);
+      candidates_.reserve(4 * lists_.items.size());
+      for (const std::uint32_t v : lists_.items) {
+        const float* f = &table_[4 * std::size_t{v}];
+        float id;
+        std::memcpy(&id, &v, sizeof id);
+        candidates_.insert(candidates_.end(), {f[0], f[1], f[2], id});
+      }
+      build_slots();
+    });
     return lists_;
+  }
+
+  // The slot layout when it pays: at most 64 MB, and lists longer than the
+  // slots in under 1% of the cells (they defer to the reference).
+  void build_slots() const {
+    const std::size_t cells = grid_.cells();
+    std::size_t over = 0;
+    for (std::size_t c = 0; c < cells; ++c) over += lists_.offsets[c + 1] - lists_.offsets[c] > simd::kSlots;
+    if (cells * 64 > (std::size_t{64} << 20) || over * 100 > cells) return;
+    // One cache line per cell: 15 floats of room to align the first.
+    slots_.assign(cells * 4 * simd::kSlots + 15, 4.0f);
+    const std::size_t skip = (64 - reinterpret_cast<std::uintptr_t>(slots_.data()) % 64) % 64 / sizeof(float);
+    slot_lines_ = slots_.data() + skip;
+    for (std::size_t c = 0; c < cells; ++c) {
+      float* line = slot_lines_ + c * 4 * simd::kSlots;
+      const std::uint32_t b = lists_.offsets[c], e = lists_.offsets[c + 1];
+      if (e - b > simd::kSlots) {
+        line[0] = std::numeric_limits<float>::quiet_NaN();
+        continue;
+      }
+      for (std::uint32_t s = 0; s < e - b; ++s) std::memcpy(line + 4 * s, &candidates_[4 * std::size_t{b + s}], 16);
+    }
   }
 
   simd::SubdivisionTables tables() const {
     const CellLists& lists = nearest_lists();
     simd::SubdivisionTables t;
     t.vertices = &mesh_.vertices[0].x;
-    t.floats = &table_[0].x;
-    t.vertex_count = static_cast<std::uint32_t>(table_.size());
+    t.floats = table_.data();
+    t.vertex_count = static_cast<std::uint32_t>(mesh_.vertices.size());
     t.resolution = grid_.resolution();
     t.offsets = lists.offsets.data();
     t.items = lists.items.data();
+    t.candidates = candidates_.data();
+    t.slots = slot_lines_;
     return t;
   }
 
@@ -255,10 +298,13 @@ class SubdivisionCodec final : public Codec {
   }
 
   SubdivisionMesh mesh_;
-  std::vector<Float3> table_;
+  std::vector<float> table_;  // x, y, z, 0 per vertex: one 16-byte copy decodes
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;
+  mutable std::vector<float> candidates_;  // lists_ inline: x, y, z, vertex index bits
+  mutable std::vector<float> slots_;       // or as fixed slots (paper_simd.hpp),
+  mutable float* slot_lines_ = nullptr;    // from the first 64-byte boundary in slots_
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
 };
