@@ -205,22 +205,44 @@ class BarycentricCodec final : public Codec {
       for (const Vec3& v : faces_[f].v) corner_table_.insert(corner_table_.end(), {v.x, v.y, v.z});
     }
     // The float filter's tables and error constants (paper_simd.cpp).
-    const auto to_floats = [](const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); };
-    locate_f_ = to_floats(locate_), weights_f_ = to_floats(weight_table_), corners_f_ = to_floats(corner_table_);
+    // It tests faces with their weight vectors, so it runs only where they
+    // are the locator's edge planes (any consistently oriented base).
+    const std::uint32_t stride = std::max<std::uint32_t>(64, static_cast<std::uint32_t>(faces_.size()));
+    columns_.assign(18 * std::size_t{stride}, 0.0f);
     double weight_norm = 0, plane_distance = 1;
+    bool planes_match = true;
     for (std::uint32_t f = 0; f < faces_.size(); ++f) {
-      for (const Vec3& w : weights_[f]) weight_norm = std::max(weight_norm, norm(w));
+      const FaceLocator::Face& lf = locator_.locator().face(f);
+      for (int s = 0; s < 3; ++s) {
+        const Vec3 w = weights_[f][s], v = faces_[f].v[s];
+        planes_match = planes_match && (w == lf.e0 || w == lf.e1 || w == lf.e2);
+        weight_norm = std::max(weight_norm, norm(w));
+        const double wv[3] = {w.x, w.y, w.z}, vv[3] = {v.x, v.y, v.z};
+        for (int a = 0; a < 3; ++a) {
+          columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
+          columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
+        }
+      }
       const Vec3* v = faces_[f].v;
       plane_distance = std::min(plane_distance, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
+    }
+    const CellLists& lists = locator_.lists();
+    bool lists_fit = lists.items.size() < (1u << 27);
+    for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
+      const std::uint32_t n = lists.offsets[c + 1] - lists.offsets[c];
+      lists_fit = lists_fit && n < 16;
+      cell_words_.push_back(lists.offsets[c] << 4 | n);
     }
     // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
     // most (vertex, product and two sums, u each per component), and has
     // length at least d times the plane distance; normalizing adds 8u.
     tables_.weight_norm_max = static_cast<float>(weight_norm);
     tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance + 10);
-    tables_.locate_f = locate_f_.data();
-    tables_.weights_f = weights_f_.data();
-    tables_.corners_f = corners_f_.data();
+    if (planes_match && lists_fit && weight_norm <= 1) {
+      tables_.columns = columns_.data();
+      tables_.column_stride = stride;
+      tables_.cell_words = cell_words_.data();
+    }
     tables_.resolution = locator_.grid().resolution();
     tables_.offsets = locator_.lists().offsets.data();
     tables_.items = locator_.lists().items.data();
@@ -247,7 +269,8 @@ class BarycentricCodec final : public Codec {
   std::vector<std::array<std::uint32_t, 3>> edge_owner_;  // per face, per slot z: owner of the edge opposite z
   std::vector<std::uint32_t> owner_map_;                  // per face, 7 cases (canonical_code)
   std::vector<double> locate_, weight_table_, corner_table_;
-  std::vector<float> locate_f_, weights_f_, corners_f_;
+  std::vector<float> columns_;             // the float filter's per-face columns
+  std::vector<std::uint32_t> cell_words_;  // and its packed cell lists
   simd::BarycentricTables tables_;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;

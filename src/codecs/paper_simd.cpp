@@ -295,6 +295,56 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
   return k;
 }
 
+// Subdivision decode: on AVX-512, 16 codes at a time: their 16-byte table
+// entries loaded four to a register, packed by three two-source permutes
+// into 48 contiguous floats, written by three full stores (instead of 16
+// overlapping ones). Elsewhere, and for invalid codes, the caller's scalar
+// copy loop.
+std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const std::uint32_t* codes,
+                                  std::size_t count, float* xyz, std::uint32_t* deferred) {
+  std::size_t i = 0, k = 0;
+#if HWY_TARGET <= HWY_AVX3
+  // Packed float p of the 48 comes from normal p / 3, component p % 3; in
+  // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
+  alignas(64) std::int32_t idx[3][16];
+  for (int o = 0; o < 3; ++o)
+    for (int l = 0; l < 16; ++l) {
+      const int p = 16 * o + l, m = p / 3, lane = 4 * (m % 4) + p % 3;
+      idx[o][l] = (m / 4 == o ? 0 : 16) + lane;  // output o draws on g[o] and g[o + 1]
+    }
+  const __m512i i0 = _mm512_load_si512(idx[0]), i1 = _mm512_load_si512(idx[1]), i2 = _mm512_load_si512(idx[2]);
+  const __m512i limit = _mm512_set1_epi32(static_cast<std::int32_t>(size));
+  constexpr std::size_t kAhead = 128;
+  for (; i + 16 <= count; i += 16) {
+    const __m512i c = _mm512_loadu_si512(codes + i);
+    if (_mm512_cmplt_epu32_mask(c, limit) != 0xFFFF) {
+      for (std::size_t l = 0; l < 16; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
+      continue;
+    }
+    if (i + kAhead + 16 <= count)
+      for (std::size_t l = 0; l < 16; ++l) {
+        const std::uint32_t a = codes[i + kAhead + l];
+        if (a < size) hwy::Prefetch(table + 3 * std::size_t{a});
+      }
+    __m512 g[4];
+    for (int q = 0; q < 4; ++q) {
+      const float* e0 = table + 3 * std::size_t{codes[i + 4 * q]};
+      __m512 v = _mm512_castps128_ps512(_mm_loadu_ps(e0));
+      for (int m = 1; m < 4; ++m) {
+        const __m128 e = _mm_loadu_ps(table + 3 * std::size_t{codes[i + 4 * q + m]});
+        v = m == 1 ? _mm512_insertf32x4(v, e, 1) : m == 2 ? _mm512_insertf32x4(v, e, 2) : _mm512_insertf32x4(v, e, 3);
+      }
+      g[q] = v;
+    }
+    _mm512_storeu_ps(xyz + 3 * i, _mm512_permutex2var_ps(g[0], i0, g[1]));
+    _mm512_storeu_ps(xyz + 3 * i + 16, _mm512_permutex2var_ps(g[1], i1, g[2]));
+    _mm512_storeu_ps(xyz + 3 * i + 32, _mm512_permutex2var_ps(g[2], i2, g[3]));
+  }
+#endif
+  (void)table, (void)size, (void)codes, (void)xyz, (void)deferred;
+  return i << 32 | k;  // items done, and deferred among them
+}
+
 // ---- barycentric --------------------------------------------------------------
 
 HWY_INLINE V Dot3(const double* table, V base, V x, V y, V z) {
@@ -304,16 +354,37 @@ HWY_INLINE V Dot3(const double* table, V base, V x, V y, V z) {
   return hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
 }
 
+// Per-face quantities by face index: on AVX-512, when there are at most 64
+// faces, two two-table permutes and a blend from the column itself (it
+// stays in L1), which costs a fraction of a 16-lane gather; else a gather.
+HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
+#if HWY_TARGET <= HWY_AVX3
+  if (small) {
+    const __m512 lo = _mm512_permutex2var_ps(_mm512_loadu_ps(column), face.raw, _mm512_loadu_ps(column + 16));
+    const __m512 hi = _mm512_permutex2var_ps(_mm512_loadu_ps(column + 32), face.raw, _mm512_loadu_ps(column + 48));
+    const __mmask16 upper = _mm512_test_epi32_mask(face.raw, _mm512_set1_epi32(32));
+    return VF{_mm512_mask_blend_ps(upper, lo, hi)};
+  }
+#endif
+  (void)small;
+  return hn::GatherIndex(DF32(), column, face);
+}
+
 // The float filter of encode_unit (barycentric_codec.cpp). Each decision
 // is the reference's unless deferred:
 // - FIND_FACE: a cell listing one face takes it, as the reference does; else
 //   the first listed face whose three edge-plane values are all above the
-//   margin (32u |e|, |e| <= 1: the unit vector 8u, the float plane u, the
-//   dot 3u, with room), deferring when any value tested lies within it, or
-//   none passes (the reference's fallback scan).
-// - The floors of w_s d / sum: each weight is off by at most 16u W (W the
-//   largest |weight vector|), the sum by 48u W + 2u sum, so the scaled value
-//   by d (64u W / sum + 4u); within that of an integer, the lane defers.
+//   margin, deferring when a face is neither clearly in nor clearly out, or
+//   none passes (the reference's fallback scan). The edge planes are the
+//   face's canonical weight vectors (the same three cross products as the
+//   reference's, in another order), each value off by at most 12u |W|
+//   (unit vector 8u, float plane u, dot 3u); the margin is 32u, |W| <= 1.
+// - The floors of w_s d / sum, a ratio that the unit vector's length error
+//   leaves alone: each weight is off by at most 6u W relative to the weight
+//   of the float vector's exact direction (W the largest |weight vector|:
+//   the float plane u, the vector's components u, the dot 3u, with room),
+//   the sum by 18u W + 2u sum, so the scaled value by d (24u W / sum + 4u);
+//   within that of an integer, the lane defers.
 // - The nearest of the 1 to 3 lattice points: ClearlyNearer with the float
 //   lattice point's own error bound (point_error_u) added to the unit
 //   vector's.
@@ -328,16 +399,20 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
   const VF dd = hn::Set(df, dflt);
   const VI di_d = hn::Set(di, static_cast<std::int32_t>(t.d));
   const VF plane_margin = hn::Set(df, 32 * kUnitRoundoff);
-  const VF eps_w = hn::Set(df, dflt * 64 * kUnitRoundoff * t.weight_norm_max);
+  const VF eps_w = hn::Set(df, dflt * 24 * kUnitRoundoff * t.weight_norm_max);
   const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
   const float delta = (16 + t.point_error_u) * kUnitRoundoff;
-  const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
+  const bool small = t.faces <= 64;
+  const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
-  const auto dot3 = [&](const float* table, VI base, VF x, VF y, VF z) {
-    const VF ex = hn::GatherIndex(df, table, base), ey = hn::GatherIndex(df, table + 1, base),
-             ez = hn::GatherIndex(df, table + 2, base);
-    return hn::Add(hn::Add(hn::Mul(ex, x), hn::Mul(ey, y)), hn::Mul(ez, z));
+  const auto column = [&](int q) { return t.columns + std::size_t{t.column_stride} * q; };
+  // The three weights of face f (canonical slot order).
+  const auto weights = [&](VI f, VF x, VF y, VF z, VF w[3]) {
+    for (int s = 0; s < 3; ++s)
+      w[s] = hn::Add(hn::Add(hn::Mul(FaceValue(column(3 * s), f, small), x),
+                             hn::Mul(FaceValue(column(3 * s + 1), f, small), y)),
+                     hn::Mul(FaceValue(column(3 * s + 2), f, small), z));
   };
   std::size_t k = 0, i = 0;
   for (; i + N <= count; i += N) {
@@ -345,39 +420,37 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
     MF defer;
     const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
     NormalizeF(x, y, z);
-    const VI first = hn::GatherIndex(di, offsets, cell);
-    const VI n = hn::Sub(hn::GatherIndex(di, offsets, hn::Add(cell, ione)), first);
+    const VI word = hn::GatherIndex(di, words, cell);
+    const VI first = hn::ShiftRight<4>(word), n = hn::And(word, hn::Set(di, 15));
     VI face = hn::GatherIndex(di, items, first);
+    VF w[3];
+    weights(face, x, y, z, w);
     const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
     if (most > 1) {
+      // Lanes with one listed face keep it; the others test in list order.
       MF found = hn::RebindMask(df, hn::Eq(n, ione));
       for (std::int32_t c = 0; c < most; ++c) {
         const VI cv = hn::Set(di, c);
         const MF live = hn::AndNot(hn::Or(found, defer), hn::RebindMask(df, hn::Lt(cv, n)));
         if (hn::AllFalse(df, live)) break;
-        const VI f = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, hn::Sub(n, ione))));
-        const VI b = hn::Mul(f, hn::Set(di, 9));
-        const VF e0 = dot3(t.locate_f, b, x, y, z), e1 = dot3(t.locate_f, hn::Add(b, hn::Set(di, 3)), x, y, z),
-                 e2 = dot3(t.locate_f, hn::Add(b, hn::Set(di, 6)), x, y, z);
-        const VF lo = hn::Min(hn::Min(e0, e1), e2);
+        VI f = face;
+        VF e[3] = {w[0], w[1], w[2]};
+        if (c > 0) {
+          f = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, hn::Sub(n, ione))));
+          weights(f, x, y, z, e);
+        }
+        const VF lo = hn::Min(hn::Min(e[0], e[1]), e[2]);
         const MF in = hn::Gt(lo, plane_margin);
-        const MF unsure = hn::And(hn::Not(in), hn::Or(hn::Or(hn::Lt(hn::Abs(e0), plane_margin),
-                                                             hn::Lt(hn::Abs(e1), plane_margin)),
-                                                      hn::Lt(hn::Abs(e2), plane_margin)));
-        // A face the point is clearly outside of may still have one edge
-        // value near zero: that alone does not matter.
         const MF clearly_out = hn::Lt(lo, hn::Neg(plane_margin));
-        defer = hn::Or(defer, hn::And(live, hn::AndNot(clearly_out, unsure)));
+        defer = hn::Or(defer, hn::And(live, hn::Not(hn::Or(in, clearly_out))));
         const MF take = hn::And(live, in);
         face = hn::IfThenElse(hn::RebindMask(di, take), f, face);
+        for (int s = 0; s < 3; ++s) w[s] = hn::IfThenElse(take, e[s], w[s]);
         found = hn::Or(found, take);
       }
       defer = hn::Or(defer, hn::Not(found));
     }
     face = hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face);
-    const VI b = hn::Mul(face, hn::Set(di, 9));
-    VF w[3];
-    for (int s = 0; s < 3; ++s) w[s] = dot3(t.weights_f, hn::Add(b, hn::Set(di, 3 * s)), x, y, z);
     const VF sum = hn::Add(hn::Add(w[0], w[1]), w[2]);
     defer = hn::Or(defer, hn::Not(hn::Gt(sum, hn::Set(df, 1e-3f))));
     const VF safe_sum = hn::IfThenElse(defer, one, sum);
@@ -396,7 +469,7 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
     defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
     const auto multi = hn::Or(hn::Or(m1, m2), mm);
     VF corner[9];
-    for (int a = 0; a < 9; ++a) corner[a] = hn::GatherIndex(df, t.corners_f, hn::Add(b, hn::Set(di, a)));
+    for (int a = 0; a < 9; ++a) corner[a] = FaceValue(column(9 + a), face, small);
     const VF far = hn::Set(df, 1e30f);
     VF best = far, second = far;
     VI qb[3] = {izero, izero, izero};
@@ -614,6 +687,7 @@ namespace normpack::simd {
 
 HWY_EXPORT(SubdivisionEncode);
 HWY_EXPORT(BarycentricEncode);
+HWY_EXPORT(SubdivisionDecodeWide);
 HWY_EXPORT(BarycentricEncodeDouble);
 HWY_EXPORT(BarycentricDecode);
 HWY_EXPORT(Target);
@@ -624,7 +698,7 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
 }
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred) {
-  if (t.d <= kFloatFilterMaxD) return HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
+  if (t.columns && t.d <= kFloatFilterMaxD) return HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
   return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
 }
 // One load and one store per code, no SIMD needed: the padded table entry
@@ -633,21 +707,23 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // written. Bound by memory, not arithmetic; the same on every target.
 std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred) {
-  std::size_t k = 0;
   if (count == 0) return 0;
   const std::uint32_t size = t.vertex_count;
+  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(t.floats, size, codes, count, xyz, deferred);
+  std::size_t k = wide & 0xFFFFFFFFu;
   // Table entries are fetched a distance ahead: at 16 bits the table (1 MB)
   // misses L1 and L2 on random codes, and a miss waited for costs more than
   // the copy.
-  constexpr std::size_t kAhead = 32;
-  for (std::size_t i = 0; i + 1 < count; ++i) {
-    if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(t.floats + 4 * std::size_t{codes[i + kAhead]});
+  constexpr std::size_t kAhead = 128;
+  for (std::size_t i = wide >> 32; i + 1 < count; ++i) {
+    if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(t.floats + 3 * std::size_t{codes[i + kAhead]});
     const std::uint32_t c = codes[i];
-    if (c < size) std::memcpy(xyz + 3 * i, t.floats + 4 * std::size_t{c}, 4 * sizeof(float));
+    if (c < size) std::memcpy(xyz + 3 * i, t.floats + 3 * std::size_t{c}, 4 * sizeof(float));
     else deferred[k++] = static_cast<std::uint32_t>(i);
   }
+  if (wide >> 32 == count) return k;
   const std::uint32_t c = codes[count - 1];
-  if (c < size) std::memcpy(xyz + 3 * (count - 1), t.floats + 4 * std::size_t{c}, 3 * sizeof(float));
+  if (c < size) std::memcpy(xyz + 3 * (count - 1), t.floats + 3 * std::size_t{c}, 3 * sizeof(float));
   else deferred[k++] = static_cast<std::uint32_t>(count - 1);
   return k;
 }

@@ -25,7 +25,7 @@ namespace normpack::simd {
 
 struct SubdivisionTables {
   const double* vertices = nullptr;  // x, y, z of each vertex (Vec3 array)
-  const float* floats = nullptr;     // the same rounded to float, padded: x, y, z, 0 per vertex
+  const float* floats = nullptr;     // the same rounded to float, x, y, z per vertex, one float of padding after
   std::uint32_t vertex_count = 0;
   std::int32_t resolution = 0;  // CubeGrid
   const std::uint32_t* offsets = nullptr;
@@ -56,9 +56,14 @@ struct BarycentricTables {
   // The float filter (paper_simd.cpp): locate, weights and corners rounded
   // to float, the largest |weight vector|, and the error bound of a float
   // lattice point's unit vector, in units of u = 2^-24.
-  const float* locate_f = nullptr;
-  const float* weights_f = nullptr;
-  const float* corners_f = nullptr;
+  // Null when the filter does not apply (the double kernel runs instead).
+  // columns: 18 per-face quantities, column q at columns + q * column_stride
+  // (at least 64 entries, zero-padded): the canonical weight vectors
+  // (q = 3 s + axis), then the canonical corners (9 + 3 s + axis).
+  // cell_words: per grid cell, offset << 4 | count of its face list.
+  const float* columns = nullptr;
+  std::uint32_t column_stride = 0;
+  const std::uint32_t* cell_words = nullptr;
   float weight_norm_max = 0, point_error_u = 0;
 };
 

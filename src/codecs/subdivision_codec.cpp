@@ -185,11 +185,12 @@ class SubdivisionCodec final : public Codec {
       : Codec("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
         mesh_(subdivide(base, level)),
         grid_(nearest_grid_resolution(mesh_.vertices.size())) {
-    table_.reserve(4 * mesh_.vertices.size());
+    table_.reserve(3 * mesh_.vertices.size() + 1);
     for (const Vec3& v : mesh_.vertices) {
       const Float3 f = to_float3(v);
-      table_.insert(table_.end(), {f.x, f.y, f.z, 0.0f});
+      table_.insert(table_.end(), {f.x, f.y, f.z});
     }
+    table_.push_back(0.0f);  // the last entry's 16-byte copy reads one float past it
   }
 
   int level() const { return mesh_.level(); }
@@ -246,7 +247,7 @@ class SubdivisionCodec final : public Codec {
       lists_ = build_nearest_lists(grid_, mesh_);
       candidates_.reserve(4 * lists_.items.size());
       for (const std::uint32_t v : lists_.items) {
-        const float* f = &table_[4 * std::size_t{v}];
+        const float* f = &table_[3 * std::size_t{v}];
         float id;
         std::memcpy(&id, &v, sizeof id);
         candidates_.insert(candidates_.end(), {f[0], f[1], f[2], id});
@@ -298,7 +299,7 @@ class SubdivisionCodec final : public Codec {
   }
 
   SubdivisionMesh mesh_;
-  std::vector<float> table_;  // x, y, z, 0 per vertex: one 16-byte copy decodes
+  std::vector<float> table_;  // x, y, z per vertex and one float of padding
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;
