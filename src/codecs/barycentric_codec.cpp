@@ -209,6 +209,16 @@ class BarycentricCodec final : public Codec {
     // are the locator's edge planes (any consistently oriented base).
     const std::uint32_t stride = std::max<std::uint32_t>(64, static_cast<std::uint32_t>(faces_.size()));
     columns_.assign(18 * std::size_t{stride}, 0.0f);
+    corner_columns_.assign(9 * std::size_t{stride}, 0.0);
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+      for (int s = 0; s < 3; ++s) {
+        const Vec3 v = faces_[f].v[s];
+        corner_columns_[(3 * s) * std::size_t{stride} + f] = v.x;
+        corner_columns_[(3 * s + 1) * std::size_t{stride} + f] = v.y;
+        corner_columns_[(3 * s + 2) * std::size_t{stride} + f] = v.z;
+      }
+    tables_.corner_columns = corner_columns_.data();
+    tables_.column_stride = stride;
     double weight_norm = 0, plane_distance = 1;
     bool planes_match = true;
     for (std::uint32_t f = 0; f < faces_.size(); ++f) {
@@ -270,6 +280,7 @@ class BarycentricCodec final : public Codec {
   std::vector<std::uint32_t> owner_map_;                  // per face, 7 cases (canonical_code)
   std::vector<double> locate_, weight_table_, corner_table_;
   std::vector<float> columns_;             // the float filter's per-face columns
+  std::vector<double> corner_columns_;     // and decode's
   std::vector<std::uint32_t> cell_words_;  // and its packed cell lists
   simd::BarycentricTables tables_;
   mutable std::once_flag certified_;

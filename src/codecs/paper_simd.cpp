@@ -633,6 +633,21 @@ std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz
   return k;
 }
 
+#if HWY_TARGET <= HWY_AVX3
+// A per-face double (column of at least 64) by face index: four two-table
+// permutes and three blends from L1, a fraction of an 8-lane gather's cost.
+HWY_INLINE V CornerByPermute(const double* column, hn::Vec<DI64> face) {
+  const __m512i f = face.raw;
+  const __m512d a = _mm512_permutex2var_pd(_mm512_loadu_pd(column), f, _mm512_loadu_pd(column + 8));
+  const __m512d b = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 16), f, _mm512_loadu_pd(column + 24));
+  const __m512d c = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 32), f, _mm512_loadu_pd(column + 40));
+  const __m512d e = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 48), f, _mm512_loadu_pd(column + 56));
+  const __mmask8 bit16 = _mm512_test_epi64_mask(f, _mm512_set1_epi64(16));
+  const __mmask8 bit32 = _mm512_test_epi64_mask(f, _mm512_set1_epi64(32));
+  return V{_mm512_mask_blend_pd(bit32, _mm512_mask_blend_pd(bit16, a, b), _mm512_mask_blend_pd(bit16, c, e))};
+}
+#endif
+
 std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                               std::uint32_t* deferred) {
   const D d;
@@ -643,6 +658,8 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
   const double scale = static_cast<double>(1u << t.coord_bits);
   const V cs = hn::Set(d, scale), inv_cs = hn::Set(d, 1.0 / scale), faces = hn::Set(d, t.faces),
           dd = hn::Set(d, t.d), nine = hn::Set(d, 9.0);
+  const bool small = t.corner_columns && t.faces <= 64;
+  (void)small;
   std::size_t k = 0, i = 0;
   for (; i + N <= count; i += N) {
     const auto c32 = hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(codes + i));
@@ -656,13 +673,16 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
     const V safe = hn::IfThenElseZero(valid, face);
     const V ck = hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj));
     const V b = hn::Mul(safe, nine);
+    // Corner coordinate q (3 s + axis) of each lane's face.
+    const auto corner = [&](int q) {
+#if HWY_TARGET <= HWY_AVX3
+      if (small) return CornerByPermute(t.corner_columns + std::size_t{t.column_stride} * q, ToI64(safe));
+#endif
+      return GatherD(t.corners, hn::Add(b, hn::Set(d, q)));
+    };
     V p[3];
-    for (int a = 0; a < 3; ++a) {
-      const V v0 = GatherD(t.corners, hn::Add(b, hn::Set(d, a))),
-              v1 = GatherD(t.corners, hn::Add(b, hn::Set(d, 3.0 + a))),
-              v2 = GatherD(t.corners, hn::Add(b, hn::Set(d, 6.0 + a)));
-      p[a] = hn::Add(hn::Add(hn::Mul(ci, v0), hn::Mul(cj, v1)), hn::Mul(ck, v2));
-    }
+    for (int a = 0; a < 3; ++a)
+      p[a] = hn::Add(hn::Add(hn::Mul(ci, corner(a)), hn::Mul(cj, corner(3 + a))), hn::Mul(ck, corner(6 + a)));
     V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])));
     len = hn::IfThenElse(valid, len, one);
     const V inv = hn::Div(one, len);

@@ -64,6 +64,8 @@ struct BarycentricTables {
   const float* columns = nullptr;
   std::uint32_t column_stride = 0;
   const std::uint32_t* cell_words = nullptr;
+  // The canonical corners in double, as columns like `columns` (decode).
+  const double* corner_columns = nullptr;
   float weight_norm_max = 0, point_error_u = 0;
 };
 
