@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
 
 #include "command.hpp"
 #include "io_util.hpp"
@@ -75,11 +76,18 @@ nlohmann::json verify_npk(const std::string& path, const std::vector<std::uint8_
           {"sizes", sizes_json(c.info, 0)}};
 }
 
-nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progress& progress) {
+// `chosen` is built at the first input and kept for the others: the request
+// does not depend on the input, and building (and certifying) a codec can
+// take longer than a round trip.
+nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progress& progress,
+                                 std::optional<ChosenCodec>& chosen_once) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
   const LoadedInput in = load_input(path, weighting, progress);
-  progress.stage("building the codec");
-  ChosenCodec chosen = choose_codec(a.codec);
+  if (!chosen_once) {
+    progress.stage("building the codec");
+    chosen_once = choose_codec(a.codec);
+  }
+  const ChosenCodec& chosen = *chosen_once;
   const Codec& codec = *chosen.codec;
   const double bound = codec.error_bound();
   NpkWriteOptions opt;
@@ -171,6 +179,7 @@ void add_verify_command(CLI::App& app) {
   cmd->add_flag("--json", a.json, "One JSON object per input (an array) on stdout")->group("Output");
   cmd->callback([] {
     nlohmann::json all = nlohmann::json::array();
+    std::optional<ChosenCodec> chosen;
     bool ok = true;
     for (const std::string& path : a.inputs) {
       nlohmann::json j;
@@ -178,7 +187,7 @@ void add_verify_command(CLI::App& app) {
         j = verify_npk(path, read_file(path));
       } else {
         Progress progress(a.quiet);
-        j = verify_round_trip(a, path, progress);
+        j = verify_round_trip(a, path, progress, chosen);
       }
       ok = ok && j["ok"].get<bool>();
       if (a.json) {

@@ -1,6 +1,7 @@
 // Helpers for the tests/test_mesh_*.cpp suites.
 #pragma once
 
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <sstream>
@@ -15,6 +16,14 @@ namespace normpack_test {
 
 inline std::string fixture(const std::string& name) { return source_dir() + "/tests/data/meshes/" + name; }
 inline std::string shared_mesh(const std::string& name) { return shared_data() + "/meshes/" + name; }
+// Whether ../shared/data/meshes is there: tests of the shared meshes skip
+// without it (a checkout on its own has no such folder).
+inline bool have_shared_meshes() { return std::filesystem::is_directory(shared_data() + "/meshes"); }
+#define NORMPACK_SKIP_WITHOUT_SHARED_MESHES()                                             \
+  do {                                                                                    \
+    if (!::normpack_test::have_shared_meshes())                                           \
+      GTEST_SKIP() << ::normpack_test::shared_data() << "/meshes is absent";              \
+  } while (0)
 
 inline std::string slurp(const std::string& path) {
   std::ifstream in(path, std::ios::binary);

@@ -5,10 +5,13 @@
 // certified bound, and `verify --json` says so.
 #include <gtest/gtest.h>
 
+#include <pty.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -19,6 +22,7 @@
 
 #include "normpack/container.hpp"
 #include "normpack/frontier.hpp"
+#include "mesh_test_util.hpp"
 #include "normpack/mesh.hpp"
 #include "test_support.hpp"
 
@@ -70,13 +74,19 @@ CliRun run(const std::string& args) {
 std::string q(const fs::path& p) { return "'" + p.string() + "'"; }
 
 const char* kCodec = "--method subdivision --base covering-17 --bits 16";
+// Table-free, so that building it takes no time beside the meshes' own work.
+const char* kMeshCodec = "--method dense-barycentric --base lattice-115 --bits 16";
 bool frontier_ready() { return best_codec(16, false).has_value(); }
 
-std::vector<fs::path> shared_meshes() {
+// The shared meshes below or from `kLargeMesh` bytes on: the small ones are
+// the quick check, the large ones a test of their own (still run).
+constexpr std::uintmax_t kLargeMesh = 1 << 20;
+std::vector<fs::path> shared_meshes(bool large) {
   std::vector<fs::path> v;
   for (const auto& e : fs::directory_iterator(normpack_test::shared_data() + "/meshes")) {
     const std::string ext = e.path().extension().string();
-    if (ext == ".ply" || ext == ".off" || ext == ".obj") v.push_back(e.path());
+    if (ext != ".ply" && ext != ".off" && ext != ".obj") continue;
+    if ((fs::file_size(e.path()) >= kLargeMesh) == large) v.push_back(e.path());
   }
   std::sort(v.begin(), v.end());
   return v;
@@ -101,15 +111,13 @@ void expect_same_geometry(const Mesh& a, const Mesh& b, const std::string& what)
   }
 }
 
-}  // namespace
-
-TEST(CliTool, EveryMeshRoundTripsThroughEncodeAndDecode) {
-  const auto meshes = shared_meshes();
+// The acceptance check on `meshes`: encode, decode, compare; then verify --json.
+void expect_meshes_round_trip(const std::vector<fs::path>& meshes) {
   ASSERT_FALSE(meshes.empty());
   for (const fs::path& m : meshes) {
     SCOPED_TRACE(m.filename().string());
     const fs::path npk = scratch() / (m.stem().string() + ".npk"), ply = scratch() / (m.stem().string() + ".ply");
-    const CliRun e = run("encode " + q(m) + " -o " + q(npk) + " " + kCodec + " --zstd --json");
+    const CliRun e = run("encode " + q(m) + " -o " + q(npk) + " " + kMeshCodec + " --zstd --zstd-level 3 --json");
     ASSERT_EQ(e.code, 0) << e.err;
     const auto ej = nlohmann::json::parse(e.out);
     EXPECT_TRUE(ej["input"]["normals_computed"].get<bool>());
@@ -145,6 +153,18 @@ TEST(CliTool, EveryMeshRoundTripsThroughEncodeAndDecode) {
     EXPECT_GT(r["measured_mean_error_deg"].get<double>(), 0.0);
     EXPECT_LT(r["bytes_after"].get<double>(), r["bytes_before"].get<double>());
   }
+}
+
+}  // namespace
+
+TEST(CliTool, EverySmallSharedMeshRoundTripsThroughEncodeAndDecode) {
+  NORMPACK_SKIP_WITHOUT_SHARED_MESHES();
+  expect_meshes_round_trip(shared_meshes(false));
+}
+
+TEST(CliTool, EveryLargeSharedMeshRoundTripsThroughEncodeAndDecode) {
+  NORMPACK_SKIP_WITHOUT_SHARED_MESHES();
+  expect_meshes_round_trip(shared_meshes(true));
 }
 
 TEST(CliTool, MaxErrorPicksFewBits) {
@@ -231,15 +251,139 @@ TEST(CliTool, OutputFailuresExitFourAndInputIsNeverOverwritten) {
   r = run("decode " + q(npk) + " -o " + q(npk));
   EXPECT_EQ(r.code, 1) << r.err;  // .npk is no decode output
   EXPECT_EQ(slurp(npk), before);
-  // The input itself as the output: refused without --force.
-  const fs::path copy = scratch() / "copy.ply";
+  // The input itself as the output, under another name (a hard link):
+  // refused without --force, and the input is untouched.
+  const fs::path copy = scratch() / "copy.ply", link = scratch() / "copy-link.npk";
   fs::copy_file(mesh, copy, fs::copy_options::overwrite_existing);
-  r = run("encode " + q(copy) + " -o " + q(copy) + " " + kCodec);
-  EXPECT_NE(r.code, 0);
+  fs::remove(link);
+  fs::create_hard_link(copy, link);
+  r = run("encode " + q(copy) + " -o " + q(link) + " " + kCodec);
+  EXPECT_EQ(r.code, 4) << r.err;
+  EXPECT_NE(r.err.find("is the input file; refusing to overwrite it (pass --force to allow)"), std::string::npos)
+      << r.err;
   EXPECT_EQ(slurp(copy), slurp(mesh));
+  r = run("encode " + q(copy) + " -o " + q(link) + " " + kCodec + " -q --force");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(slurp(link).substr(1, 3), "NPK");
+  // A failed run leaves an existing output as it was.
+  const fs::path old = scratch() / "old.ply";
+  spit(old, "old contents");
+  spit(scratch() / "half.npk", before.substr(0, before.size() / 2));
+  r = run("decode " + q(scratch() / "half.npk") + " -o " + q(old));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_EQ(slurp(old), "old contents");
   // No temporary files left beside the outputs.
   for (const auto& e : fs::directory_iterator(scratch()))
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
+}
+
+namespace {
+
+struct TtyRun {
+  int code = -1;
+  std::string tty;  // what the terminal received (stdout and stderr)
+  double seconds = 0;
+};
+
+// Runs `normpack ARGS` with stdout and stderr on a pseudo-terminal.
+TtyRun run_on_tty(const std::vector<std::string>& args) {
+  std::vector<std::string> a{normpack_test::cli_path()};
+  a.insert(a.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& s : a) argv.push_back(s.data());
+  argv.push_back(nullptr);
+  TtyRun r;
+  const auto start = std::chrono::steady_clock::now();
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) return r;
+  if (pid == 0) {
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  char buf[4096];
+  for (;;) {
+    const ssize_t k = read(master, buf, sizeof buf);
+    if (k > 0) {
+      r.tty.append(buf, static_cast<std::size_t>(k));
+    } else if (k < 0 && errno == EINTR) {
+      continue;
+    } else {
+      break;  // EIO: the child closed the terminal
+    }
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  close(master);
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+}  // namespace
+
+TEST(CliTool, ProgressBarOnATerminalOnlyAndNotWithQuiet) {
+  // Enough normals that encoding them (with zstd) takes over a second on a
+  // typical machine; where it took less, no bar is due and none is asked for.
+  constexpr std::size_t kCount = 1500000;
+  std::vector<Float3> normals(kCount);
+  for (std::size_t i = 0; i < kCount; ++i) {
+    const double z = 2.0 * (static_cast<double>(i) + 0.5) / kCount - 1, t = 2.399963 * static_cast<double>(i);
+    const double r = std::sqrt(1 - z * z);
+    normals[i] = {static_cast<float>(r * std::cos(t)), static_cast<float>(r * std::sin(t)), static_cast<float>(z)};
+  }
+  const fs::path f32 = scratch() / "progress.f32", npk = scratch() / "progress.npk";
+  spit(f32, std::string(reinterpret_cast<const char*>(normals.data()), normals.size() * sizeof(Float3)));
+  const std::vector<std::string> job{"encode", f32.string(), "-o", npk.string(), "--method", "dense-barycentric",
+                                     "--base", "lattice-115", "--bits", "16", "--zstd", "--force"};
+  const std::string kBarEnd = "\033[K";  // each bar line ends by clearing the rest of the line
+
+  const TtyRun shown = run_on_tty(job);
+  ASSERT_EQ(shown.code, 0) << shown.tty;
+  if (shown.seconds > 1.5) {
+    // A stage's line ("encoding [###   ] 40%", "writing ... ..."), then cleared.
+    const std::size_t bar = shown.tty.find("\r");
+    ASSERT_NE(bar, std::string::npos) << shown.tty;
+    EXPECT_NE(shown.tty.find(kBarEnd, bar), std::string::npos) << shown.tty;
+    EXPECT_NE(shown.tty.find("\r" + kBarEnd + f32.string() + ": 1500000 raw normals"), std::string::npos)
+        << "the bar is cleared before the summary: " << shown.tty;
+  }
+  std::vector<std::string> quiet = job;
+  quiet.push_back("-q");
+  const TtyRun q = run_on_tty(quiet);
+  ASSERT_EQ(q.code, 0) << q.tty;
+  EXPECT_EQ(q.tty, "") << "took " << q.seconds << " s";
+  // stderr not a terminal: the messages, no bar.
+  std::string cmd = "encode";
+  for (std::size_t i = 1; i < job.size(); ++i) cmd += " '" + job[i] + "'";
+  const auto start = std::chrono::steady_clock::now();
+  const CliRun piped = run(cmd);
+  ASSERT_EQ(piped.code, 0) << piped.err;
+  EXPECT_EQ(piped.err.find(kBarEnd), std::string::npos)
+      << std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() << " s: " << piped.err;
+  EXPECT_NE(piped.err.find("1500000 raw normals"), std::string::npos) << piped.err;
+  fs::remove(f32);
+}
+
+TEST(CliTool, DecodingToObjWhatObjCannotHoldExitsTwo) {
+  // PLY may declare x as a list; an OBJ vertex is one point.
+  const fs::path ply = scratch() / "listx.ply", npk = scratch() / "listx.npk", obj = scratch() / "listx.obj";
+  spit(ply,
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty list uchar float x\nproperty float y\nproperty float z\n"
+       "property float nx\nproperty float ny\nproperty float nz\nend_header\n1 0 0 0 0 0 1\n2 1 5 0 0 0 0 1\n"
+       "0 1 0 0 1 0\n");
+  CliRun r = run("encode -q " + q(ply) + " -o " + q(npk) + " " + kMeshCodec);
+  ASSERT_EQ(r.code, 0) << r.err;
+  fs::remove(obj);
+  r = run("decode " + q(npk) + " -o " + q(obj));
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("as OBJ: vertex property 'x' is a list, not a number"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(obj));
+  // As PLY it comes back whole.
+  r = run("decode -q " + q(npk) + " -o " + q(scratch() / "listx-back.ply"));
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(read_mesh(scratch() / "listx-back.ply").find("vertex")->find("x")->offsets,
+            (std::vector<std::uint64_t>{0, 1, 3, 3}));
 }
 
 TEST(CliTool, NanNormalsInAFileComeBackAsTheyWere) {

@@ -100,6 +100,7 @@ const SharedMesh kShared[] = {
 };
 
 TEST(MeshShared, EveryMeshReadsWithItsCountsAndUnitNormals) {
+  NORMPACK_SKIP_WITHOUT_SHARED_MESHES();
   for (const SharedMesh& s : kShared) {
     SCOPED_TRACE(s.file);
     const Mesh m = read_mesh(shared_mesh(s.file));

@@ -153,6 +153,52 @@ TEST(MeshObj, FromPlyWithVertexNormals) {
   EXPECT_NE(s.str().find("f 3 2 4\n"), std::string::npos) << s.str();
 }
 
+TEST(MeshObj, CommentsWithoutASpaceRoundTripThroughPly) {
+  // Found by fuzz_obj: "#text" was written to PLY as "commenttext".
+  const std::string obj = "#\xff" "comment\n#  two\n#\n# cr\r# lf\r\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  const Mesh m = read_mesh_from_memory(obj, "c.obj");
+  ASSERT_EQ(m.comments.size(), 5u);
+  EXPECT_EQ(m.comments[0].text, "\xff" "comment");
+  EXPECT_EQ(m.comments[3].text, " cr");  // a lone '\r' ends a line, as tinyobjloader reads it
+  std::ostringstream o;
+  write_obj(m, o);
+  EXPECT_EQ(o.str().substr(0, 19), obj.substr(0, 19));  // OBJ out: the comments as they were
+  for (PlyEncoding enc : {PlyEncoding::ascii, PlyEncoding::binary_little_endian}) {
+    const std::string a = write_ply_to_string(m, enc);
+    EXPECT_NE(a.find("\ncomment \xff" "comment\ncomment  two\ncomment\ncomment cr\ncomment lf\n"), std::string::npos)
+        << a;
+    const Mesh back = read_mesh_from_memory(a, "c.ply");
+    EXPECT_EQ(back.comments[0].text, " \xff" "comment");
+    EXPECT_EQ(write_ply_to_string(back, enc), a);
+  }
+  // Line numbers count lone '\r' line ends too.
+  EXPECT_EQ(expect_bad("v 0 0 0\rv 0 x 0\n", "r.obj", "'v': not a number: 'x'").line(), 2u);
+}
+
+TEST(MeshObj, ListCoordinatesHaveNoObjForm) {
+  // PLY can declare x as a list; OBJ cannot hold that: a clear refusal.
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty list uchar float x\nproperty float y\nproperty float z\n"
+      "end_header\n2 0 1 0 0\n";
+  const Mesh m = read_mesh_from_memory(ply, "l.ply");
+  std::ostringstream o;
+  try {
+    write_obj(m, o);
+    ADD_FAILURE() << "written: " << o.str();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_EQ(std::string(e.what()), "cannot write l.ply as OBJ: vertex property 'x' is a list, not a number");
+  }
+  EXPECT_TRUE(o.str().empty());
+  // List-typed texture coordinates are left out, as any property OBJ has no place for.
+  const Mesh t = read_mesh_from_memory(
+      "ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+      "element texcoord 1\nproperty list uchar float u\nproperty float v\nend_header\n0 0 0\n1 0.5 0.25\n",
+      "t.ply");
+  std::ostringstream ot;
+  write_obj(t, ot);
+  EXPECT_EQ(ot.str(), "v 0 0 0\n");
+}
+
 TEST(MeshObj, Float64TextStaysFloat64) {
   const Mesh m = read_mesh_from_memory("v 0.12345678901234568 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "d.obj");
   EXPECT_EQ(m.find("vertex")->find("x")->type, ScalarType::float64);

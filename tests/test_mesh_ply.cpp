@@ -1,6 +1,7 @@
 // PLY reading and writing: the model, byte-exact round trips, every error path.
 #include <gtest/gtest.h>
 
+#include <functional>
 #include <random>
 #include <sstream>
 
@@ -120,7 +121,67 @@ TEST(MeshPly, CrlfHeaderAndTrailingSpacesAreKept) {
   EXPECT_EQ(write_ply_to_string(m, PlyEncoding::ascii), s);
 }
 
+TEST(MeshPly, CommentTextRunsToTheFilesLineEnding) {
+  // A '\r' before the '\n' of a '\n' file is comment text; in a "\r\n"
+  // file one '\r' is the line ending and a second one is text. Both come
+  // back byte for byte, in every encoding.
+  const std::string body = "element vertex 1\nproperty float x\nend_header\n";
+  for (const std::string& s :
+       {"ply\nformat ascii 1.0\ncomment cr at the end\r\ncomment\tx\rmiddle\n" + body + "0\n",
+        std::string("ply\r\nformat ascii 1.0\r\ncomment two crs\r\r\nelement vertex 1\r\nproperty float x\r\n"
+                    "end_header\r\n0\r\n")}) {
+    const Mesh m = read_mesh_from_memory(s, "c.ply");
+    ASSERT_FALSE(m.comments.empty());
+    EXPECT_EQ(m.comments[0].text.back(), '\r');
+    EXPECT_EQ(write_ply_to_string(m, PlyEncoding::ascii), s);
+    const std::string bin = write_ply_to_string(m, PlyEncoding::binary_big_endian);
+    const Mesh back = read_mesh_from_memory(bin, "c.ply");
+    EXPECT_EQ(back.comments[0].text, m.comments[0].text);
+    EXPECT_EQ(write_ply_to_string(back, PlyEncoding::binary_big_endian), bin);
+  }
+}
+
+TEST(MeshPly, CommentWithoutASeparatorGetsOne) {
+  // Only a hand-built mesh or an OBJ comment ("#text") has such a text.
+  Mesh m = read_mesh_from_memory("ply\nformat ascii 1.0\nelement vertex 0\nend_header\n", "s.ply");
+  m.comments.push_back({"comment", "\xff" "text", 0, 0});
+  m.comments.push_back({"obj_info", "", 0, 0});
+  const std::string s = write_ply_to_string(m, PlyEncoding::ascii);
+  EXPECT_NE(s.find("\ncomment \xff" "text\nobj_info\n"), std::string::npos) << s;
+  const Mesh back = read_mesh_from_memory(s, "s.ply");
+  EXPECT_EQ(back.comments[0].text, " \xff" "text");
+  EXPECT_EQ(write_ply_to_string(back, PlyEncoding::ascii), s);
+}
+
+TEST(MeshPly, WriterRefusesWhatWouldNotReadBack) {
+  const Mesh good = read_mesh(fixture("cube_ascii.ply"));
+  ASSERT_NO_THROW((void)write_ply_to_string(good, PlyEncoding::ascii));
+  const std::function<void(Mesh&)> breakers[] = {
+      [](Mesh& m) { m.elements[0].name = "two words"; },
+      [](Mesh& m) { m.elements[0].properties[0].name = std::string("x\0", 2); },
+      [](Mesh& m) { m.elements[0].properties[0].name = ""; },
+      [](Mesh& m) { m.elements[0].properties[1].name = m.elements[0].properties[0].name; },
+      [](Mesh& m) { m.elements[1].name = m.elements[0].name; },
+      [](Mesh& m) { m.elements[0].properties[0].type_spelling = "double"; },  // x is float
+      [](Mesh& m) { m.comments[0].text = " two\nlines"; },
+      [](Mesh& m) { m.comments[0].keyword = "note"; },
+      [](Mesh& m) { m.ply_version = "1.0\r"; },
+      [](Mesh& m) { m.line_ending = "\r"; },
+  };
+  for (const auto& f : breakers) {
+    Mesh m = good;
+    f(m);
+    try {
+      (void)write_ply_to_string(m, PlyEncoding::binary_little_endian);
+      ADD_FAILURE() << "a mesh that would not read back was written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("as PLY: "), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(MeshPly, SharedBunniesAreByteExact) {
+  NORMPACK_SKIP_WITHOUT_SHARED_MESHES();
   for (const char* name : {"bun_zipper.ply", "bun_zipper_res4.ply"}) {
     const std::string bytes = slurp(shared_mesh(name));
     ASSERT_FALSE(bytes.empty()) << name;
@@ -211,6 +272,15 @@ TEST(MeshPlyErrors, MalformedHeaders) {
       {header("ascii", "\n"), "empty header line", 3},
       {"ply\nformat ascii 1.0\nend_header extra\n", "text after end_header", 3},
       {header("ascii", v3 + "element face 18446744073709551615\n"), "element count 18446744073709551615 is too large", 7},
+      // Control characters in names, keywords and numbers: they would not
+      // read back as the same name (found by fuzz_ply).
+      {header("ascii", "element vertex 1\nproperty float x\nproperty float y\r\r\r\n"),
+       "control character 0x0d at column 17", 5},
+      {header("ascii", std::string("element vertex 1\nproperty float n\0x\n", 36)), "control character 0x00 at column 17", 4},
+      {header("ascii", "element ver\ttex\x01 1\n"), "control character 0x01", 3},
+      {header("ascii", "element vertex 1\x7f\n"), "control character 0x7f at column 17", 3},
+      {"ply\nformat ascii 1.0\f\nend_header\n", "control character 0x0c", 2},
+      {header("ascii", "\r\r\n"), "control character 0x0d at column 1", 3},
   };
   for (const auto& c : cases) {
     const MeshError e = expect_bad(c.bytes, "h.ply", c.needle);

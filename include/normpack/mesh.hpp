@@ -196,9 +196,12 @@ Mesh read_mesh_from_memory(std::string_view bytes, std::string_view name,
 
 // Writes every element, property, comment and the ply version, in order.
 // Ascii numbers: integers in decimal, floats as the shortest text that reads
-// back to the same value, in printf "%g" style ("0.5", "1e-05"). Throws
-// std::invalid_argument for an inconsistent mesh (a column of the wrong
-// size). O(size).
+// back to the same value, in printf "%g" style ("0.5", "1e-05"). A comment
+// text that does not start with a space or tab gets one after its keyword.
+// Throws std::invalid_argument for an inconsistent mesh (a column of the
+// wrong size) and for one that would not read back as itself (a name that is
+// not one printable word, duplicate names, a type spelling of another type, a
+// comment with a line break: docs/meshes.md lists them). O(size).
 void write_ply(const Mesh& mesh, std::ostream& out, PlyEncoding encoding);
 std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding);
 
@@ -206,7 +209,9 @@ std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding);
 // (texcoord u v), vn and f. Normals on "vertex" give `f a//a`; an OBJ-style
 // "normal" element gives each corner's normal index. Faces keep their
 // polygons; tristrips are written as triangles. Comments become '#' lines.
-// Other elements and properties are not written (OBJ cannot hold them).
+// Other elements and properties are not written (OBJ cannot hold them),
+// list-typed u v included. Throws std::invalid_argument, writing nothing,
+// when vertex x, y or z is missing or a list (an OBJ vertex is one point).
 void write_obj(const Mesh& mesh, std::ostream& out);
 
 // Writes by extension: .ply (in `encoding`, default the mesh's own

@@ -87,9 +87,11 @@ void put_raw(ByteWriter& w, const MeshProperty& p, std::size_t r) {
   w.bytes(std::span<const std::byte>(b, s));
 }
 
-}  // namespace
-
-std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> normals, const NpkWriteOptions& options) {
+// Normals that are only float32 values (raw input, computed normals): INVL
+// keeps their x y z as float32.
+std::vector<std::byte> build_float32_file(const Codec& codec, std::span<const Float3> normals,
+                                          const std::vector<std::byte>* mesh_payload, bool computed,
+                                          const NpkWriteOptions& o) {
   const std::array<ScalarType, 3> types{ScalarType::float32, ScalarType::float32, ScalarType::float32};
   return build_file(
       codec, normals, types,
@@ -98,7 +100,13 @@ std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> nor
         put_float32(w, normals[i].y);
         put_float32(w, normals[i].z);
       },
-      nullptr, false, options);
+      mesh_payload, computed, o);
+}
+
+}  // namespace
+
+std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> normals, const NpkWriteOptions& options) {
+  return build_float32_file(codec, normals, nullptr, false, options);
 }
 
 std::vector<std::byte> write_npk(const Codec& codec, const Mesh& mesh, std::span<const Float3> computed,
@@ -163,15 +171,7 @@ std::vector<std::byte> write_npk(const Codec& codec, const Mesh& mesh, std::span
         },
         with_mesh ? &payload : nullptr, false, options);
   }
-  const std::array<ScalarType, 3> types{ScalarType::float32, ScalarType::float32, ScalarType::float32};
-  return build_file(
-      codec, normals, types,
-      [&](std::size_t i, ByteWriter& w) {
-        put_float32(w, normals[i].x);
-        put_float32(w, normals[i].y);
-        put_float32(w, normals[i].z);
-      },
-      with_mesh ? &payload : nullptr, with_mesh, options);
+  return build_float32_file(codec, normals, with_mesh ? &payload : nullptr, with_mesh, options);
 }
 
 }  // namespace normpack

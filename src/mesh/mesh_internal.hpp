@@ -39,6 +39,13 @@ inline bool is_face_index_list(std::string_view element, std::string_view proper
          (element == "tristrips" && property == "vertex_indices");
 }
 
+// Bytes a PLY header holds only inside comments: a name, keyword or number
+// with one of them could not be written back and read as the same text.
+inline bool is_control_character(char ch) {
+  const auto c = static_cast<unsigned char>(ch);
+  return (c < 0x20 && c != '\t') || c == 0x7f;
+}
+
 // Finds a property by name; nullptr when absent.
 const MeshProperty* find_property(const MeshElement& e, std::string_view name);
 

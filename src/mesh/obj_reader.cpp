@@ -93,10 +93,13 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
   {
     std::size_t at = 0, number = 0;
     while (at < bytes.size()) {
-      std::size_t nl = bytes.find('\n', at);
-      if (nl == std::string_view::npos) nl = bytes.size();
-      std::string_view l = bytes.substr(at, nl - at);
-      at = nl + 1;
+      // Lines end as tinyobjloader ends them, at "\n", "\r\n" or a lone
+      // "\r", so that line numbers and comments match what it parses.
+      std::size_t end = bytes.find_first_of("\r\n", at);
+      if (end == std::string_view::npos) end = bytes.size();
+      std::string_view l = bytes.substr(at, end - at);
+      at = end + 1;
+      if (end < bytes.size() && bytes[end] == '\r' && at < bytes.size() && bytes[at] == '\n') ++at;
       ++number;
       std::size_t i = 0;
       while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
@@ -104,7 +107,6 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
       if (l.size() >= 2 && l[0] == 'f' && (l[1] == ' ' || l[1] == '\t')) face_lines.push_back(number);
       check_numbers(l, name, number);
       if (!l.empty() && l[0] == '#') {
-        if (l.back() == '\r') l.remove_suffix(1);
         m.comments.push_back({"comment", std::string(l.substr(1)), 0, 0});
       }
       if (l.find('\0') != std::string_view::npos) fail_at_line(name, number, "NUL byte in an OBJ file");

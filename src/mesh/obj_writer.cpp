@@ -1,4 +1,5 @@
 // OBJ writer: v [r g b], vt, vn, f with v/vt/vn corners (1-based).
+#include <initializer_list>
 #include <ostream>
 
 #include "mesh/mesh_internal.hpp"
@@ -29,14 +30,23 @@ void append_row(std::string& out, const char* key, const MeshElement& e, std::si
 void write_obj(const Mesh& mesh, std::ostream& os) {
   mesh_detail::check_consistent(mesh);
   std::string out;
-  for (const auto& c : mesh.comments) out += "#" + c.text + "\n";
+  const std::string what = "cannot write " + (mesh.source_name.empty() ? std::string("mesh") : mesh.source_name) +
+                           " as OBJ: ";
+  for (const auto& c : mesh.comments) {
+    if (c.text.find('\n') != std::string::npos) throw std::invalid_argument(what + "a comment holds a line break");
+    out += "#" + c.text + "\n";
+  }
   const MeshElement* v = mesh.find("vertex");
   const std::size_t nv = v ? v->count : 0;
   if (v) {
     const MeshProperty* x = v->find("x");
     const MeshProperty* y = v->find("y");
     const MeshProperty* z = v->find("z");
-    if (!x || !y || !z) throw std::invalid_argument("mesh " + mesh.source_name + ": no vertex x, y and z");
+    if (!x || !y || !z) throw std::invalid_argument(what + "the vertices have no x, y and z");
+    // An OBJ vertex is one point: a PLY list of coordinates has no OBJ form.
+    for (const MeshProperty* p : {x, y, z}) {
+      if (p->is_list) throw std::invalid_argument(what + "vertex property '" + p->name + "' is a list, not a number");
+    }
     const MeshProperty* r = v->find("red");
     const MeshProperty* g = v->find("green");
     const MeshProperty* b = v->find("blue");
@@ -52,7 +62,9 @@ void write_obj(const Mesh& mesh, std::ostream& os) {
   const MeshElement* t = mesh.find("texcoord");
   const MeshProperty* tu = t ? t->find("u") : nullptr;
   const MeshProperty* tv = t ? t->find("v") : nullptr;
-  const bool has_tex = tu && tv;
+  // List-typed u v are not texture coordinates OBJ can hold; like any other
+  // property OBJ has no place for, they are left out.
+  const bool has_tex = tu && tv && !tu->is_list && !tv->is_list;
   if (has_tex) {
     for (std::size_t i = 0; i < t->count; ++i) append_row(out, "vt", *t, i, {tu, tv});
   }

@@ -7,7 +7,9 @@
 #include <algorithm>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <optional>
 #include <vector>
 
 #include "mesh/mesh_internal.hpp"
@@ -39,6 +41,17 @@ std::string quote_name(std::string_view s) {
   return out;
 }
 
+// A control character in a name would not survive being written and read
+// back (a '\r' before the line end is taken as part of the line ending), and
+// no other tool would read it as a name: a header line other than a comment
+// is refused when it holds one.
+std::optional<std::size_t> control_character(std::string_view l) {
+  for (std::size_t i = 0; i < l.size(); ++i) {
+    if (is_control_character(l[i])) return i;
+  }
+  return std::nullopt;
+}
+
 // What a property's values must satisfy.
 enum class Check : std::uint8_t { none, finite_coordinate, face_index };
 
@@ -56,6 +69,10 @@ struct Reader {
   void parse_header();
   void read_binary();
   void read_ascii();
+  // Refuses an element whose rows cannot fit in the bytes that remain (at
+  // most `fit` rows, each described by `row` for the message) before
+  // anything is allocated, then sizes its columns.
+  void start_element(MeshElement& e, std::size_t fit, const std::string& row);
 
   [[noreturn]] void bad_byte(std::size_t at, const std::string& what) const { fail_at_byte(name, at, what); }
   [[noreturn]] void bad_line(std::size_t at, const std::string& what) const { fail_at_line(name, at, what); }
@@ -92,7 +109,8 @@ void Reader::parse_header() {
     if (nl == std::string_view::npos) {
       bad_line(lineno, lineno == 1 ? "not a PLY file (no header line)" : "header ends without end_header");
     }
-    std::string_view l = bytes.substr(at, nl - at);
+    const std::string_view raw = bytes.substr(at, nl - at);
+    std::string_view l = raw;
     const bool cr = !l.empty() && l.back() == '\r';
     if (cr) l.remove_suffix(1);
     at = nl + 1;
@@ -105,13 +123,25 @@ void Reader::parse_header() {
     if (w.empty()) bad_line(lineno, "empty header line");
     const std::string_view key = w[0];
     if (key == "comment" || key == "obj_info") {
+      // Free text up to the file's line ending: a '\r' before the '\n' of a
+      // file whose lines end in '\n' belongs to the text, so that it is
+      // written back as it was.
+      const std::string_view body = mesh.line_ending == "\n" ? raw : l;
       MeshComment c;
       c.keyword = std::string(key);
-      c.text = std::string(l.substr(l.find(key) + key.size()));
+      c.text = std::string(body.substr(body.find(key) + key.size()));
       c.element = mesh.elements.size();
       c.property = mesh.elements.empty() ? 0 : mesh.elements.back().properties.size();
       mesh.comments.push_back(std::move(c));
-    } else if (key == "format") {
+      continue;
+    }
+    if (const auto bad = control_character(l)) {
+      char hex[8];
+      std::snprintf(hex, sizeof hex, "0x%02x", static_cast<unsigned char>(l[*bad]));
+      bad_line(lineno, std::string("control character ") + hex + " at column " + std::to_string(*bad + 1) +
+                           " (header keywords, names and numbers are printable text)");
+    }
+    if (key == "format") {
       if (have_format) bad_line(lineno, "second format line");
       if (!mesh.elements.empty()) bad_line(lineno, "format line after an element");
       if (w.size() != 3) bad_line(lineno, "malformed format line (want 'format ENCODING VERSION')");
@@ -187,6 +217,24 @@ void Reader::parse_header() {
   if (const MeshElement* v = mesh.find("vertex")) vertex_rows = v->count;
 }
 
+void Reader::start_element(MeshElement& e, std::size_t fit, const std::string& row) {
+  const std::size_t n = bytes.size();
+  if (e.count > fit) {
+    const std::string what = "element " + quote_name(e.name) + " declares " + std::to_string(e.count) + " rows of " +
+                             row + ", but only " + std::to_string(n - pos) + " bytes remain (file is " +
+                             std::to_string(n) + " bytes)";
+    if (encoding == PlyEncoding::ascii) bad_line(line, what);
+    bad_byte(pos, what);
+  }
+  for (auto& p : e.properties) {
+    if (p.is_list) {
+      p.offsets.reserve(e.count + 1);
+    } else {
+      p.data.resize(e.count * size_of(p.type));
+    }
+  }
+}
+
 void byteswap_in_place(std::byte* p, std::size_t n) { std::reverse(p, p + n); }
 
 void Reader::read_binary() {
@@ -199,18 +247,7 @@ void Reader::read_binary() {
     if (e.properties.empty()) continue;
     std::size_t min_row = 0;
     for (const auto& p : e.properties) min_row += size_of(p.is_list ? p.count_type : p.type);
-    if (e.count > (n - pos) / min_row) {
-      bad_byte(pos, "element " + quote_name(e.name) + " declares " + std::to_string(e.count) + " rows of at least " +
-                        std::to_string(min_row) + " bytes, but only " + std::to_string(n - pos) +
-                        " bytes remain (file is " + std::to_string(n) + " bytes)");
-    }
-    for (auto& p : e.properties) {
-      if (p.is_list) {
-        p.offsets.reserve(e.count + 1);
-      } else {
-        p.data.resize(e.count * size_of(p.type));
-      }
-    }
+    start_element(e, (n - pos) / min_row, "at least " + std::to_string(min_row) + " bytes");
     for (std::size_t r = 0; r < e.count; ++r) {
       for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
         MeshProperty& p = e.properties[pi];
@@ -344,18 +381,9 @@ void Reader::read_ascii() {
     MeshElement& e = mesh.elements[ei];
     if (e.properties.empty()) continue;
     const std::size_t values = e.properties.size();
-    if (e.count > 0 && e.count > (n - pos + 1) / (2 * values)) {
-      bad_line(line, "element " + quote_name(e.name) + " declares " + std::to_string(e.count) + " rows of " +
-                         std::to_string(values) + " values, but only " + std::to_string(n - pos) +
-                         " bytes remain (file is " + std::to_string(n) + " bytes)");
-    }
-    for (auto& p : e.properties) {
-      if (p.is_list) {
-        p.offsets.reserve(e.count + 1);
-      } else {
-        p.data.resize(e.count * size_of(p.type));
-      }
-    }
+    // Each value takes at least one character and one separator (the last
+    // value of the file may lack its separator, hence the + 1).
+    start_element(e, (n - pos + 1) / (2 * values), std::to_string(values) + " values");
     for (std::size_t r = 0; r < e.count; ++r) {
       for (std::size_t pi = 0; pi < values; ++pi) {
         MeshProperty& p = e.properties[pi];

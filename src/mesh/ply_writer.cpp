@@ -23,11 +23,59 @@ std::string_view encoding_name(PlyEncoding e) {
 
 std::string spelling(const std::string& s, ScalarType t) { return s.empty() ? std::string(type_name(t)) : s; }
 
+bool is_word(std::string_view s) {
+  return !s.empty() && std::none_of(s.begin(), s.end(), [](char c) {
+    return c == ' ' || c == '\t' || mesh_detail::is_control_character(c);
+  });
+}
+
+// What the PLY reader would refuse or read differently is refused here, so
+// that every file written reads back as the same mesh (a hand-built mesh can
+// hold any strings).
+void check_header(const Mesh& m) {
+  auto bad = [&](const std::string& what) {
+    throw std::invalid_argument("cannot write " + (m.source_name.empty() ? std::string("mesh") : m.source_name) +
+                                " as PLY: " + what);
+  };
+  if (m.line_ending != "\n" && m.line_ending != "\r\n") bad("the line ending must be \\n or \\r\\n");
+  if (!is_word(m.ply_version)) bad("the version '" + m.ply_version + "' is not one printable word");
+  for (const MeshComment& c : m.comments) {
+    if (c.keyword != "comment" && c.keyword != "obj_info") bad("unknown comment keyword '" + c.keyword + "'");
+    if (c.text.find('\n') != std::string::npos) bad("a comment holds a line break");
+  }
+  auto check_spelling = [&](const std::string& s, ScalarType t, const std::string& where) {
+    if (!s.empty() && parse_scalar_type(s) != t) {
+      bad(where + ": type spelling '" + s + "' does not name " + std::string(type_name(t)));
+    }
+  };
+  for (std::size_t ei = 0; ei < m.elements.size(); ++ei) {
+    const MeshElement& e = m.elements[ei];
+    if (!is_word(e.name)) bad("element name '" + e.name + "' is not one printable word");
+    for (std::size_t k = 0; k < ei; ++k) {
+      if (m.elements[k].name == e.name) bad("two elements are named '" + e.name + "'");
+    }
+    for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
+      const MeshProperty& p = e.properties[pi];
+      const std::string where = "property " + e.name + "." + p.name;
+      if (!is_word(p.name)) bad(where + ": the name is not one printable word");
+      for (std::size_t k = 0; k < pi; ++k) {
+        if (e.properties[k].name == p.name) bad(where + " appears twice");
+      }
+      check_spelling(p.type_spelling, p.type, where);
+      if (p.is_list) check_spelling(p.count_spelling, p.count_type, where);
+    }
+  }
+}
+
 void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   const std::string& le = m.line_ending;
   auto comments_at = [&](auto pred) {
     for (const auto& c : m.comments) {
-      if (pred(c)) out += c.keyword + c.text + le;
+      if (!pred(c)) continue;
+      // The reader needs a separator after the keyword; an OBJ comment
+      // ("#text") may have none.
+      const bool separated = c.text.empty() || c.text[0] == ' ' || c.text[0] == '\t';
+      out += c.keyword + (separated ? "" : " ") + c.text + le;
     }
   };
   out += "ply" + le;
@@ -116,6 +164,7 @@ void append_data(std::string& out, const Mesh& m, PlyEncoding enc) {
 
 std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding) {
   mesh_detail::check_consistent(mesh);
+  check_header(mesh);
   std::string out;
   append_header(out, mesh, encoding);
   append_data(out, mesh, encoding);
