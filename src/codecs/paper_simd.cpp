@@ -216,7 +216,8 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
   const DF32 df;
   const DI32F di;
   const std::size_t N = hn::Lanes(df);
-  const float* cand = t.candidates;
+  const float* vtx = t.floats;
+  const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
   const VF far = hn::Set(df, 1e30f);
   std::size_t k = 0, i = 0;
   if (t.slots) {
@@ -277,15 +278,15 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
     VI code = hn::Zero(di);
     for (std::int32_t c = 0; c < most; ++c) {
       const VI cv = hn::Set(di, c);
-      const VI at = hn::ShiftLeft<2>(hn::Add(first, hn::Min(cv, last)));
-      const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, cand, at), hn::GatherIndex(df, cand + 1, at),
-                            hn::GatherIndex(df, cand + 2, at));
+      const VI v = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, last)));
+      const VI at = hn::Add(hn::ShiftLeft<1>(v), v);
+      const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, vtx, at), hn::GatherIndex(df, vtx + 1, at),
+                            hn::GatherIndex(df, vtx + 2, at));
       const MF live = hn::RebindMask(df, hn::Lt(cv, n));
       const MF better = hn::And(live, hn::Lt(d2, best));
       second = hn::IfThenElse(better, best, hn::IfThenElse(hn::And(live, hn::Lt(d2, second)), d2, second));
       best = hn::IfThenElse(better, d2, best);
-      code = hn::IfThenElse(hn::RebindMask(di, better),
-                            hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(cand + 3), at), code);
+      code = hn::IfThenElse(hn::RebindMask(di, better), v, code);
     }
     defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
     hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i));

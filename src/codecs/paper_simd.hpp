@@ -30,10 +30,7 @@ struct SubdivisionTables {
   std::int32_t resolution = 0;  // CubeGrid
   const std::uint32_t* offsets = nullptr;
   const std::uint32_t* items = nullptr;  // candidate vertices per cell
-  // The same lists inline for the float kernel: x, y, z (float) and the
-  // vertex index (bits of a uint32) per item.
-  const float* candidates = nullptr;
-  // Or, when every list fits, the lists as fixed slots: kSlots x (x, y, z,
+  // When every list fits, the lists also as fixed slots: kSlots x (x, y, z,
   // index bits) per cell, one 64-byte line, unused slots at (4, 4, 4) (never
   // nearest); a cell whose list does not fit has NaN for slot 0's x and its
   // lanes go to the reference.

@@ -245,13 +245,6 @@ class SubdivisionCodec final : public Codec {
   const CellLists& nearest_lists() const {
     std::call_once(built_, [&] {
       lists_ = build_nearest_lists(grid_, mesh_);
-      candidates_.reserve(4 * lists_.items.size());
-      for (const std::uint32_t v : lists_.items) {
-        const float* f = &table_[3 * std::size_t{v}];
-        float id;
-        std::memcpy(&id, &v, sizeof id);
-        candidates_.insert(candidates_.end(), {f[0], f[1], f[2], id});
-      }
       build_slots();
     });
     return lists_;
@@ -275,7 +268,11 @@ class SubdivisionCodec final : public Codec {
         line[0] = std::numeric_limits<float>::quiet_NaN();
         continue;
       }
-      for (std::uint32_t s = 0; s < e - b; ++s) std::memcpy(line + 4 * s, &candidates_[4 * std::size_t{b + s}], 16);
+      for (std::uint32_t s = 0; s < e - b; ++s) {
+        const std::uint32_t v = lists_.items[b + s];
+        std::memcpy(line + 4 * s, &table_[3 * std::size_t{v}], 3 * sizeof(float));
+        std::memcpy(line + 4 * s + 3, &v, sizeof v);
+      }
     }
   }
 
@@ -288,7 +285,6 @@ class SubdivisionCodec final : public Codec {
     t.resolution = grid_.resolution();
     t.offsets = lists.offsets.data();
     t.items = lists.items.data();
-    t.candidates = candidates_.data();
     t.slots = slot_lines_;
     return t;
   }
@@ -303,7 +299,6 @@ class SubdivisionCodec final : public Codec {
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;
-  mutable std::vector<float> candidates_;  // lists_ inline: x, y, z, vertex index bits
   mutable std::vector<float> slots_;       // or as fixed slots (paper_simd.hpp),
   mutable float* slot_lines_ = nullptr;    // from the first 64-byte boundary in slots_
   mutable std::once_flag certified_;
