@@ -719,8 +719,29 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
 }
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred) {
-  if (t.columns && t.d <= kFloatFilterMaxD) return HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
-  return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
+  if (!(t.columns && t.d <= kFloatFilterMaxD))
+    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
+  const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
+  if (k < 16) return k;
+  // What the float filter leaves (1 to 2% at 24 bits) goes through the
+  // double kernel, which gives the reference's codes, before the scalar
+  // reference sees the few it leaves in turn: a fifth of the cost.
+  float buffer[3 * kBlock];
+  std::uint32_t codes[kBlock], again[kBlock];
+  std::size_t start = 0, kept = 0;
+  while (start < k) {
+    const std::size_t n = std::min(kBlock, k - start);
+    for (std::size_t s = 0; s < n; ++s) std::memcpy(buffer + 3 * s, xyz + 3 * std::size_t{deferred[start + s]}, 12);
+    const std::size_t m = HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, buffer, n, codes, again);
+    std::size_t a = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::uint32_t index = deferred[start + s];
+      if (a < m && again[a] == s) deferred[kept++] = index, ++a;
+      else out[index] = codes[s];
+    }
+    start += n;
+  }
+  return kept;
 }
 // One load and one store per code, no SIMD needed: the padded table entry
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;
