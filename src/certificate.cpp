@@ -53,8 +53,14 @@ struct Partial {
   double s2 = 0;
   bool acute = true, convex = true;
   std::uint64_t faces = 0;
+  std::uint32_t worst = Certificate::kNoFace;
+  // The lowest face index wins ties, so the worst face does not depend on the
+  // order in which threads merge.
+  void take_max(double s2_face, std::uint32_t face) {
+    if (s2_face > s2 || (s2_face == s2 && face < worst)) s2 = s2_face, worst = face;
+  }
   void merge(const Partial& o) {
-    s2 = std::max(s2, o.s2);
+    take_max(o.s2, o.worst);
     acute = acute && o.acute;
     convex = convex && o.convex;
     faces += o.faces;
@@ -67,6 +73,7 @@ Certificate finish(const Partial& p) {
   c.all_acute = p.acute;
   c.convex = p.convex;
   c.faces = p.faces;
+  c.worst_face = p.worst;
   return c;
 }
 
@@ -111,23 +118,26 @@ Certificate certify_mesh(const std::vector<Vec3>& vertices, const std::vector<Tr
   return finish(total);
 }
 
-Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
-  // d = 0 has no lattice triangles: the loops below would certify eps_max = 0.
-  if (d == 0) throw std::invalid_argument("barycentric frequency d must be at least 1");
-  const auto faces = canonical_faces(base);
+namespace {
+
+// The lattice triangles of the listed base faces: bound, acuteness and the
+// convexity of every lattice edge inside a face.
+Partial certify_lattice_faces(const std::vector<CanonicalFace>& faces, std::span<const std::uint32_t> which,
+                              std::uint32_t d) {
   // Tasks are (face, block of rows), so that large frequencies spread over
   // every core even on bases with few faces.
   const std::size_t rows_per_block = std::max<std::size_t>(64, d / 16);
   const std::size_t row_blocks = (d + rows_per_block - 1) / rows_per_block;
-  Partial total = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, faces.size() * row_blocks, 1), Partial{},
+  return tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, which.size() * row_blocks, 1), Partial{},
       [&](const tbb::blocked_range<std::size_t>& r, Partial part) {
         // Rows i, i+1 and i+2 of the lattice (row i holds the points (i, j),
         // j = 0 .. d - i): O(d) memory whatever the frequency.
         std::vector<Vec3> rows[3];
         for (auto& row : rows) row.resize(d + 1);
         for (std::size_t task = r.begin(); task != r.end(); ++task) {
-          const std::size_t f = task / row_blocks, block = task % row_blocks;
+          const std::uint32_t f = which[task / row_blocks];
+          const std::size_t block = task % row_blocks;
           const CanonicalFace& face = faces[f];
           const std::uint32_t first = static_cast<std::uint32_t>(block * rows_per_block);
           const std::uint32_t last = std::min<std::uint32_t>(d, static_cast<std::uint32_t>((block + 1) * rows_per_block));
@@ -141,6 +151,8 @@ Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
           // Lattice triangles run counter-clockwise when the canonical
           // vertices do; flip the convexity test otherwise.
           const bool ccw = triple(face.v[0], face.v[1], face.v[2]) > 0;
+          double s2 = 0;
+          bool acute_all = true, convex_all = true;
           for (std::uint32_t i = first; i < last; ++i) {
             const std::vector<Vec3>& r0 = rows[(i - first) % 3];
             const std::vector<Vec3>& r1 = rows[(i - first + 1) % 3];
@@ -148,26 +160,54 @@ Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
             fill(r2, i + 2);
             for (std::uint32_t j = 0; i + j < d; ++j) {
               const Vec3 a = r1[j], b = r0[j + 1], c = r0[j];
-              part.s2 = std::max(part.s2, sin2_circumradius(a, b, c));
-              part.acute = part.acute && acute(a, b, c);
-              ++part.faces;
+              s2 = std::max(s2, sin2_circumradius(a, b, c));
+              acute_all = acute_all && acute(a, b, c);
               if (i + j + 1 < d) {
                 const Vec3 ua = r1[j + 1], ub = r1[j], uc = r0[j + 1];
-                part.s2 = std::max(part.s2, sin2_circumradius(ua, ub, uc));
-                part.acute = part.acute && acute(ua, ub, uc);
-                ++part.faces;
+                s2 = std::max(s2, sin2_circumradius(ua, ub, uc));
+                acute_all = acute_all && acute(ua, ub, uc);
                 // The upper triangle's three neighbours are lower triangles
-                // with far vertices (i, j), (i+2, j) and (i, j+2).
+                // with far vertices (i, j), (i+2, j) and (i, j+2). One plane
+                // (outward normal n) serves all three: `below` of each.
+                const Vec3 n = ccw ? cross(uc - ua, ub - ua) : cross(ub - ua, uc - ua);
+                const double tol = 1e-12 * norm(n);
                 const Vec3 fars[3] = {c, r2[j], r0[j + 2]};
-                for (const Vec3& far : fars)
-                  if (!(ccw ? below(ua, uc, ub, far) : below(ua, ub, uc, far))) part.convex = false;
+                for (const Vec3& far : fars) {
+                  const Vec3 dv = far - ua;
+                  if (!(dot(n, dv) <= tol * dot(dv, dv))) convex_all = false;
+                }
               }
             }
+            part.faces += 2 * static_cast<std::uint64_t>(d - i) - 1;
           }
+          part.take_max(s2, f);
+          part.acute = part.acute && acute_all;
+          part.convex = part.convex && convex_all;
         }
         return part;
       },
       [](Partial x, const Partial& y) { x.merge(y); return x; });
+}
+
+}  // namespace
+
+Certificate certify_barycentric_faces(const Polyhedron& base, std::uint32_t d, std::span<const std::uint32_t> which) {
+  if (d == 0) throw std::invalid_argument("barycentric frequency d must be at least 1");
+  const auto faces = canonical_faces(base);
+  for (std::uint32_t f : which)
+    if (f >= faces.size())
+      throw std::invalid_argument("base " + base.name + " has " + std::to_string(faces.size()) + " faces, not face " +
+                                  std::to_string(f));
+  return finish(certify_lattice_faces(faces, which, d));
+}
+
+Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
+  // d = 0 has no lattice triangles: the loops below would certify eps_max = 0.
+  if (d == 0) throw std::invalid_argument("barycentric frequency d must be at least 1");
+  const auto faces = canonical_faces(base);
+  std::vector<std::uint32_t> all(faces.size());
+  for (std::uint32_t f = 0; f < all.size(); ++f) all[f] = f;
+  Partial total = certify_lattice_faces(faces, all, d);
 
   // Convexity across base edges: the lattice triangles on either side of each
   // segment of a shared edge (p, q) have far vertices with weight 1 on the

@@ -27,9 +27,11 @@ constexpr FrontierEntry kReferenceRows[] = {
     {0, "", "", 0.0, false},
 };
 
-// Budgets past the compiled rows: a few table-free candidates, certified on
-// first use (the codec's own error_bound(), a full enumeration: well under a
-// second to 24 bits, about a second at 26), then cached; none past 26 bits.
+// The compiled table holds every budget to 32 bits; this is the fallback for
+// a budget it lacks (a table regenerated over a narrower range): a few
+// table-free candidates, certified on first use (the codec's own
+// error_bound(), a full enumeration: well under a second to 24 bits, about a
+// second at 26), then cached; none past 26 bits.
 std::optional<CodecChoice> certified_on_demand(unsigned bits) {
   static std::mutex mutex;
   static std::map<unsigned, std::optional<CodecChoice>> cache;

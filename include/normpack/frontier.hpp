@@ -5,7 +5,8 @@
 // `normpack frontier --recompute`, which re-certifies every candidate) and
 // compiled in as source (src/frontier_table.inc). They run in microseconds
 // and build no codec. tests/test_frontier.cpp recomputes the table's entries
-// up to 24 bits, and a few at 28, and fails when one is stale or wrong.
+// up to 24 bits in full, and above that each row's worst base face in full
+// and a sample of its other faces, and fails when one is stale or wrong.
 #pragma once
 
 #include <cstdint>
@@ -30,10 +31,10 @@ constexpr unsigned kFrontierMaxBits = 32;
 
 // The codec with the smallest certified bound at exactly `bits` bits (codes
 // below 2^bits), among the table-free ones when `table_free_only`. nullopt
-// outside [kFrontierMinBits, kFrontierMaxBits]. O(1) for the budgets in the
-// compiled table; past them, up to 26 bits, a few dense-barycentric candidates
-// are certified on first use (about a second) and cached; nullopt above.
-// Thread-safe.
+// outside [kFrontierMinBits, kFrontierMaxBits]. O(1): the compiled table
+// holds every budget from 8 to 32 bits (should a budget be missing, up to 26
+// bits a few dense-barycentric candidates are certified on first use and
+// cached; nullopt above). Thread-safe.
 std::optional<CodecChoice> best_codec(unsigned bits, bool table_free_only);
 
 // The fewest bits whose best certified bound is <= max_error_rad (ties: the
@@ -48,6 +49,11 @@ struct FrontierEntry {
   const char* base;
   double eps_max_rad;
   bool table_free;
+  // dense-barycentric rows: the base face holding the largest circumradius
+  // (Certificate::worst_face), so that a row too expensive to re-certify in
+  // full can be re-certified on that face alone (tests/test_frontier.cpp);
+  // UINT32_MAX elsewhere.
+  std::uint32_t worst_face = UINT32_MAX;
 };
 
 // Every compiled entry, budget by budget: the best table-free codec and,
