@@ -33,6 +33,7 @@
 #include <cstring>
 #include <limits>
 #include <mutex>
+#include <numbers>
 #include <stdexcept>
 
 #include <tbb/blocked_range.h>
@@ -129,15 +130,21 @@ CellLists build_nearest_lists(const CubeGrid& grid, const SubdivisionMesh& mesh)
     std::vector<std::uint32_t> cand, prune;
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const CubeGrid::Shape& s = shapes[c];
-      double d0 = std::numeric_limits<double>::infinity();
+      // Squared chords order the vertices as their angles do; one angle
+      // per cell (the nearest) and one chord threshold replace an asin per
+      // vertex. The threshold is rounded up by far more than its rounding.
+      double c0 = std::numeric_limits<double>::infinity();
       for (std::size_t k = 0; k < near.size(); ++k) {
-        dist[k] = chord_angle(s.center, mesh.vertices[near[k]]);
-        d0 = std::min(d0, dist[k]);
+        dist[k] = chord2(s.center, mesh.vertices[near[k]]);
+        c0 = std::min(c0, dist[k]);
       }
+      const double d0 = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(c0)));
       const double reach = d0 + 2 * s.radius + CubeGrid::kAngleMargin;
+      const double chord = 2 * std::sin(0.5 * std::min(reach, std::numbers::pi));
+      const double threshold = reach >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
       cand.clear();
       for (std::size_t k = 0; k < near.size(); ++k)
-        if (dist[k] <= reach) cand.push_back(static_cast<std::uint32_t>(k));
+        if (dist[k] <= threshold) cand.push_back(static_cast<std::uint32_t>(k));
       // The four candidates nearest the centre prune the others.
       prune = cand;
       const std::size_t np = std::min<std::size_t>(4, prune.size());
