@@ -1,11 +1,15 @@
 // SIMD batch kernels of the subdivision and barycentric codecs (see
 // paper_simd.hpp for the contract). Highway compiles this file once per
 // target (foreach_target.h) and HWY_DYNAMIC_DISPATCH picks the best the CPU
-// runs. Every lane repeats the scalar reference's IEEE operations in order:
-// unit_direction (codec.cpp), CubeGrid::cell (find_face.hpp), then the
-// codec's encode_unit or direction. Integer quantities (cells, counts,
-// indices, lattice weights, codes) are carried as exact doubles, so one mask
-// type serves everything.
+// runs. Two kinds of kernel:
+// - exact repeats (the double kernels, decode): every lane performs the
+//   scalar reference's IEEE operations in order: unit_direction (codec.cpp),
+//   CubeGrid::cell (find_face.hpp), then the codec's encode_unit or
+//   direction; integer quantities are carried as exact doubles, so one mask
+//   type serves everything;
+// - float filters (the encoders' fast path): decisions in single precision,
+//   each kept only when a proven error bound shows the reference decides the
+//   same, the rest deferred (see "float filters" below).
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "codecs/paper_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep

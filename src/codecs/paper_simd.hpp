@@ -1,9 +1,11 @@
 // SIMD batch kernels of the paper's two codecs (paper_simd.cpp), compiled
 // for every x86 target Highway knows (SSE4, AVX2, AVX-512, ...) and chosen
-// at run time. Each kernel repeats, lane by lane, the operations of its
-// codec's scalar reference (encode_unit, direction) in the same order, with
-// no FMA contraction (the library builds with -ffp-contract=off): codes and
-// decoded floats are bit-identical on every target (tests/test_simd.cpp).
+// at run time. Each kernel gives, lane by lane, its codec's scalar
+// reference's result (encode_unit, direction): either by repeating its
+// operations in the same order, with no FMA contraction (the library builds
+// with -ffp-contract=off), or by deciding in float and deferring every lane
+// whose decision rounding could have changed. Codes and decoded floats are
+// bit-identical on every target (tests/test_simd.cpp).
 //
 // A kernel handles what it can and lists the rest in `deferred` (ascending
 // indices, at most `count`), which the caller runs through the scalar
