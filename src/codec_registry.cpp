@@ -23,6 +23,8 @@ const std::vector<Registered>& registry() {
        make_dense_barycentric_codec},
       {{"geodesic", true, "geodesic refinement of any frequency d, a table of its points, nearest-code encoding"},
        make_geodesic_codec},
+      {{"table", true, "a stored table optimised for the bound (lattice-115 at 16 bits), nearest-code encoding"},
+       make_table_codec},
       {{"bifs", false, "MPEG-4 BIFS / QSplat: cube faces, atan-warped coordinates"}, make_bifs_codec},
       {{"healpix", false, "Gorski et al. 2005: HEALPix pixel centres (healpix_cxx) plus the two poles"},
        make_healpix_codec},

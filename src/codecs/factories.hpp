@@ -13,6 +13,11 @@ std::unique_ptr<Codec> make_barycentric_codec(const CodecSpec& spec);
 // normpack's own: every lattice point one code (any d), and its table twin.
 std::unique_ptr<Codec> make_dense_barycentric_codec(const CodecSpec& spec);
 std::unique_ptr<Codec> make_geodesic_codec(const CodecSpec& spec);
+// A stored table optimised offline for the bound (src/codecs/table_codec.cpp),
+// and the direction of one of its stored words (two 24-bit octahedral
+// coordinates, docs/codes.md).
+std::unique_ptr<Codec> make_table_codec(const CodecSpec& spec);
+Vec3 table_direction(std::uint64_t word);
 
 // The comparison methods of the paper's Table 3 and today's table-free codecs.
 std::unique_ptr<Codec> make_bifs_codec(const CodecSpec& spec);

@@ -1,0 +1,122 @@
+// The table method: a stored table of directions placed offline for the
+// smallest certified bound, one code per direction, nearest-code encoding.
+// One table today: base lattice-115 at 16 bits, 2^16 directions, every code
+// used. Codes 0 to 65089 started as the points of dense lattice-115 (d = 24)
+// of the same code, codes 65090 to 65535 as 446 points inserted at the
+// centres of the largest empty caps; then every point was moved by
+// scripts/optimize_table.cpp (L-BFGS on a soft maximum of the hull
+// triangles' circumradii, re-hulling between rounds). The table is stored,
+// fixed forever, in table_lattice-115_16.inc: one 48-bit word per code, two
+// 24-bit octahedral coordinates (docs/codes.md gives the exact decoding
+// arithmetic). The base names the lattice the table grew from and whose
+// encoder starts the search; its vertices do not enter the directions.
+//
+// Encoding is exactly nearest: the dense lattice-115 encoder gives a start
+// (the moved point of the same code is near), then a greedy walk over the
+// neighbours in the table's convex hull (its spherical Delaunay
+// triangulation) moves to any closer point while there is one. On a
+// Delaunay triangulation a point with no closer neighbour is the nearest of
+// all: its Voronoi cell is bounded by its Delaunay neighbours alone.
+// The bound is Theorem 1 over that hull (what certify_directions computes on
+// the same table; tests/test_table_codec.cpp checks that they agree).
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "codecs/factories.hpp"
+#include "normpack/certificate.hpp"
+#include "normpack/hull.hpp"
+
+namespace normpack {
+namespace {
+
+constexpr std::uint64_t kLattice115Bits16[] = {
+#include "codecs/table_lattice-115_16.inc"
+};
+static_assert(std::size(kLattice115Bits16) == 65536);
+
+class TableCodec final : public Codec {
+ public:
+  TableCodec(std::string base, unsigned bits, std::span<const std::uint64_t> words)
+      : Codec("table", base, bits, words.size()), start_(make_dense_barycentric_codec({"dense-barycentric", base, bits})) {
+    table_.resize(words.size());
+    for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
+    // Delaunay neighbours from the hull's triangles (each edge seen twice),
+    // and Theorem 1 over the same triangles.
+    const auto loops = convex_hull(table_, HullFacets::triangulated);
+    offsets_.assign(table_.size() + 1, 0);
+    for (const auto& l : loops)
+      for (std::uint32_t i : l) ++offsets_[i + 1];
+    for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
+    neighbours_.resize(offsets_.back());
+    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    double s2 = 0;
+    bool inside = true;
+    for (const auto& l : loops) {
+      for (std::size_t k = 0; k < l.size(); ++k) neighbours_[fill[l[k]]++] = l[(k + 1) % l.size()];
+      const Vec3 a = table_[l[0]], b = table_[l[1]], c = table_[l[2]];
+      const Vec3 n = cross(b - a, c - a);
+      if (dot(n, n) == 0) continue;  // a degenerate sliver of Qhull's triangulation
+      if (!(dot(n, a) > 0)) inside = false;
+      s2 = std::max(s2, sin2_circumradius(a, b, c));
+    }
+    for (std::size_t i = 0; i < table_.size(); ++i)
+      if (offsets_[i] == offsets_[i + 1])
+        throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
+    if (!inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
+    bound_ = certified_angle_from_sin2(s2);
+  }
+
+  double error_bound() const override { return bound_; }
+  bool encodes_nearest() const override { return true; }
+  bool is_valid(std::uint32_t code) const override { return code < table_.size(); }
+  Vec3 direction(std::uint32_t code) const override { return table_[code]; }
+
+  std::uint32_t encode_unit(Vec3 n) const override {
+    std::uint32_t best = start_->encode_unit(n);
+    double best_dot = dot(n, table_[best]);
+    // Each step strictly increases the dot product, so the walk ends.
+    for (std::uint32_t from = kNone; from != best;) {
+      from = best;
+      for (std::uint32_t k = offsets_[from]; k != offsets_[from + 1]; ++k) {
+        const std::uint32_t j = neighbours_[k];
+        const double d = dot(n, table_[j]);
+        if (d > best_dot) best_dot = d, best = j;
+      }
+    }
+    return best;
+  }
+
+ private:
+  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
+  std::unique_ptr<Codec> start_;
+  std::vector<Vec3> table_;
+  std::vector<std::uint32_t> offsets_, neighbours_;
+  double bound_ = 0;
+};
+
+}  // namespace
+
+Vec3 table_direction(std::uint64_t word) {
+  double u = static_cast<double>(word >> 24) * 0x1p-23 - 1;
+  double v = static_cast<double>(word & 0xFFFFFF) * 0x1p-23 - 1;
+  const double z = 1 - std::fabs(u) - std::fabs(v);
+  if (z < 0) {
+    const double fu = (1 - std::fabs(v)) * (u >= 0 ? 1 : -1);
+    const double fv = (1 - std::fabs(u)) * (v >= 0 ? 1 : -1);
+    u = fu, v = fv;
+  }
+  return normalized(Vec3{u, v, z});
+}
+
+std::unique_ptr<Codec> make_table_codec(const CodecSpec& spec) {
+  if (spec.base != "lattice-115")
+    throw std::invalid_argument("the table method has one table: --base lattice-115 --bits 16 (not base '" +
+                                spec.base + "')");
+  if (spec.bits != 16)
+    throw std::invalid_argument("table on lattice-115 takes 16 bits, not " + std::to_string(spec.bits));
+  return std::make_unique<TableCodec>(spec.base, spec.bits, kLattice115Bits16);
+}
+
+}  // namespace normpack
