@@ -150,7 +150,8 @@ class DenseLattice {
     }
   }
 
-  // The base face holding unit n (FIND_FACE), and the up to three lattice
+  // The base face holding unit n (FIND_FACE, in O(1) through the grid, which
+  // returns the scan's face for every input), and the up to three lattice
   // points of the lattice triangle holding its central projection (the
   // paper's Algorithm 4, with the rounding cases next to a lattice point).
   std::uint32_t cell(Vec3 n, LatticeWeights cand[3], int& count) const {
@@ -188,7 +189,7 @@ class DenseLattice {
 
   std::uint32_t d_;
   std::vector<Vec3> vertices_;
-  FaceLocator locator_;
+  GridFaceLocator locator_;
   std::vector<CanonicalFace> faces_;
   std::vector<std::array<Vec3, 3>> weights_;
   std::vector<std::pair<std::uint32_t, std::uint32_t>> edges_;  // sorted (p, q), p < q
