@@ -55,7 +55,7 @@ std::optional<Certified> certify(const CodecSpec& s) {
       const Certificate cert = certify_barycentric(base, *dense_frequency_for_bits(base.faces.size(), s.bits));
       return Certified{s, cert.eps_max, true, cert.worst_face};
     }
-    return Certified{s, c->error_bound(), s.method != "geodesic" && s.method != "subdivision"};
+    return Certified{s, c->error_bound(), s.method != "geodesic" && s.method != "subdivision" && s.method != "table"};
   } catch (const std::exception&) {
     return std::nullopt;  // the base does not fit this budget, or no bound there
   }
@@ -73,8 +73,8 @@ std::string row(const FrontierEntry& e) {
 }
 
 // Every candidate up to `full_to` bits; above it, the `keep` bases of each
-// method that did best (by eps * sqrt(codes)) at the previous budget, and the
-// dense-barycentric bases named in `also` (bases with many faces fit only
+// method that did best (by eps * sqrt(codes)) at the previous budget, the
+// stored tables, and the dense-barycentric bases named in `also` (bases with many faces fit only
 // large budgets, so the ranking at small ones would drop them).
 void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsigned reference_to,
                const std::string& write, const std::vector<std::string>& also) {
@@ -90,6 +90,11 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
         std::sort(r.begin(), r.end());
         for (std::size_t i = 0; i < r.size() && i < keep; ++i) todo.push_back({m, r[i].second, b});
       }
+      // Stored tables exist for single budgets (none at the one before), so
+      // the ranking never carries them: always try them (they refuse every
+      // other budget at once).
+      for (const CodecSpec& t : frontier_candidates(b))
+        if (t.method == "table") todo.push_back(t);
       for (const std::string& a : also)
         if (std::none_of(todo.begin(), todo.end(),
                          [&](const CodecSpec& t) { return t.method == "dense-barycentric" && t.base == a; }))

@@ -98,7 +98,7 @@ std::optional<CodecChoice> fewest_bits_for_error(double max_error_rad, bool tabl
 
 std::vector<CodecSpec> frontier_candidates(unsigned bits) {
   // Methods worth certifying, when registered: table-free first.
-  static const char* const kMethods[] = {"dense-barycentric", "barycentric", "geodesic", "subdivision"};
+  static const char* const kMethods[] = {"dense-barycentric", "barycentric", "geodesic", "subdivision", "table"};
   std::vector<CodecSpec> out;
   for (const char* m : kMethods) {
     bool known = false;

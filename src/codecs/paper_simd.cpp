@@ -204,7 +204,8 @@ HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
 // difference vector n - v is off by delta = 16u at most (the unit vector 8u
 // per component, the float vertex u, the subtraction u |n - v|; as vectors,
 // with room), so a computed c2 is off by at most 2 sqrt(c2) delta + 3
-// delta^2 + 4u c2; the double reference is off by under 1e-15.
+// delta^2 + 4u c2; the double reference is off by under 3e-15
+// per chord, which the delta terms cover many times over.
 HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
   const DF32 df;
   const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),
