@@ -64,15 +64,18 @@ void check_numbers(std::string_view l, std::string_view name, std::size_t line) 
     if (j == i) break;
     std::string_view t = l.substr(i, j - i);
     if (t.size() > 1 && t[0] == '+') t.remove_prefix(1);
-    double v;
+    double v = 0;
     auto r = std::from_chars(t.data(), t.data() + t.size(), v);
-    const std::string word(l.substr(i, j - i));
-    if ((r.ec != std::errc() && r.ec != std::errc::result_out_of_range) || r.ptr != t.data() + t.size()) {
-      fail_at_line(name, line, "'" + std::string(k) + "': not a number: '" + word + "'");
-    }
-    if (r.ec == std::errc::result_out_of_range || !std::isfinite(v)) {
-      fail_at_line(name, line, "'" + std::string(k) + "': non-finite value '" + word + "'");
-    }
+    // Built by appending: GCC 12 warns (-Wrestrict, a false positive) on
+    // the operator+ chain.
+    const auto fail = [&](std::string_view what) {
+      std::string message = "'";
+      message.append(k).append("': ").append(what).append(" '").append(l.substr(i, j - i)).append("'");
+      fail_at_line(name, line, message);
+    };
+    if ((r.ec != std::errc() && r.ec != std::errc::result_out_of_range) || r.ptr != t.data() + t.size())
+      fail("not a number:");
+    if (r.ec == std::errc::result_out_of_range || !std::isfinite(v)) fail("non-finite value");
     ++count;
     i = j;
   }
