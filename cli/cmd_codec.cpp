@@ -29,14 +29,7 @@ std::unique_ptr<Codec> raw_codec(const CodecRequest& r, bool quiet) {
     if (!quiet) std::fprintf(stderr, "picked %s (%s)\n", c.codec->name().c_str(), c.how.c_str());
     return std::move(c.codec);
   }
-  CodecSpec spec{r.method.value_or("subdivision"), r.base.value_or("covering-17"), r.bits.value_or(16)};
-  for (const auto& m : codec_methods())
-    if (m.name == spec.method && !m.takes_base) spec.base.clear();
-  try {
-    return make_codec(spec);
-  } catch (const std::invalid_argument& e) {
-    throw usage_error(e.what());
-  }
+  return build_spec({r.method.value_or("subdivision"), r.base.value_or("covering-17"), r.bits.value_or(16)});
 }
 
 nlohmann::json raw_json(const Codec& c, std::size_t count) {

@@ -39,8 +39,6 @@ void add_codec_request_options(CLI::App* cmd, CodecRequest& r) {
   cmd->add_flag("--table-free", r.table_free, "Choose only among codecs that need no table of codes")->group("Codec");
 }
 
-namespace {
-
 std::unique_ptr<Codec> build_spec(CodecSpec spec) {
   for (const auto& m : codec_methods())
     if (m.name == spec.method && !m.takes_base) spec.base.clear();
@@ -50,6 +48,8 @@ std::unique_ptr<Codec> build_spec(CodecSpec spec) {
     throw usage_error(e.what());
   }
 }
+
+namespace {
 
 std::string fmt(const char* f, double v) {
   char b[64];

@@ -44,6 +44,10 @@ void add_codec_request_options(CLI::App* cmd, CodecRequest& r);
 // codec meets --max-error.
 ChosenCodec choose_codec(const CodecRequest& r);
 
+// The codec of `spec` exactly (a base given to a method without one is
+// dropped); what make_codec refuses becomes a usage_error.
+std::unique_ptr<Codec> build_spec(CodecSpec spec);
+
 nlohmann::json codec_json(const Codec& c);
 
 // ---- progress ---------------------------------------------------------------

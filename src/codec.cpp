@@ -171,35 +171,50 @@ EncodeReport Codec::encode(SoaFloat3 in, std::span<std::uint32_t> out) const {
   });
 }
 
-DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableSoaFloat3 out) const {
-  check_sizes(in.size(), out.count, sizeof(Float3));
-  return run_batch<DecodeReport>(in.size(), [&](std::size_t b, std::size_t e, DecodeReport& r) {
+namespace {
+
+// Decodes `count` codes in float3 blocks on the stack and hands each block
+// to store(first index, block, n): the layouts decode_strided cannot write.
+template <class DecodeBlock, class Store>
+DecodeReport decode_through_blocks(std::size_t count, DecodeBlock decode_block, Store store) {
+  return run_batch<DecodeReport>(count, [&](std::size_t b, std::size_t e, DecodeReport& r) {
     Float3 block[kLocalBlock];
     for (std::size_t s = b; s < e; s += kLocalBlock) {
       const std::size_t n = std::min(kLocalBlock, e - s);
       DecodeReport local;
-      decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), local);
-      for (std::size_t i = 0; i < n; ++i) out.x[s + i] = block[i].x, out.y[s + i] = block[i].y, out.z[s + i] = block[i].z;
+      decode_block(s, n, block, local);
+      store(s, block, n);
       if (local.invalid_count && r.invalid_count == 0) r.first_invalid = s - b + local.first_invalid;
       r.invalid_count += local.invalid_count;
     }
   });
 }
 
+}  // namespace
+
+DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableSoaFloat3 out) const {
+  check_sizes(in.size(), out.count, sizeof(Float3));
+  return decode_through_blocks(
+      in.size(),
+      [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
+        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r);
+      },
+      [&](std::size_t s, const Float3* block, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) out.x[s + i] = block[i].x, out.y[s + i] = block[i].y, out.z[s + i] = block[i].z;
+      });
+}
+
 DecodeReport Codec::decode(std::span<const std::uint32_t> in, std::span<Snorm16x3> out) const {
   check_sizes(in.size(), out.size(), sizeof(Float3));
-  return run_batch<DecodeReport>(in.size(), [&](std::size_t b, std::size_t e, DecodeReport& r) {
-    Float3 block[kLocalBlock];
-    for (std::size_t s = b; s < e; s += kLocalBlock) {
-      const std::size_t n = std::min(kLocalBlock, e - s);
-      DecodeReport local;
-      decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), local);
-      const auto q = [](float c) { return static_cast<std::int16_t>(std::lrint(static_cast<double>(c) * 32767.0)); };
-      for (std::size_t i = 0; i < n; ++i) out[s + i] = {q(block[i].x), q(block[i].y), q(block[i].z)};
-      if (local.invalid_count && r.invalid_count == 0) r.first_invalid = s - b + local.first_invalid;
-      r.invalid_count += local.invalid_count;
-    }
-  });
+  const auto q = [](float c) { return static_cast<std::int16_t>(std::lrint(static_cast<double>(c) * 32767.0)); };
+  return decode_through_blocks(
+      in.size(),
+      [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
+        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r);
+      },
+      [&](std::size_t s, const Float3* block, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) out[s + i] = {q(block[i].x), q(block[i].y), q(block[i].z)};
+      });
 }
 
 }  // namespace normpack
