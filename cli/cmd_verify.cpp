@@ -119,7 +119,7 @@ nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progres
       max_rad = std::max(max_rad, e);
       sum += e;
       ++measured;
-      if (!(e <= bound + kFloatAllowance)) ++over;
+      if (!(e <= bound + codec.float_allowance())) ++over;
     }
     // A comparison method's bound is for its code set, not its own encoder
     // (Codec::bound_covers_encoder): report the excess, it is not a failure.

@@ -137,6 +137,7 @@ nlohmann::json codec_json(const Codec& c) {
           {"unique_normals", c.unique_normals()},
           {"eps_max_deg", degrees(c.error_bound())},
           {"eps_max_rad", c.error_bound()},
+          {"float_allowance_rad", c.float_allowance()},
           {"encodes_nearest", c.encodes_nearest()},
           {"bound_covers_encoder", c.bound_covers_encoder()}};
 }

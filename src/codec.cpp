@@ -38,7 +38,7 @@ std::optional<std::uint32_t> Codec::encode(Vec3 n) const {
 
 std::optional<Float3> Codec::decode(std::uint32_t code) const {
   if (!is_valid(code)) return std::nullopt;
-  return to_float3(direction(code));
+  return decode_valid(code);
 }
 
 namespace {
@@ -75,11 +75,11 @@ void Codec::encode_strided(const std::byte* in, std::size_t stride, std::size_t 
 }
 
 void Codec::decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out,
-                           std::size_t stride, DecodeReport& report) const {
+                           std::size_t stride, DecodeReport& report, bool /*streaming*/) const {
   for (std::size_t i = 0; i < count; ++i) {
     Float3 f{};
     if (is_valid(in[i])) {
-      f = to_float3(direction(in[i]));
+      f = decode_valid(in[i]);
     } else if (report.invalid_count++ == 0) {
       report.first_invalid = i;
     }
@@ -147,8 +147,9 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, std::span<Float3> 
 
 DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableStridedFloat3 out) const {
   check_sizes(in.size(), out.count, out.stride);
+  const bool streaming = in.size() * out.stride >= kStreamingDecodeBytes;
   return run_batch<DecodeReport>(in.size(), [&](std::size_t b, std::size_t e, DecodeReport& r) {
-    decode_strided(in.data() + b, e - b, out.data + b * out.stride, out.stride, r);
+    decode_strided(in.data() + b, e - b, out.data + b * out.stride, out.stride, r, streaming);
   });
 }
 
@@ -197,7 +198,7 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableSoaFloat3 o
   return decode_through_blocks(
       in.size(),
       [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
-        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r);
+        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
       },
       [&](std::size_t s, const Float3* block, std::size_t n) {
         for (std::size_t i = 0; i < n; ++i) out.x[s + i] = block[i].x, out.y[s + i] = block[i].y, out.z[s + i] = block[i].z;
@@ -210,7 +211,7 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, std::span<Snorm16x
   return decode_through_blocks(
       in.size(),
       [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
-        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r);
+        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
       },
       [&](std::size_t s, const Float3* block, std::size_t n) {
         for (std::size_t i = 0; i < n; ++i) out[s + i] = {q(block[i].x), q(block[i].y), q(block[i].z)};

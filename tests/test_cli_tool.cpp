@@ -130,7 +130,7 @@ void expect_meshes_round_trip(const std::vector<fs::path>& meshes) {
     const VertexNormals vn = compute_vertex_normals(original);
     const auto got = decoded.normals();
     ASSERT_EQ(got.size(), vn.normals.size());
-    const double bound = ej["codec"]["eps_max_rad"].get<double>() + kFloatAllowance;
+    const double bound = ej["codec"]["eps_max_rad"].get<double>() + ej["codec"]["float_allowance_rad"].get<double>();
     for (std::size_t i = 0; i < got.size(); ++i) {
       if (!unit_direction(to_vec3(vn.normals[i]))) {
         EXPECT_EQ(got[i], vn.normals[i]);

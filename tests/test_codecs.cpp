@@ -199,17 +199,17 @@ TEST_P(Bound, NeverExceededAndTight) {
   const Polyhedron mesh = refined_mesh(c);
   std::vector<Float3> inputs = adversarial_inputs(mesh.vertices, mesh.faces, rng);
   const double adversarial = worst_error(*codec, inputs);
-  EXPECT_LE(adversarial, bound + kFloatAllowance) << label(c);
+  EXPECT_LE(adversarial, bound + codec->float_allowance()) << label(c);
   // The circumcentre of the worst face is at the bound itself.
   EXPECT_GE(adversarial, bound * (1 - 1e-4)) << label(c);
   const double axes = worst_error(*codec, axis_and_diagonal_directions());
-  EXPECT_LE(axes, bound + kFloatAllowance);
+  EXPECT_LE(axes, bound + codec->float_allowance());
 
   inputs.clear();
   const std::size_t n = 2'000'000 / scale();
   for (std::size_t i = 0; i < n; ++i) inputs.push_back(to_float3(random_unit(rng)));
   const double random = worst_error(*codec, inputs);
-  EXPECT_LE(random, bound + kFloatAllowance) << label(c);
+  EXPECT_LE(random, bound + codec->float_allowance()) << label(c);
   EXPECT_GE(random, bound * 0.8) << label(c);  // a dense sample comes close
 }
 
@@ -224,7 +224,7 @@ TEST(Bound, TenMillionRandomNormalsOnTable2Configurations) {
     std::mt19937_64 rng(99);
     for (Float3& f : inputs) f = to_float3(random_unit(rng));
     const double worst = worst_error(*codec, inputs);
-    EXPECT_LE(worst, codec->error_bound() + kFloatAllowance) << label(c);
+    EXPECT_LE(worst, codec->error_bound() + codec->float_allowance()) << label(c);
     EXPECT_GE(worst, codec->error_bound() * 0.9) << label(c);
   }
 }
@@ -259,7 +259,7 @@ TEST(Bound, LatticeTrianglesAt24And32BitsAgainstTheirOwnCircumradius) {
       for (const Vec3 p : {centre, normalized(wa * a + wb * b + wc * c)}) {
         const Float3 in = to_float3(p);
         const double err = round_trip_error(*codec, in);
-        ASSERT_LE(err, radius + kFloatAllowance) << bits << " bits, face triangle " << i << "," << j;
+        ASSERT_LE(err, radius + codec->float_allowance()) << bits << " bits, face triangle " << i << "," << j;
         worst_ratio = std::max(worst_ratio, err / radius);
       }
     }
@@ -267,7 +267,7 @@ TEST(Bound, LatticeTrianglesAt24And32BitsAgainstTheirOwnCircumradius) {
     if (bits == 24) {
       std::vector<Float3> inputs;
       for (int s = 0; s < 100000; ++s) inputs.push_back(to_float3(random_unit(rng)));
-      EXPECT_LE(worst_error(*codec, inputs), codec->error_bound() + kFloatAllowance);
+      EXPECT_LE(worst_error(*codec, inputs), codec->error_bound() + codec->float_allowance());
     }
   }
 }
@@ -336,8 +336,8 @@ TEST(InputPolicy, NonUnitAndDenormalInputsKeepTheirDirection) {
   EXPECT_EQ(*codec->encode(Float3{denorm, 0, 0}), *codec->encode(Float3{1, 0, 0}));
   EXPECT_EQ(*codec->encode(Float3{0, -denorm, 0}), *codec->encode(Float3{0, -1, 0}));
   const Float3 tiny{3 * denorm, 4 * denorm, 0};
-  EXPECT_LE(round_trip_error(*codec, tiny), codec->error_bound() + kFloatAllowance);
-  EXPECT_LE(round_trip_error(*codec, Float3{3e38f, -3e38f, 3e38f}), codec->error_bound() + kFloatAllowance);
+  EXPECT_LE(round_trip_error(*codec, tiny), codec->error_bound() + codec->float_allowance());
+  EXPECT_LE(round_trip_error(*codec, Float3{3e38f, -3e38f, 3e38f}), codec->error_bound() + codec->float_allowance());
 }
 
 TEST(Batch, StridedAndContiguousAgreeAndSizesAreChecked) {

@@ -124,7 +124,7 @@ TEST(Container, RawNormalsRoundTripWithinTheBoundAtManyBudgets) {
       EXPECT_TRUE(c.invalid.empty());
       EXPECT_FALSE(c.mesh);
       for (std::size_t i = 0; i < normals.size(); ++i)
-        ASSERT_LE(angle_between(to_vec3(normals[i]), to_vec3(c.normals[i])), codec->error_bound() + kFloatAllowance)
+        ASSERT_LE(angle_between(to_vec3(normals[i]), to_vec3(c.normals[i])), codec->error_bound() + codec->float_allowance())
             << codec->name() << " normal " << i;
       // Codes at exactly `bits` bits each.
       if (!z) EXPECT_EQ(c.info.sections[0].raw_bytes, (normals.size() * bits + 7) / 8);
@@ -153,7 +153,7 @@ TEST(Container, NormalsWithoutADirectionComeBackBitForBit) {
   for (std::size_t i : c.invalid) EXPECT_TRUE(same_bits(in[i], c.normals[i])) << i;
   for (std::size_t i = 0; i < in.size(); ++i)
     if (unit_direction(to_vec3(in[i])))
-      EXPECT_LE(angle_between(to_vec3(in[i]), to_vec3(c.normals[i])), codec->error_bound() + kFloatAllowance);
+      EXPECT_LE(angle_between(to_vec3(in[i]), to_vec3(c.normals[i])), codec->error_bound() + codec->float_allowance());
 }
 
 TEST(Container, MeshRoundTripKeepsEverythingButTheNormals) {

@@ -77,7 +77,7 @@ TEST_P(Dense, EveryCodeIsADistinctDirectionAndRoundTrips) {
 TEST_P(Dense, BoundHoldsOnAdversarialInputs) {
   const Config c = GetParam();
   const auto codec = make_codec({c.method, c.base, c.bits});
-  const double bound = codec->error_bound() + kFloatAllowance;
+  const double bound = codec->error_bound() + codec->float_allowance();
   // The refined mesh from the codec's own decoded directions: the hull.
   std::vector<Vec3> dirs;
   for (std::uint32_t k = 0; k < codec->unique_normals(); ++k) dirs.push_back(codec->direction(k));

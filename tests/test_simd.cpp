@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -222,7 +223,7 @@ TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {
       // snorm16: the rounded float output, within the documented allowance.
       std::vector<Snorm16x3> sn(in.size());
       ASSERT_TRUE(codec->decode(one, sn).ok());
-      const double bound = codec->error_bound() + kFloatAllowance + kSnorm16Allowance;
+      const double bound = codec->error_bound() + codec->float_allowance() + kSnorm16Allowance;
       for (std::size_t i = 0; i < in.size(); i += 7) {
         ASSERT_EQ(sn[i].x, static_cast<std::int16_t>(std::lrint(back1[i].x * 32767.0)));
         const auto u = unit_direction(to_vec3(in[i]));
@@ -302,7 +303,7 @@ TEST(SimdBound, EveryTargetKeepsTheBound) {
   for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 16},
                          Config{"barycentric", "covering-34", 24}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
-    const double bound = codec->error_bound() + kFloatAllowance;
+    const double bound = codec->error_bound() + codec->float_allowance();
     std::vector<Float3> in = inputs_for(*codec, 100000, 3);
     for (const std::int64_t target : simd::compiled_targets()) {
       simd::force_target(target);
@@ -317,6 +318,85 @@ TEST(SimdBound, EveryTargetKeepsTheBound) {
       }
     }
     simd::force_target(0);
+  }
+}
+
+// The barycentric float decode stays within float_allowance() of the exact
+// double direction, for every code at 16 bits and more (every face's worst
+// corner weights) at 24 and 32; on the bases with the flattest (smallest h)
+// and the least flat faces. The allowance is what the round-trip tests add to
+// the certified bound, so an allowance below the decode's real error fails
+// here first. (Measured: 0.7 u to 2.6 u, against allowances of 5.3 u to 13 u,
+// u = 2^-24.)
+TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
+  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "tetrahedron", 16},
+                         Config{"barycentric", "octahedron", 16}, Config{"barycentric", "icosahedron", 15},
+                         Config{"barycentric", "covering-34", 24}, Config{"barycentric", "covering-34", 32},
+                         Config{"barycentric", "tetrahedron", 32}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    const double decode_allowance = codec->float_allowance() - 1e-12;  // the encoder's share is not decode's
+    EXPECT_GT(codec->float_allowance(), kFloatAllowance) << label(c);
+    const std::uint64_t codes = std::uint64_t{1} << c.bits;
+    std::mt19937_64 rng(c.bits);
+    double worst = 0;
+    std::uint64_t checked = 0;
+    const auto check = [&](std::uint32_t code) {
+      if (!codec->is_valid(code)) return;
+      const Vec3 exact = codec->direction(code);
+      const double e = angle_between(exact, to_vec3(*codec->decode(code)));
+      worst = std::max(worst, e);
+      ++checked;
+      ASSERT_LE(e, decode_allowance) << label(c) << " code " << code;
+    };
+    if (c.bits <= 16) {
+      for (std::uint64_t code = 0; code < codes; ++code) check(static_cast<std::uint32_t>(code));
+    } else {
+      for (int s = 0; s < 400000; ++s) check(static_cast<std::uint32_t>(rng() % codes));
+    }
+    EXPECT_GT(checked, 1000u);
+    // Float arithmetic errs by more than rounding the exact direction would:
+    // the allowance above kFloatAllowance is needed, and not by a wide margin.
+    EXPECT_GT(worst, 0.5 * 0x1p-24) << label(c);
+    EXPECT_LT(worst, decode_allowance) << label(c);
+  }
+}
+
+// Batches whose output reaches kStreamingDecodeBytes take the non-temporal
+// store path: the same bits as the scalar reference on every target, for
+// outputs on and off a 64-byte boundary, with invalid codes among them.
+TEST(Streaming, LargeDecodesMatchTheReferenceOnEveryTarget) {
+  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    const std::size_t n = kStreamingDecodeBytes / sizeof(Float3) + 4099;
+    std::mt19937_64 rng(21);
+    const std::uint64_t range = std::uint64_t{1} << c.bits;
+    std::vector<std::uint32_t> codes(n);
+    for (auto& code : codes) code = static_cast<std::uint32_t>(rng() % range);
+    std::vector<Float3> ref(n);
+    std::size_t invalid = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto f = codec->decode(codes[i]);
+      invalid += !f;
+      ref[i] = f.value_or(Float3{});
+    }
+    ASSERT_GT(invalid, 0u) << label(c);
+    std::vector<float> buffer(3 * n + 16);
+    set_batch_threads(1);
+    for (const std::int64_t target : simd::compiled_targets()) {
+      simd::force_target(target);
+      for (const std::size_t offset : {std::size_t{0}, std::size_t{1}, std::size_t{7}}) {
+        const std::string what = label(c) + " on " + simd::target_name(target) + ", offset " + std::to_string(offset);
+        std::fill(buffer.begin(), buffer.end(), 9.0f);
+        float* xyz = buffer.data() + offset;
+        const DecodeReport dr = codec->decode(codes, std::span<Float3>(reinterpret_cast<Float3*>(xyz), n));
+        EXPECT_EQ(dr.invalid_count, invalid) << what;
+        ASSERT_EQ(std::memcmp(xyz, ref.data(), n * sizeof(Float3)), 0) << what;
+        for (std::size_t k = 0; k < offset; ++k) ASSERT_EQ(buffer[k], 9.0f) << what;
+        for (std::size_t k = offset + 3 * n; k < buffer.size(); ++k) ASSERT_EQ(buffer[k], 9.0f) << what;
+      }
+    }
+    simd::force_target(0);
+    set_batch_threads(0);
   }
 }
 

@@ -83,7 +83,7 @@ TEST(TableCodec, EveryCodeRoundTrips) {
     ASSERT_EQ(codec().encode_unit(d), c);
     const auto f = codec().decode(c);
     ASSERT_TRUE(f.has_value());
-    EXPECT_LE(angle(to_vec3(*f), d), kFloatAllowance);
+    EXPECT_LE(angle(to_vec3(*f), d), codec().float_allowance());
     ASSERT_EQ(codec().encode(*f), std::optional<std::uint32_t>(c));
   }
 }
@@ -111,7 +111,7 @@ TEST(TableCodec, CircumcentresStayWithinTheBound) {
       const Vec3 got = codec().direction(*codec().encode(n));
       const double e = angle(n, got);
       worst = std::max(worst, e);
-      ASSERT_LE(e, bound + kFloatAllowance) << "face " << f;
+      ASSERT_LE(e, bound + codec().float_allowance()) << "face " << f;
       ASSERT_GE(dot(n, got), std::max({dot(n, a), dot(n, b), dot(n, c)}) - 1e-15) << "face " << f;
     }
   }

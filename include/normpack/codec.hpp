@@ -74,18 +74,19 @@ struct DecodeReport {
 };
 
 // The allowance, in radians, between a certified geometric bound and what a
-// float32 round trip can measure: the decoded direction is rounded to float
-// (each component to within 2^-24 relative, so the vector moves by at most
-// 2^-24 of its length), and the double-precision arithmetic of the encoder
-// (normalisation, face and vertex choice) adds at most 1e-12. See
-// docs/bounds.md for the derivation.
+// float32 round trip can measure when the decoded direction is rounded to
+// float (each component to within 2^-24 relative, so the vector moves by at
+// most 2^-24 of its length), and the double-precision arithmetic of the
+// encoder (normalisation, face and vertex choice) adds at most 1e-12. A codec
+// that decodes in float arithmetic says what it adds in float_allowance().
+// See docs/bounds.md for the derivation.
 constexpr double kFloatAllowance = 5.9604644775390625e-08 /* 2^-24 */ + 1e-12;
 
 // The further allowance of a decode into Snorm16x3: each component of the
 // decoded float direction is rounded to a multiple of 1/32767, which moves
 // the vector by at most e = sqrt(3) / (2 * 32767) = 2.6430e-5 of unit length,
 // and its direction by at most asin(e) < 2.6432e-5 rad (0.0015 degrees). So a
-// snorm16 round trip errs by at most error_bound() + kFloatAllowance +
+// snorm16 round trip errs by at most error_bound() + float_allowance() +
 // kSnorm16Allowance.
 constexpr double kSnorm16Allowance = 2.6432e-5;
 
@@ -97,6 +98,13 @@ constexpr double kSnorm16Allowance = 2.6432e-5;
 // default) uses every core; n uses at most n threads. Thread-safe; applies to
 // calls that start after it.
 constexpr std::size_t kParallelBatch = std::size_t{1} << 16;
+
+// Batch decodes whose output reaches this many bytes write it with
+// non-temporal stores where a kernel has them: the output outgrows the
+// last-level cache, where a cached store would first read every line it
+// writes. Smaller outputs stay in cache for the caller to use (streaming
+// them was measured slower: docs/performance.md).
+constexpr std::size_t kStreamingDecodeBytes = std::size_t{32} << 20;
 void set_batch_threads(unsigned threads);
 unsigned batch_threads();  // as last set (0: every core)
 
@@ -141,6 +149,16 @@ class Codec {
   // (`normpack table3` measures by how much). For those this is false.
   virtual bool bound_covers_encoder() const { return true; }
 
+  // The most a float32 round trip can add to error_bound(), in radians: the
+  // angle between decode(code) and direction(code), plus the encoder's double
+  // rounding. kFloatAllowance for codecs whose decode rounds direction(code)
+  // to float; more for the barycentric codec, which computes its float
+  // directions in float arithmetic (no double division on the decode path):
+  // kFloatAllowance + 4.001 * 2^-24 / h, h the least distance of a base face
+  // plane from the origin (docs/bounds.md). So every float round trip errs by
+  // at most error_bound() + float_allowance(). Constant; O(1).
+  virtual double float_allowance() const { return kFloatAllowance; }
+
   // Whether `code` is one this codec can decode.
   virtual bool is_valid(std::uint32_t code) const = 0;
 
@@ -151,7 +169,9 @@ class Codec {
   std::optional<std::uint32_t> encode(Vec3 n) const;
   std::optional<std::uint32_t> encode(Float3 n) const { return encode(to_vec3(n)); }
 
-  // The direction of a valid code as float32 (nullopt for an invalid code).
+  // The direction of a valid code as float32 (nullopt for an invalid code):
+  // within float_allowance() - 1e-12 of direction(code), and the same bits
+  // as the batch decodes give.
   std::optional<Float3> decode(std::uint32_t code) const;
 
   // The exact (double) unit direction of a valid code; precondition
@@ -172,6 +192,10 @@ class Codec {
   // Encodes a unit, finite vector: the core of each method.
   virtual std::uint32_t encode_unit(Vec3 unit) const = 0;
 
+  // The float32 direction of a valid code (precondition is_valid(code)): the
+  // core of decode. The default rounds direction(code) to float.
+  virtual Float3 decode_valid(std::uint32_t code) const { return to_float3(direction(code)); }
+
  protected:
   Codec(std::string method, std::string base, unsigned bits, std::uint64_t unique);
 
@@ -181,8 +205,11 @@ class Codec {
   // then covers the chunk, indices relative to `in`.
   virtual void encode_strided(const std::byte* in, std::size_t stride, std::size_t count,
                               std::uint32_t* out, EncodeReport& report) const;
+  // `streaming`: the whole batch writes at least kStreamingDecodeBytes, more
+  // than the caches keep, so the hook may store around them (non-temporal
+  // stores, which save the read of each output line before its write).
   virtual void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out,
-                              std::size_t stride, DecodeReport& report) const;
+                              std::size_t stride, DecodeReport& report, bool streaming) const;
 
  private:
   std::string method_, base_;

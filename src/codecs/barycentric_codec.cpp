@@ -86,6 +86,31 @@ class BarycentricCodec final : public Codec {
     return face < faces_.size() && i + j <= layout_.d;
   }
 
+  double float_allowance() const override { return float_allowance_; }
+
+  // The float decode that the SIMD kernel repeats lane by lane:
+  // p = (i v0 + j v1) + k v2 with the corners rounded to float, then
+  // p * (1 / sqrt(p.p)). Each component of p is off by at most 4u (1 + u)
+  // times sum_s w_s |v_s,axis| (corner u, product u, two sums u each), so
+  // the vector by at most 4.0001u d (the triangle inequality over the unit
+  // corners); p has length at least d h, h the face plane's distance from
+  // the origin; normalising moves each component by u relative. Hence the
+  // decoded direction lies within asin(4.0001u / h) + asin(u) of
+  // direction(code): float_allowance_.
+  Float3 decode_valid(std::uint32_t code) const override {
+    const std::uint32_t mask = (std::uint32_t{1} << layout_.coord_bits) - 1;
+    const std::uint32_t face = code >> (2 * layout_.coord_bits);
+    const std::uint32_t i = (code >> layout_.coord_bits) & mask, j = code & mask;
+    const float w[3] = {static_cast<float>(i), static_cast<float>(j), static_cast<float>(layout_.d - i - j)};
+    const std::size_t stride = tables_.column_stride;
+    const float* corners = tables_.float_corners + face;
+    float p[3];
+    for (int a = 0; a < 3; ++a)
+      p[a] = (w[0] * corners[a * stride] + w[1] * corners[(3 + a) * stride]) + w[2] * corners[(6 + a) * stride];
+    const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
+    return {p[0] * inv, p[1] * inv, p[2] * inv};
+  }
+
   Vec3 direction(std::uint32_t code) const override {
     const std::uint32_t mask = (std::uint32_t{1} << layout_.coord_bits) - 1;
     const std::uint32_t face = code >> (2 * layout_.coord_bits);
@@ -153,13 +178,13 @@ class BarycentricCodec final : public Codec {
   }
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
-                      DecodeReport& report) const override {
+                      DecodeReport& report, bool streaming) const override {
     simd::decode_blocks(
-        in, count, out, stride, report,
-        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred) {
-          return simd::barycentric_decode(tables_, codes, n, xyz, deferred);
+        in, count, out, stride, report, streaming,
+        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+          return simd::barycentric_decode(tables_, codes, n, xyz, deferred, stream);
         },
-        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return direction(code); });
+        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
   }
 
  private:
@@ -209,15 +234,7 @@ class BarycentricCodec final : public Codec {
     // are the locator's edge planes (any consistently oriented base).
     const std::uint32_t stride = std::max<std::uint32_t>(64, static_cast<std::uint32_t>(faces_.size()));
     columns_.assign(18 * std::size_t{stride}, 0.0f);
-    corner_columns_.assign(9 * std::size_t{stride}, 0.0);
-    for (std::uint32_t f = 0; f < faces_.size(); ++f)
-      for (int s = 0; s < 3; ++s) {
-        const Vec3 v = faces_[f].v[s];
-        corner_columns_[(3 * s) * std::size_t{stride} + f] = v.x;
-        corner_columns_[(3 * s + 1) * std::size_t{stride} + f] = v.y;
-        corner_columns_[(3 * s + 2) * std::size_t{stride} + f] = v.z;
-      }
-    tables_.corner_columns = corner_columns_.data();
+    tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
     tables_.column_stride = stride;
     double weight_norm = 0, plane_distance = 1;
     bool planes_match = true;
@@ -248,6 +265,7 @@ class BarycentricCodec final : public Codec {
     // length at least d times the plane distance; normalizing adds 8u.
     tables_.weight_norm_max = static_cast<float>(weight_norm);
     tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance + 10);
+    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / plane_distance;
     if (planes_match && lists_fit && weight_norm <= 1) {
       tables_.columns = columns_.data();
       tables_.column_stride = stride;
@@ -279,8 +297,8 @@ class BarycentricCodec final : public Codec {
   std::vector<std::array<std::uint32_t, 3>> edge_owner_;  // per face, per slot z: owner of the edge opposite z
   std::vector<std::uint32_t> owner_map_;                  // per face, 7 cases (canonical_code)
   std::vector<double> locate_, weight_table_, corner_table_;
-  std::vector<float> columns_;             // the float filter's per-face columns
-  std::vector<double> corner_columns_;     // and decode's
+  std::vector<float> columns_;             // the float filter's per-face columns, and decode's corners
+  double float_allowance_ = 0;
   std::vector<std::uint32_t> cell_words_;  // and its packed cell lists
   simd::BarycentricTables tables_;
   mutable std::once_flag certified_;

@@ -13,6 +13,7 @@
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "codecs/paper_simd.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <array>
 #include <hwy/cache_control.h>
 #include <hwy/highway.h>
 
@@ -307,9 +308,10 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
 // overlapping ones). Elsewhere, and for invalid codes, the caller's scalar
 // copy loop.
 std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const std::uint32_t* codes,
-                                  std::size_t count, float* xyz, std::uint32_t* deferred) {
+                                  std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
   std::size_t i = 0, k = 0;
 #if HWY_TARGET <= HWY_AVX3
+  stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
   // Packed float p of the 48 comes from normal p / 3, component p % 3; in
   // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
   alignas(64) std::int32_t idx[3][16];
@@ -342,12 +344,17 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
       }
       g[q] = v;
     }
-    _mm512_storeu_ps(xyz + 3 * i, _mm512_permutex2var_ps(g[0], i0, g[1]));
-    _mm512_storeu_ps(xyz + 3 * i + 16, _mm512_permutex2var_ps(g[1], i1, g[2]));
-    _mm512_storeu_ps(xyz + 3 * i + 32, _mm512_permutex2var_ps(g[2], i2, g[3]));
+    const __m512 o0 = _mm512_permutex2var_ps(g[0], i0, g[1]), o1 = _mm512_permutex2var_ps(g[1], i1, g[2]),
+                 o2 = _mm512_permutex2var_ps(g[2], i2, g[3]);
+    if (stream) {
+      _mm512_stream_ps(xyz + 3 * i, o0), _mm512_stream_ps(xyz + 3 * i + 16, o1), _mm512_stream_ps(xyz + 3 * i + 32, o2);
+    } else {
+      _mm512_storeu_ps(xyz + 3 * i, o0), _mm512_storeu_ps(xyz + 3 * i + 16, o1), _mm512_storeu_ps(xyz + 3 * i + 32, o2);
+    }
   }
+  if (stream) hwy::FlushStream();
 #endif
-  (void)table, (void)size, (void)codes, (void)xyz, (void)deferred;
+  (void)table, (void)size, (void)codes, (void)count, (void)xyz, (void)deferred, (void)stream;
   return i << 32 | k;  // items done, and deferred among them
 }
 
@@ -639,65 +646,83 @@ std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz
   return k;
 }
 
+// Stores x, y, z lanes interleaved (x0 y0 z0 x1 ...). On AVX-512 by two
+// permutes per output vector (output float p is component p % 3 of lane
+// p / 3), and, when `stream`, with non-temporal stores (xyz 64-byte aligned).
+HWY_INLINE void StoreXyz(VF x, VF y, VF z, float* xyz, bool stream) {
 #if HWY_TARGET <= HWY_AVX3
-// A per-face double (column of at least 64) by face index: four two-table
-// permutes and three blends from L1, a fraction of an 8-lane gather's cost.
-HWY_INLINE V CornerByPermute(const double* column, hn::Vec<DI64> face) {
-  const __m512i f = face.raw;
-  const __m512d a = _mm512_permutex2var_pd(_mm512_loadu_pd(column), f, _mm512_loadu_pd(column + 8));
-  const __m512d b = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 16), f, _mm512_loadu_pd(column + 24));
-  const __m512d c = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 32), f, _mm512_loadu_pd(column + 40));
-  const __m512d e = _mm512_permutex2var_pd(_mm512_loadu_pd(column + 48), f, _mm512_loadu_pd(column + 56));
-  const __mmask8 bit16 = _mm512_test_epi64_mask(f, _mm512_set1_epi64(16));
-  const __mmask8 bit32 = _mm512_test_epi64_mask(f, _mm512_set1_epi64(32));
-  return V{_mm512_mask_blend_pd(bit32, _mm512_mask_blend_pd(bit16, a, b), _mm512_mask_blend_pd(bit16, c, e))};
-}
+  alignas(64) static constexpr auto kIndex = [] {
+    std::array<std::array<std::int32_t, 16>, 3> idx{};
+    for (int o = 0; o < 3; ++o)
+      for (int l = 0; l < 16; ++l) {
+        const int p = 16 * o + l;
+        idx[o][l] = p / 3 + (p % 3 == 1 ? 16 : 0);  // x or y (two-source), or z's lane
+      }
+    return idx;
+  }();
+  for (int o = 0; o < 3; ++o) {
+    const __m512i idx = _mm512_load_si512(kIndex[o].data());
+    const __mmask16 from_z = static_cast<__mmask16>(o == 0 ? 0x4924 : o == 1 ? 0x2492 : 0x9249);
+    const __m512 v = _mm512_mask_permutexvar_ps(_mm512_permutex2var_ps(x.raw, idx, y.raw), from_z, idx, z.raw);
+    if (stream) _mm512_stream_ps(xyz + 16 * o, v);
+    else _mm512_storeu_ps(xyz + 16 * o, v);
+  }
+#else
+  (void)stream;
+  hn::StoreInterleaved3(x, y, z, DF32(), xyz);
 #endif
+}
 
-std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                              std::uint32_t* deferred) {
-  const D d;
-  const DI32 di32;
-  const DF df;
-  const std::size_t N = hn::Lanes(d);
-  const V one = hn::Set(d, 1.0), zero = hn::Zero(d);
-  const double scale = static_cast<double>(1u << t.coord_bits);
-  const V cs = hn::Set(d, scale), inv_cs = hn::Set(d, 1.0 / scale), faces = hn::Set(d, t.faces),
-          dd = hn::Set(d, t.d), nine = hn::Set(d, 9.0);
-  const bool small = t.corner_columns && t.faces <= 64;
-  (void)small;
+// Barycentric decode, 16 lanes on AVX-512: BarycentricCodec::decode_valid
+// (the same float operations in the same order) for valid codes; invalid
+// ones are deferred. kPermute: faces by FaceValue's permutes (AVX-512, at
+// most 64 faces), else by gathers; a template parameter, and the columns in
+// locals, so that the loop has no branch and reloads nothing.
+template <bool kPermute>
+HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const std::uint32_t* codes,
+                                             std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
+  const DF32 df;
+  const DI32F di;
+  const std::size_t N = hn::Lanes(df);
+  const int c = static_cast<int>(t.coord_bits);
+  // Every quantity below fits a signed lane: the face field has at most
+  // 32 - 2c <= 30 bits, i + j < 2^31.
+  const VI mask = hn::Set(di, static_cast<std::int32_t>((1u << c) - 1)),
+           faces = hn::Set(di, static_cast<std::int32_t>(std::min<std::uint32_t>(t.faces, INT32_MAX))),
+           dd = hn::Set(di, static_cast<std::int32_t>(t.d)), past = hn::Set(di, static_cast<std::int32_t>(t.d + 1));
+  const VF one = hn::Set(df, 1.0f);
+  const float* column[9];
+  for (int q = 0; q < 9; ++q) column[q] = t.float_corners + std::size_t{t.column_stride} * q;
+  stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
   std::size_t k = 0, i = 0;
   for (; i + N <= count; i += N) {
-    const auto c32 = hn::LoadU(di32, reinterpret_cast<const std::int32_t*>(codes + i));
-    V code = hn::ConvertTo(d, hn::PromoteTo(DI64(), c32));
-    code = hn::IfThenElse(hn::Lt(code, zero), hn::Add(code, hn::Set(d, 4294967296.0)), code);
-    const V face = hn::Floor(hn::Mul(hn::Mul(code, inv_cs), inv_cs));
-    const V rest = hn::Sub(code, hn::Mul(hn::Mul(face, cs), cs));
-    const V ci = hn::Floor(hn::Mul(rest, inv_cs));
-    const V cj = hn::Sub(rest, hn::Mul(ci, cs));
-    const M valid = hn::And(hn::Lt(face, faces), hn::Le(hn::Add(ci, cj), dd));
-    const V safe = hn::IfThenElseZero(valid, face);
-    const V ck = hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj));
-    const V b = hn::Mul(safe, nine);
-    // Corner coordinate q (3 s + axis) of each lane's face.
-    const auto corner = [&](int q) {
-#if HWY_TARGET <= HWY_AVX3
-      if (small) return CornerByPermute(t.corner_columns + std::size_t{t.column_stride} * q, ToI64(safe));
-#endif
-      return GatherD(t.corners, hn::Add(b, hn::Set(d, q)));
-    };
-    V p[3];
+    const VI code = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
+    const VI face = hn::BitCast(di, hn::ShiftRightSame(hn::BitCast(hn::RebindToUnsigned<DF32>(), code), 2 * c));
+    const VI ci = hn::And(hn::ShiftRightSame(code, c), mask), cj = hn::And(code, mask);
+    const auto valid = hn::And(hn::Lt(face, faces), hn::Lt(hn::Add(ci, cj), past));
+    const VI safe = hn::IfThenElseZero(valid, face);
+    const VF wi = hn::ConvertTo(df, ci), wj = hn::ConvertTo(df, cj),
+             wk = hn::ConvertTo(df, hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj)));
+    const auto corner = [&](int q) { return FaceValue(column[q], safe, kPermute); };
+    VF p[3];
     for (int a = 0; a < 3; ++a)
-      p[a] = hn::Add(hn::Add(hn::Mul(ci, corner(a)), hn::Mul(cj, corner(3 + a))), hn::Mul(ck, corner(6 + a)));
-    V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])));
-    len = hn::IfThenElse(valid, len, one);
-    const V inv = hn::Div(one, len);
-    hn::StoreInterleaved3(hn::DemoteTo(df, hn::Mul(inv, p[0])), hn::DemoteTo(df, hn::Mul(inv, p[1])),
-                          hn::DemoteTo(df, hn::Mul(inv, p[2])), df, xyz + 3 * i);
-    k = Defer(d, hn::Not(valid), i, deferred, k);
+      p[a] = hn::Add(hn::Add(hn::Mul(wi, corner(a)), hn::Mul(wj, corner(3 + a))), hn::Mul(wk, corner(6 + a)));
+    const MF ok = hn::RebindMask(df, valid);
+    const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
+    const VF inv = hn::Div(one, hn::Sqrt(len2));
+    StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz + 3 * i, stream);
+    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
   }
+  if (stream) hwy::FlushStream();
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
+}
+
+std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                              std::uint32_t* deferred, bool stream) {
+  if (HWY_TARGET <= HWY_AVX3 && t.faces <= 64)
+    return BarycentricDecodeLoop<true>(t, codes, count, xyz, deferred, stream);
+  return BarycentricDecodeLoop<false>(t, codes, count, xyz, deferred, stream);
 }
 
 // ---- dispatch helpers -----------------------------------------------------------
@@ -753,10 +778,10 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // only the last normal copies 12 bytes, so nothing beyond xyz[3 count] is
 // written. Bound by memory, not arithmetic; the same on every target.
 std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred) {
+                               std::uint32_t* deferred, bool stream) {
   if (count == 0) return 0;
   const std::uint32_t size = t.vertex_count;
-  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(t.floats, size, codes, count, xyz, deferred);
+  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(t.floats, size, codes, count, xyz, deferred, stream);
   std::size_t k = wide & 0xFFFFFFFFu;
   // Table entries are fetched a distance ahead: at 16 bits the table (1 MB)
   // misses L1 and L2 on random codes, and a miss waited for costs more than
@@ -775,8 +800,8 @@ std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* 
   return k;
 }
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred) {
-  return HWY_DYNAMIC_DISPATCH(BarycentricDecode)(t, codes, count, xyz, deferred);
+                               std::uint32_t* deferred, bool stream) {
+  return HWY_DYNAMIC_DISPATCH(BarycentricDecode)(t, codes, count, xyz, deferred, stream);
 }
 
 std::vector<std::int64_t> compiled_targets() { return hwy::SupportedAndGeneratedTargets(); }

@@ -63,8 +63,10 @@ struct BarycentricTables {
   const float* columns = nullptr;
   std::uint32_t column_stride = 0;
   const std::uint32_t* cell_words = nullptr;
-  // The canonical corners in double, as columns like `columns` (decode).
-  const double* corner_columns = nullptr;
+  // The canonical corners rounded to float, as columns like `columns` (the
+  // same memory; set even where the filter does not apply): decode reads
+  // corner s, axis a at float_corners + (3 s + a) * column_stride.
+  const float* float_corners = nullptr;
   float weight_norm_max = 0, point_error_u = 0;
 };
 
@@ -73,11 +75,14 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
                                std::uint32_t* deferred);
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred);
-// Decode `count` codes into float triples (contiguous).
+// Decode `count` codes into float triples (contiguous). `stream`: write
+// with non-temporal stores where the target has them and xyz is 64-byte
+// aligned (fenced before returning, so that the output is visible to other
+// threads as usual).
 std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred);
+                               std::uint32_t* deferred, bool stream);
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred);
+                               std::uint32_t* deferred, bool stream);
 
 // For tests and benchmarks: the targets this binary holds that this CPU runs,
 // their names, and forcing one (0: back to the best).
@@ -120,23 +125,32 @@ void encode_blocks(const std::byte* in, std::size_t stride, std::size_t count, s
   }
 }
 
-// Runs kernel(codes, n, xyz, deferred) over blocks, writing a strided float3
-// output, then the scalar reference on what it defers.
-template <class Kernel, class Valid, class Direction>
+// Runs kernel(codes, n, xyz, deferred, stream) over blocks, writing a
+// strided float3 output, then the scalar reference (decode_valid) on what it
+// defers. When streaming into contiguous float3, a first short block brings
+// the output to a 64-byte boundary, so that every later block starts on one
+// (a block is 12 KiB) and no cache line is written both by the kernel's
+// non-temporal stores and by cached ones, except at the batch's two ends.
+template <class Kernel, class Valid, class DecodeValid>
 void decode_blocks(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
-                   DecodeReport& report, Kernel kernel, Valid is_valid, Direction direction) {
+                   DecodeReport& report, bool streaming, Kernel kernel, Valid is_valid, DecodeValid decode_valid) {
+  static_assert(kBlock * sizeof(Float3) % 64 == 0);
   float buffer[3 * kBlock];
   std::uint32_t deferred[kBlock];
-  for (std::size_t start = 0; start < count; start += kBlock) {
-    const std::size_t n = std::min(kBlock, count - start);
+  const auto address = reinterpret_cast<std::uintptr_t>(out);
+  const bool direct = stride == sizeof(Float3) && address % alignof(float) == 0;
+  std::size_t lead = 0;
+  if (streaming && direct)
+    while ((address + lead * sizeof(Float3)) % 64 != 0) ++lead;
+  for (std::size_t start = 0, n = 0; start < count; start += n) {
+    n = std::min(start == 0 && lead != 0 ? lead : kBlock, count - start);
     std::byte* p = out + start * stride;
-    const bool direct = stride == sizeof(Float3) && reinterpret_cast<std::uintptr_t>(p) % alignof(float) == 0;
     float* xyz = direct ? reinterpret_cast<float*>(p) : buffer;
-    const std::size_t k = kernel(in + start, n, xyz, deferred);
+    const std::size_t k = kernel(in + start, n, xyz, deferred, streaming && direct);
     for (std::size_t s = 0; s < k; ++s) {
       const std::size_t i = deferred[s];
       Float3 f{};
-      if (is_valid(in[start + i])) f = to_float3(direction(in[start + i]));
+      if (is_valid(in[start + i])) f = decode_valid(in[start + i]);
       else if (report.invalid_count++ == 0) report.first_invalid = start + i;
       xyz[3 * i] = f.x, xyz[3 * i + 1] = f.y, xyz[3 * i + 2] = f.z;
     }

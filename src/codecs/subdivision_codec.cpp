@@ -235,17 +235,17 @@ class SubdivisionCodec final : public Codec {
   }
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
-                      DecodeReport& report) const override {
+                      DecodeReport& report, bool streaming) const override {
     simd::SubdivisionTables t;
     t.vertices = &mesh_.vertices[0].x;
     t.floats = table_.data();
     t.vertex_count = static_cast<std::uint32_t>(mesh_.vertices.size());
     simd::decode_blocks(
-        in, count, out, stride, report,
-        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred) {
-          return simd::subdivision_decode(t, codes, n, xyz, deferred);
+        in, count, out, stride, report, streaming,
+        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+          return simd::subdivision_decode(t, codes, n, xyz, deferred, stream);
         },
-        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return direction(code); });
+        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
   }
 
  private:

@@ -12,5 +12,5 @@ int main() {
   const double err = normpack::angle_between(normpack::to_vec3(*back), {0.0, 0.6, 0.8});
   std::printf("code %u, error %.4f deg, bound %.4f deg\n", *code, normpack::degrees(err),
               normpack::degrees(codec->error_bound()));
-  return err <= codec->error_bound() + normpack::kFloatAllowance ? 0 : 1;
+  return err <= codec->error_bound() + codec->float_allowance() ? 0 : 1;
 }
