@@ -23,6 +23,15 @@ target_link_libraries(normpack PRIVATE Qhull::qhull_r TBB::tbb)
 find_package(hwy CONFIG REQUIRED)
 target_link_libraries(normpack PRIVATE hwy::hwy)
 target_compile_options(normpack PRIVATE -ffp-contract=off)
+# Targets left out of paper_simd.cpp (a Highway target expression such as
+# HWY_SSSE3|HWY_SSE4|HWY_AVX2): the sanitizer stage of scripts/test.sh builds
+# only AVX-512 and the baseline, since instrumenting every target's copy of
+# the kernels is most of its build time; the Release stage tests them all.
+set(NORMPACK_SIMD_DISABLED_TARGETS "" CACHE STRING "Highway targets not to compile into the SIMD kernels")
+if(NORMPACK_SIMD_DISABLED_TARGETS)
+  set_source_files_properties(codecs/paper_simd.cpp PROPERTIES
+    COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${NORMPACK_SIMD_DISABLED_TARGETS})")
+endif()
 # OBJ input (src/mesh/obj_reader.cpp); the float64 build, for exact coordinates.
 find_package(tinyobjloader CONFIG REQUIRED)
 target_link_libraries(normpack PRIVATE tinyobjloader::tinyobjloader_double)

@@ -1,4 +1,5 @@
-// The batch paths of the paper's two codecs against their scalar reference,
+// The batch paths of the paper's two codecs, the dense-barycentric and the
+// table codec against their scalar reference,
 // bit for bit: every SIMD target this binary holds (and the CPU runs), the
 // threaded path, the structure-of-arrays and snorm16 layouts; on random and
 // adversarial inputs at several budgets. Also: the subdivision encoder's
@@ -32,6 +33,9 @@ const Config kConfigs[] = {
     {"subdivision", "icosahedron", 18}, {"subdivision", "cube", 20},        {"barycentric", "covering-34", 12},
     {"barycentric", "covering-34", 16}, {"barycentric", "covering-34", 24}, {"barycentric", "covering-34", 32},
     {"barycentric", "octahedron", 10},  {"barycentric", "icosahedron", 20}, {"barycentric", "tetrahedron", 14},
+    {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
+    {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
+    {"table", "lattice-115", 16},
 };
 
 Float3 jiggle(Vec3 v, std::mt19937_64& rng) {
@@ -321,7 +325,8 @@ TEST(SimdBound, EveryTargetKeepsTheBound) {
   }
 }
 
-// The barycentric float decode stays within float_allowance() of the exact
+// The barycentric (and dense-barycentric) float decode stays within
+// float_allowance() of the exact
 // double direction, for every code at 16 bits and more (every face's worst
 // corner weights) at 24 and 32; on the bases with the flattest (smallest h)
 // and the least flat faces. The allowance is what the round-trip tests add to
@@ -332,7 +337,9 @@ TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
   for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "tetrahedron", 16},
                          Config{"barycentric", "octahedron", 16}, Config{"barycentric", "icosahedron", 15},
                          Config{"barycentric", "covering-34", 24}, Config{"barycentric", "covering-34", 32},
-                         Config{"barycentric", "tetrahedron", 32}}) {
+                         Config{"barycentric", "tetrahedron", 32}, Config{"dense-barycentric", "lattice-115", 16},
+                         Config{"dense-barycentric", "tetrahedron", 16}, Config{"dense-barycentric", "covering-130", 24},
+                         Config{"dense-barycentric", "covering-130", 32}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const double decode_allowance = codec->float_allowance() - 1e-12;  // the encoder's share is not decode's
     EXPECT_GT(codec->float_allowance(), kFloatAllowance) << label(c);
@@ -365,13 +372,15 @@ TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
 // store path: the same bits as the scalar reference on every target, for
 // outputs on and off a 64-byte boundary, with invalid codes among them.
 TEST(Streaming, LargeDecodesMatchTheReferenceOnEveryTarget) {
-  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24}}) {
+  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24},
+                         Config{"dense-barycentric", "lattice-115", 16}, Config{"table", "lattice-115", 16}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const std::size_t n = kStreamingDecodeBytes / sizeof(Float3) + 4099;
     std::mt19937_64 rng(21);
     const std::uint64_t range = std::uint64_t{1} << c.bits;
     std::vector<std::uint32_t> codes(n);
     for (auto& code : codes) code = static_cast<std::uint32_t>(rng() % range);
+    for (std::size_t i = 0; i < n; i += 997) codes[i] = 0xFFFFFFFFu;  // invalid for every codec here
     std::vector<Float3> ref(n);
     std::size_t invalid = 0;
     for (std::size_t i = 0; i < n; ++i) {

@@ -29,8 +29,10 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
+#include "codecs/barycentric_kernel_data.hpp"
 #include "codecs/factories.hpp"
 #include "codecs/find_face.hpp"
 #include "codecs/paper_simd.hpp"
@@ -102,8 +104,8 @@ class BarycentricCodec final : public Codec {
     const std::uint32_t face = code >> (2 * layout_.coord_bits);
     const std::uint32_t i = (code >> layout_.coord_bits) & mask, j = code & mask;
     const float w[3] = {static_cast<float>(i), static_cast<float>(j), static_cast<float>(layout_.d - i - j)};
-    const std::size_t stride = tables_.column_stride;
-    const float* corners = tables_.float_corners + face;
+    const std::size_t stride = kernel_->tables().column_stride;
+    const float* corners = kernel_->tables().float_corners + face;
     float p[3];
     for (int a = 0; a < 3; ++a)
       p[a] = (w[0] * corners[a * stride] + w[1] * corners[(3 + a) * stride]) + w[2] * corners[(6 + a) * stride];
@@ -172,7 +174,7 @@ class BarycentricCodec final : public Codec {
     simd::encode_blocks(
         in, stride, count, out, report,
         [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
-          return simd::barycentric_encode(tables_, xyz, n, o, deferred);
+          return simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
         },
         [&](Vec3 u) { return encode_unit(u); });
   }
@@ -182,7 +184,7 @@ class BarycentricCodec final : public Codec {
     simd::decode_blocks(
         in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
-          return simd::barycentric_decode(tables_, codes, n, xyz, deferred, stream);
+          return simd::barycentric_decode(kernel_->tables(), codes, n, xyz, deferred, stream);
         },
         [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
   }
@@ -224,63 +226,9 @@ class BarycentricCodec final : public Codec {
         const std::uint32_t o = vertex_owner_[faces_[f].id[k]];
         owner_map_.push_back(entry(o, slot_of(o, 0, f, (k + 1) % 3), slot_of(o, 1, f, (k + 1) % 3)));
       }
-      const FaceLocator::Face& lf = locator_.locator().face(f);
-      for (const Vec3& v : {lf.e0, lf.e1, lf.e2}) locate_.insert(locate_.end(), {v.x, v.y, v.z});
-      for (const Vec3& v : weights_[f]) weight_table_.insert(weight_table_.end(), {v.x, v.y, v.z});
-      for (const Vec3& v : faces_[f].v) corner_table_.insert(corner_table_.end(), {v.x, v.y, v.z});
     }
-    // The float filter's tables and error constants (paper_simd.cpp).
-    // It tests faces with their weight vectors, so it runs only where they
-    // are the locator's edge planes (any consistently oriented base).
-    const std::uint32_t stride = std::max<std::uint32_t>(64, static_cast<std::uint32_t>(faces_.size()));
-    columns_.assign(18 * std::size_t{stride}, 0.0f);
-    tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
-    tables_.column_stride = stride;
-    double weight_norm = 0, plane_distance = 1;
-    bool planes_match = true;
-    for (std::uint32_t f = 0; f < faces_.size(); ++f) {
-      const FaceLocator::Face& lf = locator_.locator().face(f);
-      for (int s = 0; s < 3; ++s) {
-        const Vec3 w = weights_[f][s], v = faces_[f].v[s];
-        planes_match = planes_match && (w == lf.e0 || w == lf.e1 || w == lf.e2);
-        weight_norm = std::max(weight_norm, norm(w));
-        const double wv[3] = {w.x, w.y, w.z}, vv[3] = {v.x, v.y, v.z};
-        for (int a = 0; a < 3; ++a) {
-          columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
-          columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
-        }
-      }
-      const Vec3* v = faces_[f].v;
-      plane_distance = std::min(plane_distance, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
-    }
-    const CellLists& lists = locator_.lists();
-    bool lists_fit = lists.items.size() < (1u << 27);
-    for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
-      const std::uint32_t n = lists.offsets[c + 1] - lists.offsets[c];
-      lists_fit = lists_fit && n < 16;
-      cell_words_.push_back(lists.offsets[c] << 4 | n);
-    }
-    // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
-    // most (vertex, product and two sums, u each per component), and has
-    // length at least d times the plane distance; normalizing adds 8u.
-    tables_.weight_norm_max = static_cast<float>(weight_norm);
-    tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance + 10);
-    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / plane_distance;
-    if (planes_match && lists_fit && weight_norm <= 1) {
-      tables_.columns = columns_.data();
-      tables_.column_stride = stride;
-      tables_.cell_words = cell_words_.data();
-    }
-    tables_.resolution = locator_.grid().resolution();
-    tables_.offsets = locator_.lists().offsets.data();
-    tables_.items = locator_.lists().items.data();
-    tables_.locate = locate_.data();
-    tables_.weights = weight_table_.data();
-    tables_.corners = corner_table_.data();
-    tables_.owners = owner_map_.data();
-    tables_.faces = static_cast<std::uint32_t>(faces_.size());
-    tables_.coord_bits = layout_.coord_bits;
-    tables_.d = layout_.d;
+    kernel_.emplace(locator_, faces_, weights_, owner_map_, layout_.coord_bits, layout_.d);
+    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / kernel_->plane_distance();
   }
 
   const Certificate& certificate() const {
@@ -296,11 +244,8 @@ class BarycentricCodec final : public Codec {
   std::vector<std::uint32_t> vertex_owner_;           // per global vertex
   std::vector<std::array<std::uint32_t, 3>> edge_owner_;  // per face, per slot z: owner of the edge opposite z
   std::vector<std::uint32_t> owner_map_;                  // per face, 7 cases (canonical_code)
-  std::vector<double> locate_, weight_table_, corner_table_;
-  std::vector<float> columns_;             // the float filter's per-face columns, and decode's corners
+  std::optional<BarycentricKernelData> kernel_;           // the SIMD kernels' tables
   double float_allowance_ = 0;
-  std::vector<std::uint32_t> cell_words_;  // and its packed cell lists
-  simd::BarycentricTables tables_;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
 };

@@ -14,12 +14,16 @@
 // face whose other weights are zero, and adding a zero product changes no bit.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include "codecs/factories.hpp"
+#include "codecs/barycentric_kernel_data.hpp"
 #include "codecs/dense_lattice.hpp"
+#include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/dense.hpp"
@@ -57,27 +61,159 @@ class DenseBarycentricCodec final : public Codec {
   DenseBarycentricCodec(Polyhedron base, unsigned bits, std::uint32_t d)
       : Codec("dense-barycentric", base.name, bits, dense_code_count(base.faces.size(), d)),
         base_(std::move(base)),
-        lattice_(base_, d) {}
+        lattice_(base_, d) {
+    build_decode_tables();
+  }
 
   double error_bound() const override { return certificate().eps_max; }
+  double float_allowance() const override { return float_allowance_; }
+
+  // The float decode the SIMD kernel repeats lane by lane (records and
+  // weights: paper_simd.hpp, DenseTables), in the barycentric codec's float
+  // arithmetic, and so within the same allowance of direction(code):
+  // kFloatAllowance + 4.001 u / h, h the least distance of a face plane (or,
+  // for edge and vertex points, of an edge chord, which is farther) from the
+  // origin (docs/bounds.md).
+  Float3 decode_valid(std::uint32_t code) const override {
+    std::uint32_t record = 0;
+    float w[3] = {0, 0, 0};
+    const std::uint32_t d = lattice_.d();
+    const auto& t = tables_;
+    if (code < t.vertices) {
+      record = t.faces + t.edges + code, w[0] = static_cast<float>(d);
+    } else if (code < t.first_face_code) {
+      const std::uint32_t r = code - t.vertices, e = r / (d - 1), s = r % (d - 1) + 1;
+      record = t.faces + e, w[0] = static_cast<float>(d - s), w[1] = static_cast<float>(s);
+    } else {
+      const std::uint64_t r = code - t.first_face_code;
+      const InteriorWeights jk = dense_interior_unrank(r % t.interior);
+      record = static_cast<std::uint32_t>(r / t.interior);
+      w[0] = static_cast<float>(d - jk.j - jk.k), w[1] = static_cast<float>(jk.j), w[2] = static_cast<float>(jk.k);
+    }
+    const float* c = records_.data() + record;
+    const std::size_t stride = t.record_stride;
+    float p[3];
+    for (int a = 0; a < 3; ++a) p[a] = (w[0] * c[a * stride] + w[1] * c[(3 + a) * stride]) + w[2] * c[(6 + a) * stride];
+    const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
+    return {p[0] * inv, p[1] * inv, p[2] * inv};
+  }
+
   bool encodes_nearest() const override { return certificate().nearest(); }
   bool is_valid(std::uint32_t code) const override { return code < unique_normals(); }
   Vec3 direction(std::uint32_t code) const override { return lattice_.direction(code); }
 
+  // The barycentric codec's decisions (FIND_FACE, floors, the nearest of
+  // the lattice triangle's points by squared chord, the first of equals),
+  // numbered densely; so the barycentric SIMD kernels, which repeat those
+  // decisions, serve this codec's batches too.
   std::uint32_t encode_unit(Vec3 n) const override {
     LatticeWeights cand[3];
     int count = 0;
     const std::uint32_t f = lattice_.cell(n, cand, count);
     int best = 0;
-    double best_dot = -2;
+    double best_d = std::numeric_limits<double>::infinity();
     for (int c = 0; c < count; ++c) {
-      const double dd = dot(n, lattice_.point(f, cand[c]));
-      if (dd > best_dot) best_dot = dd, best = c;
+      const Vec3 p = lattice_.point(f, cand[c]);
+      const double dx = n.x - p.x, dy = n.y - p.y, dz = n.z - p.z;
+      const double dd = (dx * dx + dy * dy) + dz * dz;
+      if (dd < best_d) best_d = dd, best = c;
     }
     return lattice_.code_of(f, cand[best]);
   }
 
+ protected:
+  void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                      EncodeReport& report) const override {
+    if (!kernel_) return Codec::encode_strided(in, stride, count, out, report);
+    simd::encode_blocks(
+        in, stride, count, out, report,
+        [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+          const std::size_t k = simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
+          // The kernel's codes are face << 2c | w0 << c | w1 (identity
+          // owners); number them densely, skipping what it deferred.
+          const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1;
+          const std::int64_t d = lattice_.d();
+          for (std::size_t i = 0, s = 0; i < n; ++i) {
+            if (s < k && deferred[s] == i) {
+              ++s;
+              continue;
+            }
+            const std::int64_t w0 = (o[i] >> c) & mask, w1 = o[i] & mask;
+            o[i] = lattice_.code_of(o[i] >> (2 * c), {w0, w1, d - w0 - w1});
+          }
+          return k;
+        },
+        [&](Vec3 u) { return encode_unit(u); });
+  }
+
+  void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                      DecodeReport& report, bool streaming) const override {
+    simd::decode_blocks(
+        in, count, out, stride, report, streaming,
+        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+          return simd::dense_decode(tables_, codes, n, xyz, deferred, stream);
+        },
+        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
+  }
+
  private:
+  void build_decode_tables() {
+    const auto& faces = lattice_.faces();
+    const auto& edges = lattice_.edges();
+    const auto& vertices = lattice_.vertices();
+    simd::DenseTables& t = tables_;
+    t.vertices = static_cast<std::uint32_t>(vertices.size());
+    t.edges = static_cast<std::uint32_t>(edges.size());
+    t.faces = static_cast<std::uint32_t>(faces.size());
+    t.d = lattice_.d();
+    t.interior = static_cast<std::uint32_t>(lattice_.interior_count());
+    t.first_face_code = static_cast<std::uint32_t>(lattice_.first_face_code());
+    t.codes = static_cast<std::uint32_t>(std::min<std::uint64_t>(lattice_.codes(), UINT32_MAX));
+    const std::uint32_t records = t.faces + t.edges + t.vertices;
+    t.record_stride = records;
+    records_.assign(9 * std::size_t{records}, 0.0f);
+    const auto put = [&](std::uint32_t r, const Vec3 (&c)[3]) {
+      for (int s = 0; s < 3; ++s) {
+        const double v[3] = {c[s].x, c[s].y, c[s].z};
+        for (int a = 0; a < 3; ++a) records_[(3 * s + a) * std::size_t{records} + r] = static_cast<float>(v[a]);
+      }
+    };
+    double plane_distance = 1;
+    for (std::uint32_t f = 0; f < t.faces; ++f) {
+      const Vec3* v = faces[f].v;
+      put(f, {v[0], v[1], v[2]});
+      plane_distance = std::min(plane_distance, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
+    }
+    for (std::uint32_t e = 0; e < t.edges; ++e) {
+      const Vec3 p = vertices[edges[e].first], q = vertices[edges[e].second];
+      put(t.faces + e, {p, q, q});
+    }
+    for (std::uint32_t v = 0; v < t.vertices; ++v) put(t.faces + t.edges + v, {vertices[v], vertices[v], vertices[v]});
+    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / plane_distance;
+    // The kernel's float divisions need codes below 2^24; its rank table
+    // stays within L2 up to d = 363 (65,341 interior points a face).
+    if (lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 16) && t.d >= 3) {
+      unrank_.resize(std::max<std::uint32_t>(t.interior, 1));
+      for (std::uint32_t r = 0; r < t.interior; ++r) {
+        const InteriorWeights jk = dense_interior_unrank(r);
+        unrank_[r] = static_cast<std::uint32_t>(jk.j | jk.k << 16);
+      }
+      t.unrank = unrank_.data();
+    }
+    t.records = records_.data();
+    // The encode kernels' tables: identity owners, c bits a weight.
+    std::uint32_t c = 1;
+    while ((1u << c) <= t.d) ++c;
+    std::uint32_t face_bits = 0;
+    while ((std::uint64_t{1} << face_bits) < t.faces) ++face_bits;
+    if (face_bits + 2 * c <= 32) {
+      std::vector<std::uint32_t> owners(7 * std::size_t{t.faces});
+      for (std::uint32_t f = 0; f < t.faces; ++f)
+        for (int z = 0; z < 7; ++z) owners[7 * f + z] = f | 1u << 26;  // owner f, slots 0 and 1
+      kernel_.emplace(lattice_.locator(), faces, lattice_.weights(), std::move(owners), c, t.d);
+    }
+  }
+
   const Certificate& certificate() const {
     std::call_once(certified_, [&] { certificate_ = certify_barycentric(base_, lattice_.d()); });
     return certificate_;
@@ -85,6 +221,11 @@ class DenseBarycentricCodec final : public Codec {
 
   Polyhedron base_;
   DenseLattice lattice_;
+  std::vector<float> records_;           // the float decode's corners (DenseTables)
+  std::vector<std::uint32_t> unrank_;    // and its interior ranks
+  simd::DenseTables tables_;
+  std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables, where the codes fit 32 bits
+  double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
 };

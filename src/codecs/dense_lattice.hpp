@@ -61,6 +61,12 @@ class DenseLattice {
   std::uint32_t d() const { return d_; }
   std::uint64_t codes() const { return first_face_code_ + faces_.size() * interior_; }
   const std::vector<CanonicalFace>& faces() const { return faces_; }
+  const std::vector<Vec3>& vertices() const { return vertices_; }
+  const std::vector<std::pair<std::uint32_t, std::uint32_t>>& edges() const { return edges_; }  // (p, q), p < q
+  std::uint64_t first_face_code() const { return first_face_code_; }
+  std::uint64_t interior_count() const { return interior_; }  // lattice points inside each face
+  const GridFaceLocator& locator() const { return locator_; }
+  const std::vector<std::array<Vec3, 3>>& weights() const { return weights_; }  // per face: the edge-plane weight vectors
 
   // The exact direction of lattice point w of face f (refine.hpp).
   Vec3 point(std::uint32_t f, const LatticeWeights& w) const {

@@ -725,6 +725,76 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
   return BarycentricDecodeLoop<false>(t, codes, count, xyz, deferred, stream);
 }
 
+// ---- dense barycentric decode ---------------------------------------------------
+
+// floor(r / m) and r mod m for 0 <= r < 2^24, 1 <= m < 2^24: the float
+// quotient r fl(1/m), rounded twice, is within 2.0001 of r / m, so its floor
+// is off by at most 3, which three exact integer corrections remove.
+HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
+  const DF32 df;
+  const DI32F di;
+  VI q = hn::ConvertTo(di, hn::Floor(hn::Mul(hn::ConvertTo(df, r), inv_m)));
+  rem = hn::Sub(r, hn::Mul(q, m));
+  const VI one = hn::Set(di, 1), zero = hn::Zero(di);
+  for (int pass = 0; pass < 3; ++pass) {
+    const auto low = hn::Lt(rem, zero), high = hn::Not(hn::Lt(rem, m));
+    q = hn::Add(q, hn::IfThenElseZero(high, one));
+    q = hn::Sub(q, hn::IfThenElseZero(low, one));
+    rem = hn::Add(rem, hn::IfThenElseZero(low, m));
+    rem = hn::Sub(rem, hn::IfThenElseZero(high, m));
+  }
+  return q;
+}
+
+// DenseBarycentricCodec::decode_valid lane by lane (records and weights as
+// in paper_simd.hpp, then the barycentric float decode); invalid codes are
+// deferred.
+std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                        std::uint32_t* deferred, bool stream) {
+  const DF32 df;
+  const DI32F di;
+  const std::size_t N = hn::Lanes(df);
+  const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
+  const VI total = set(t.codes), v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d),
+           interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
+           vertex_records = set(t.faces + t.edges), zero = hn::Zero(di), low16 = set(0xFFFF);
+  const VF inv_interior = hn::Set(df, 1.0f / static_cast<float>(t.interior)),
+           inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1))), one = hn::Set(df, 1.0f);
+  const float* column[9];
+  for (int q = 0; q < 9; ++q) column[q] = t.records + std::size_t{t.record_stride} * q;
+  stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
+  std::size_t k = 0, i = 0;
+  for (; i + N <= count; i += N) {
+    const VI raw = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
+    const auto valid = hn::And(hn::Not(hn::Lt(raw, zero)), hn::Lt(raw, total));  // codes < 2^24 < 2^31
+    const VI code = hn::IfThenElseZero(valid, raw);
+    const auto is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
+    VI rank, t_minus_1;
+    const VI f = DivideSmall(hn::IfThenElseZero(is_face, hn::Sub(code, ffc)), interior, inv_interior, rank);
+    const auto is_edge = hn::AndNot(is_vertex, hn::Not(is_face));
+    const VI e = DivideSmall(hn::IfThenElseZero(is_edge, hn::Sub(code, v0)), edge_len, inv_edge, t_minus_1);
+    const VI record = hn::IfThenElse(is_face, f, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, e)));
+    const VI jk = hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(t.unrank), hn::IfThenElseZero(is_face, rank));
+    const VI j = hn::And(jk, low16), kk = hn::ShiftRight<16>(jk), te = hn::Add(t_minus_1, hn::Set(di, 1));
+    const VI wa = hn::IfThenElse(is_face, hn::Sub(hn::Sub(dd, j), kk), hn::IfThenElse(is_vertex, dd, hn::Sub(dd, te)));
+    const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
+    const VI wc = hn::IfThenElseZero(is_face, kk);
+    const VF fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
+    const auto corner = [&](int q) { return hn::GatherIndex(df, column[q], record); };
+    VF p[3];
+    for (int a = 0; a < 3; ++a)
+      p[a] = hn::Add(hn::Add(hn::Mul(fa, corner(a)), hn::Mul(fb, corner(3 + a))), hn::Mul(fc, corner(6 + a)));
+    const MF ok = hn::RebindMask(df, valid);
+    const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
+    const VF inv = hn::Div(one, hn::Sqrt(len2));
+    StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz + 3 * i, stream);
+    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
+  }
+  if (stream) hwy::FlushStream();
+  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
+  return k;
+}
+
 // ---- dispatch helpers -----------------------------------------------------------
 
 std::int64_t Target() { return HWY_TARGET; }
@@ -741,6 +811,7 @@ HWY_EXPORT(BarycentricEncode);
 HWY_EXPORT(SubdivisionDecodeWide);
 HWY_EXPORT(BarycentricEncodeDouble);
 HWY_EXPORT(BarycentricDecode);
+HWY_EXPORT(DenseDecode);
 HWY_EXPORT(Target);
 
 std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
@@ -802,6 +873,15 @@ std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* 
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred, bool stream) {
   return HWY_DYNAMIC_DISPATCH(BarycentricDecode)(t, codes, count, xyz, deferred, stream);
+}
+
+std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                         std::uint32_t* deferred, bool stream) {
+  if (!t.unrank) {
+    for (std::size_t i = 0; i < count; ++i) deferred[i] = static_cast<std::uint32_t>(i);
+    return count;
+  }
+  return HWY_DYNAMIC_DISPATCH(DenseDecode)(t, codes, count, xyz, deferred, stream);
 }
 
 std::vector<std::int64_t> compiled_targets() { return hwy::SupportedAndGeneratedTargets(); }

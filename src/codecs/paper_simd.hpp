@@ -1,4 +1,5 @@
-// SIMD batch kernels of the paper's two codecs (paper_simd.cpp), compiled
+// SIMD batch kernels of the paper's two codecs, and the dense-barycentric
+// decode (paper_simd.cpp), compiled
 // for every x86 target Highway knows (SSE4, AVX2, AVX-512, ...) and chosen
 // at run time. Each kernel gives, lane by lane, its codec's scalar
 // reference's result (encode_unit, direction): either by repeating its
@@ -70,6 +71,25 @@ struct BarycentricTables {
   float weight_norm_max = 0, point_error_u = 0;
 };
 
+// The dense-barycentric float decode (dense_barycentric_codec.cpp): every
+// code names a record, three corners, and three integer weights:
+// - base vertex v (code < vertices): record faces + edges + v, corners
+//   (v, v, v), weights (d, 0, 0);
+// - point t of edge e (code = vertices + e (d - 1) + t - 1): record faces + e,
+//   corners (p, q, q) with p < q its vertices, weights (d - t, t, 0);
+// - interior point of face f (code = first_face_code + f interior + rank):
+//   record f, the canonical corners, weights (d - j - k, j, k), (j, k) the
+//   rank's (dense_interior_unrank; `unrank` holds j | k << 16 per rank).
+// The kernel needs codes() < 2^24 (its divisions are float ones, corrected)
+// and `unrank`; the codec leaves `unrank` null otherwise.
+struct DenseTables {
+  std::uint32_t vertices = 0, edges = 0, faces = 0, d = 0, interior = 0, first_face_code = 0, codes = 0;
+  // Corner s, axis a of record r, rounded to float: records[(3 s + a) * record_stride + r].
+  const float* records = nullptr;
+  std::uint32_t record_stride = 0;
+  const std::uint32_t* unrank = nullptr;
+};
+
 // Encode `count` float triples (x, y, z interleaved, contiguous).
 std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred);
@@ -83,6 +103,8 @@ std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* 
                                std::uint32_t* deferred, bool stream);
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred, bool stream);
+std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                         std::uint32_t* deferred, bool stream);
 
 // For tests and benchmarks: the targets this binary holds that this CPU runs,
 // their names, and forcing one (0: back to the best).

@@ -21,10 +21,12 @@
 // the same table; tests/test_table_codec.cpp checks that they agree).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 #include <vector>
 
 #include "codecs/factories.hpp"
+#include "codecs/paper_simd.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/hull.hpp"
 
@@ -42,6 +44,12 @@ class TableCodec final : public Codec {
       : Codec("table", base, bits, words.size()), start_(make_dense_barycentric_codec({"dense-barycentric", base, bits})) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
+    // The float directions as the subdivision decode kernel reads them.
+    for (const Vec3& v : table_) {
+      const Float3 f = to_float3(v);
+      floats_.insert(floats_.end(), {f.x, f.y, f.z});
+    }
+    floats_.push_back(0.0f);  // the last entry's 16-byte copy reads one float past it
     // Delaunay neighbours from the hull's triangles (each edge seen twice),
     // and Theorem 1 over the same triangles.
     const auto loops = convex_hull(table_, HullFacets::triangulated);
@@ -73,8 +81,40 @@ class TableCodec final : public Codec {
   bool is_valid(std::uint32_t code) const override { return code < table_.size(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
-  std::uint32_t encode_unit(Vec3 n) const override {
-    std::uint32_t best = start_->encode_unit(n);
+  std::uint32_t encode_unit(Vec3 n) const override { return walk(n, start_->encode_unit(n)); }
+
+ protected:
+  // The starts from the dense codec's batch encode (its SIMD kernels give
+  // its encode_unit's codes, and its report), then each item's walk.
+  void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                      EncodeReport& report) const override {
+    const EncodeReport starts = start_->encode(StridedFloat3{in, stride, count}, std::span<std::uint32_t>(out, count));
+    report.invalid_count += starts.invalid_count;
+    report.first_invalid = std::min(report.first_invalid, starts.first_invalid);
+    for (std::size_t i = 0; i < count; ++i) {
+      Float3 f;
+      std::memcpy(&f, in + i * stride, sizeof f);
+      if (const auto u = unit_direction(to_vec3(f))) out[i] = walk(*u, out[i]);
+    }
+  }
+
+  // One lookup per code: the subdivision codec's decode kernel, which copies
+  // table entries (to_float3 of direction(code), as the default decode).
+  void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                      DecodeReport& report, bool streaming) const override {
+    simd::SubdivisionTables t;
+    t.floats = floats_.data();
+    t.vertex_count = static_cast<std::uint32_t>(table_.size());
+    simd::decode_blocks(
+        in, count, out, stride, report, streaming,
+        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+          return simd::subdivision_decode(t, codes, n, xyz, deferred, stream);
+        },
+        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
+  }
+
+ private:
+  std::uint32_t walk(Vec3 n, std::uint32_t best) const {
     double best_dot = dot(n, table_[best]);
     // Each step strictly increases the dot product, so the walk ends.
     for (std::uint32_t from = kNone; from != best;) {
@@ -88,10 +128,10 @@ class TableCodec final : public Codec {
     return best;
   }
 
- private:
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::unique_ptr<Codec> start_;
   std::vector<Vec3> table_;
+  std::vector<float> floats_;  // x, y, z per code and one float of padding
   std::vector<std::uint32_t> offsets_, neighbours_;
   double bound_ = 0;
 };

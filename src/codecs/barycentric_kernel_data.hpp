@@ -1,0 +1,107 @@
+// The per-base data the barycentric SIMD kernels read (paper_simd.hpp,
+// BarycentricTables), built once from a codec's FIND_FACE grid, canonical
+// faces and weight vectors. Shared by the barycentric codec and the
+// dense-barycentric one, whose encoders make the same decisions on the same
+// lattice and differ only in how they number its points (`owners`). Pinned
+// in memory: the tables point into its vectors. Immutable after construction.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "codecs/find_face.hpp"
+#include "codecs/paper_simd.hpp"
+#include "normpack/refine.hpp"
+
+namespace normpack {
+
+class BarycentricKernelData {
+ public:
+  // owners: per face, 7 entries owner | p0 << 24 | p1 << 26 (see
+  // BarycentricTables): which face names a point inside the face, on the
+  // edge opposite slot z (1 + z), or at the corner of slot k (4 + k), and
+  // which of this face's slots give that face's weights 0 and 1.
+  BarycentricKernelData(const GridFaceLocator& locator, const std::vector<CanonicalFace>& faces,
+                        const std::vector<std::array<Vec3, 3>>& weights, std::vector<std::uint32_t> owners,
+                        std::uint32_t coord_bits, std::uint32_t d)
+      : owners_(std::move(owners)) {
+    const std::uint32_t F = static_cast<std::uint32_t>(faces.size());
+    for (std::uint32_t f = 0; f < F; ++f) {
+      const FaceLocator::Face& lf = locator.locator().face(f);
+      for (const Vec3& v : {lf.e0, lf.e1, lf.e2}) locate_.insert(locate_.end(), {v.x, v.y, v.z});
+      for (const Vec3& v : weights[f]) weight_table_.insert(weight_table_.end(), {v.x, v.y, v.z});
+      for (const Vec3& v : faces[f].v) corner_table_.insert(corner_table_.end(), {v.x, v.y, v.z});
+    }
+    // The float filter's tables and error constants (paper_simd.cpp).
+    // It tests faces with their weight vectors, so it runs only where they
+    // are the locator's edge planes (any consistently oriented base).
+    const std::uint32_t stride = std::max<std::uint32_t>(64, F);
+    columns_.assign(18 * std::size_t{stride}, 0.0f);
+    tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
+    tables_.column_stride = stride;
+    double weight_norm = 0;
+    bool planes_match = true;
+    for (std::uint32_t f = 0; f < F; ++f) {
+      const FaceLocator::Face& lf = locator.locator().face(f);
+      for (int s = 0; s < 3; ++s) {
+        const Vec3 w = weights[f][s], v = faces[f].v[s];
+        planes_match = planes_match && (w == lf.e0 || w == lf.e1 || w == lf.e2);
+        weight_norm = std::max(weight_norm, norm(w));
+        const double wv[3] = {w.x, w.y, w.z}, vv[3] = {v.x, v.y, v.z};
+        for (int a = 0; a < 3; ++a) {
+          columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
+          columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
+        }
+      }
+      const Vec3* v = faces[f].v;
+      plane_distance_ =
+          std::min(plane_distance_, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
+    }
+    const CellLists& lists = locator.lists();
+    bool lists_fit = lists.items.size() < (1u << 27);
+    for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
+      const std::uint32_t n = lists.offsets[c + 1] - lists.offsets[c];
+      lists_fit = lists_fit && n < 16;
+      cell_words_.push_back(lists.offsets[c] << 4 | n);
+    }
+    // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
+    // most (vertex, product and two sums, u each per component), and has
+    // length at least d times the plane distance; normalizing adds 8u.
+    tables_.weight_norm_max = static_cast<float>(weight_norm);
+    tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance_ + 10);
+    if (planes_match && lists_fit && weight_norm <= 1) {
+      tables_.columns = columns_.data();
+      tables_.cell_words = cell_words_.data();
+    }
+    tables_.resolution = locator.grid().resolution();
+    tables_.offsets = lists.offsets.data();
+    tables_.items = lists.items.data();
+    tables_.locate = locate_.data();
+    tables_.weights = weight_table_.data();
+    tables_.corners = corner_table_.data();
+    tables_.owners = owners_.data();
+    tables_.faces = F;
+    tables_.coord_bits = coord_bits;
+    tables_.d = d;
+  }
+  BarycentricKernelData(const BarycentricKernelData&) = delete;
+  BarycentricKernelData& operator=(const BarycentricKernelData&) = delete;
+
+  const simd::BarycentricTables& tables() const { return tables_; }
+  // The least distance of a face plane from the origin (h of the float
+  // decode's allowance, docs/bounds.md).
+  double plane_distance() const { return plane_distance_; }
+
+ private:
+  std::vector<std::uint32_t> owners_;
+  std::vector<double> locate_, weight_table_, corner_table_;
+  std::vector<float> columns_;  // the float filter's per-face columns, and decode's corners
+  std::vector<std::uint32_t> cell_words_;  // the packed cell lists
+  double plane_distance_ = 1;
+  simd::BarycentricTables tables_;
+};
+
+}  // namespace normpack
