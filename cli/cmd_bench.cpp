@@ -5,6 +5,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -13,6 +14,7 @@
 
 #include "command.hpp"
 #include "normpack/codec.hpp"
+#include "normpack/frontier.hpp"
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
 #include <meshoptimizer.h>
@@ -196,6 +198,15 @@ void add_bench_command(CLI::App& app) {
     };
     if (bits <= 24) add({"subdivision", "covering-17", bits}, normals);
     add({"barycentric", "covering-34", bits}, normals);
+    // normpack's own choices at these bits (normpack best): the smallest
+    // certified bound, table-free and overall.
+    for (const bool table_free : {true, false})
+      if (const auto choice = best_codec(bits, table_free)) {
+        const CodecSpec& c = choice->spec;
+        const std::string name = c.method + ":" + (c.base.empty() ? "" : c.base + ":") + std::to_string(c.bits);
+        if (std::none_of(rows.begin(), rows.end(), [&](const Row& r) { return r.codec == name; }))
+          add(choice->spec, normals);
+      }
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
     if (bits <= 32) rows.push_back(bench_meshopt(bits, normals, effective, reps));
 #endif

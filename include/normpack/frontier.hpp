@@ -21,7 +21,7 @@ namespace normpack {
 struct CodecChoice {
   CodecSpec spec;      // make_codec(spec) builds exactly this codec
   double eps_max_rad;  // its certified error_bound() (radians); a float32
-                       // round trip adds at most kFloatAllowance
+                       // round trip adds at most its float_allowance()
   bool table_free;     // encode and decode use no table of codes
 };
 

@@ -401,8 +401,12 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
 // - The nearest of the 1 to 3 lattice points: ClearlyNearer with the float
 //   lattice point's own error bound (point_error_u) added to the unit
 //   vector's.
-std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
-                              std::uint32_t* deferred) {
+// kPermute: per-face values by FaceValue's permutes (AVX-512, at most 64
+// faces), else gathers; a template parameter, and the columns in locals, so
+// that the loop neither branches on it nor reloads the table pointers.
+template <bool kPermute>
+HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                             std::uint32_t* out, std::uint32_t* deferred) {
   const DF32 df;
   const DI32F di;
   const std::size_t N = hn::Lanes(df);
@@ -415,11 +419,13 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
   const VF eps_w = hn::Set(df, dflt * 24 * kUnitRoundoff * t.weight_norm_max);
   const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
   const float delta = (16 + t.point_error_u) * kUnitRoundoff;
-  const bool small = t.faces <= 64;
+  constexpr bool small = kPermute;
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
-  const auto column = [&](int q) { return t.columns + std::size_t{t.column_stride} * q; };
+  const float* columns[18];
+  for (int q = 0; q < 18; ++q) columns[q] = t.columns + std::size_t{t.column_stride} * q;
+  const auto column = [&](int q) { return columns[q]; };
   // The three weights of face f (canonical slot order).
   const auto weights = [&](VI f, VF x, VF y, VF z, VF w[3]) {
     for (int s = 0; s < 3; ++s)
@@ -535,6 +541,12 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
+}
+
+std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
+                              std::uint32_t* deferred) {
+  if (HWY_TARGET <= HWY_AVX3 && t.faces <= 64) return BarycentricEncodeLoop<true>(t, xyz, count, out, deferred);
+  return BarycentricEncodeLoop<false>(t, xyz, count, out, deferred);
 }
 
 // The double kernel, for lattices too fine for the float filter (d above
