@@ -172,10 +172,14 @@ class DenseBarycentricCodec final : public Codec {
     const std::uint32_t records = t.faces + t.edges + t.vertices;
     t.record_stride = records;
     records_.assign(9 * std::size_t{records}, 0.0f);
+    corners4_.assign(12 * std::size_t{records}, 0.0f);
     const auto put = [&](std::uint32_t r, const Vec3 (&c)[3]) {
       for (int s = 0; s < 3; ++s) {
         const double v[3] = {c[s].x, c[s].y, c[s].z};
-        for (int a = 0; a < 3; ++a) records_[(3 * s + a) * std::size_t{records} + r] = static_cast<float>(v[a]);
+        for (int a = 0; a < 3; ++a) {
+          records_[(3 * s + a) * std::size_t{records} + r] = static_cast<float>(v[a]);
+          corners4_[12 * std::size_t{r} + 4 * s + a] = static_cast<float>(v[a]);
+        }
       }
     };
     double plane_distance = 1;
@@ -201,6 +205,7 @@ class DenseBarycentricCodec final : public Codec {
       t.unrank = unrank_.data();
     }
     t.records = records_.data();
+    t.corners4 = corners4_.data();
     // The encode kernels' tables: identity owners, c bits a weight.
     std::uint32_t c = 1;
     while ((1u << c) <= t.d) ++c;
@@ -221,7 +226,7 @@ class DenseBarycentricCodec final : public Codec {
 
   Polyhedron base_;
   DenseLattice lattice_;
-  std::vector<float> records_;           // the float decode's corners (DenseTables)
+  std::vector<float> records_, corners4_;  // the float decode's corners (DenseTables), two layouts
   std::vector<std::uint32_t> unrank_;    // and its interior ranks
   simd::DenseTables tables_;
   std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables, where the codes fit 32 bits

@@ -758,6 +758,33 @@ HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
   return q;
 }
 
+#if HWY_TARGET <= HWY_AVX3
+// The nine corner coordinates of 16 lanes' records (corner q = 3 s + axis):
+// each lane's 16-byte entry loaded whole, lane 4 m + q into block m of
+// register q, then a 4 x 4 transpose inside each 128-bit block leaves x, y
+// and z in lane order. Data movement only (the same floats a gather would
+// give), and a fraction of nine 16-lane gathers' cost.
+HWY_INLINE void LoadCorners(const float* corners4, VI record, VF corner[9]) {
+  alignas(64) std::int32_t r[16];
+  hn::Store(record, DI32F(), r);
+  for (int s = 0; s < 3; ++s) {
+    __m512 g[4];
+    for (int q = 0; q < 4; ++q) {
+      const auto entry = [&](int m) { return _mm_loadu_ps(corners4 + 12 * static_cast<std::size_t>(r[4 * m + q]) + 4 * s); };
+      __m512 v = _mm512_castps128_ps512(entry(0));
+      v = _mm512_insertf32x4(v, entry(1), 1);
+      v = _mm512_insertf32x4(v, entry(2), 2);
+      g[q] = _mm512_insertf32x4(v, entry(3), 3);
+    }
+    const __m512 t0 = _mm512_unpacklo_ps(g[0], g[1]), t1 = _mm512_unpacklo_ps(g[2], g[3]);
+    const __m512 t2 = _mm512_unpackhi_ps(g[0], g[1]), t3 = _mm512_unpackhi_ps(g[2], g[3]);
+    corner[3 * s] = VF{_mm512_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0))};
+    corner[3 * s + 1] = VF{_mm512_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2))};
+    corner[3 * s + 2] = VF{_mm512_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0))};
+  }
+}
+#endif
+
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
 // in paper_simd.hpp, then the barycentric float decode); invalid codes are
 // deferred.
@@ -792,10 +819,16 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
     const VI wc = hn::IfThenElseZero(is_face, kk);
     const VF fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
-    const auto corner = [&](int q) { return hn::GatherIndex(df, column[q], record); };
+    VF corner[9];
+#if HWY_TARGET <= HWY_AVX3
+    LoadCorners(t.corners4, record, corner);
+    (void)column;
+#else
+    for (int q = 0; q < 9; ++q) corner[q] = hn::GatherIndex(df, column[q], record);
+#endif
     VF p[3];
     for (int a = 0; a < 3; ++a)
-      p[a] = hn::Add(hn::Add(hn::Mul(fa, corner(a)), hn::Mul(fb, corner(3 + a))), hn::Mul(fc, corner(6 + a)));
+      p[a] = hn::Add(hn::Add(hn::Mul(fa, corner[a]), hn::Mul(fb, corner[3 + a])), hn::Mul(fc, corner[6 + a]));
     const MF ok = hn::RebindMask(df, valid);
     const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
     const VF inv = hn::Div(one, hn::Sqrt(len2));

@@ -87,6 +87,9 @@ struct DenseTables {
   // Corner s, axis a of record r, rounded to float: records[(3 s + a) * record_stride + r].
   const float* records = nullptr;
   std::uint32_t record_stride = 0;
+  // The same corners as 16-byte entries: record r's corner s at
+  // corners4 + 12 r + 4 s, (x, y, z, 0) (AVX-512 loads them whole).
+  const float* corners4 = nullptr;
   const std::uint32_t* unrank = nullptr;
 };
 
