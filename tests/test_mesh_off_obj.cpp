@@ -1,6 +1,8 @@
 // OFF and OBJ reading, OBJ writing, format detection.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <sstream>
 
 #include "mesh_test_util.hpp"
@@ -205,6 +207,17 @@ TEST(MeshObj, Float64TextStaysFloat64) {
   EXPECT_NEAR(m.positions()[0].x, 0.12345678901234568, 1e-16);
 }
 
+// OFF normals may have no direction (NaN, infinite): kept bit for bit, as
+// PLY's are, while coordinates must be finite.
+TEST(MeshOff, NonFiniteNormalsAreKept) {
+  const Mesh m = read_mesh_from_memory("NOFF\n3 1 0\n0 0 0 nan 0 0\n1 0 0 0 inf 0\n0 1 0 0 0 1\n3 0 1 2\n", "n.off");
+  const auto n = m.normals();
+  ASSERT_EQ(n.size(), 3u);
+  EXPECT_TRUE(std::isnan(n[0].x));
+  EXPECT_TRUE(std::isinf(n[1].y));
+  EXPECT_EQ(n[2].z, 1.0f);
+}
+
 TEST(MeshObj, Errors) {
   const MeshError e = expect_bad(slurp(fixture("broken_index.obj")), "broken_index.obj",
                                  "face 1: vertex index out of range (3 vertices)");
@@ -213,6 +226,10 @@ TEST(MeshObj, Errors) {
   expect_bad("v 0 0 0\nf -5 1 1\n", "r.obj", "vertex index out of range");
   EXPECT_EQ(expect_bad("v 0 0 0\nv nan 0 0\n", "nan.obj", "'v': non-finite value 'nan'").line(), 2u);
   EXPECT_EQ(expect_bad("v 0 0 0\n\nvn 0 x 0\n", "x.obj", "'vn': not a number: 'x'").line(), 3u);
+  // Non-finite normals too (docs/meshes.md): tinyobjloader would read them
+  // as finite numbers.
+  EXPECT_EQ(expect_bad("v 0 0 0\nvn 0 0 1\nvn inf 0 0\n", "inf.obj", "'vn': non-finite value 'inf'").line(), 3u);
+  EXPECT_EQ(expect_bad("v 0 0 0\nvn nan 0 0\n", "nann.obj", "'vn': non-finite value 'nan'").line(), 2u);
   EXPECT_EQ(expect_bad("v 0 0\n", "s.obj", "'v' needs at least 3 values").line(), 1u);
 }
 
