@@ -104,13 +104,8 @@ class BarycentricCodec final : public Codec {
     const std::uint32_t face = code >> (2 * layout_.coord_bits);
     const std::uint32_t i = (code >> layout_.coord_bits) & mask, j = code & mask;
     const float w[3] = {static_cast<float>(i), static_cast<float>(j), static_cast<float>(layout_.d - i - j)};
-    const std::size_t stride = kernel_->tables().column_stride;
-    const float* corners = kernel_->tables().float_corners + face;
-    float p[3];
-    for (int a = 0; a < 3; ++a)
-      p[a] = (w[0] * corners[a * stride] + w[1] * corners[(3 + a) * stride]) + w[2] * corners[(6 + a) * stride];
-    const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
-    return {p[0] * inv, p[1] * inv, p[2] * inv};
+    const simd::BarycentricTables& t = kernel_->tables();
+    return simd::float_lattice_point(w, t.float_corners + face, t.column_stride);
   }
 
   Vec3 direction(std::uint32_t code) const override {
@@ -182,11 +177,10 @@ class BarycentricCodec final : public Codec {
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
     simd::decode_blocks(
-        in, count, out, stride, report, streaming,
+        *this, in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
           return simd::barycentric_decode(kernel_->tables(), codes, n, xyz, deferred, stream);
-        },
-        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
+        });
   }
 
  private:

@@ -90,12 +90,7 @@ class DenseBarycentricCodec final : public Codec {
       record = static_cast<std::uint32_t>(r / t.interior);
       w[0] = static_cast<float>(d - jk.j - jk.k), w[1] = static_cast<float>(jk.j), w[2] = static_cast<float>(jk.k);
     }
-    const float* c = records_.data() + record;
-    const std::size_t stride = t.record_stride;
-    float p[3];
-    for (int a = 0; a < 3; ++a) p[a] = (w[0] * c[a * stride] + w[1] * c[(3 + a) * stride]) + w[2] * c[(6 + a) * stride];
-    const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
-    return {p[0] * inv, p[1] * inv, p[2] * inv};
+    return simd::float_lattice_point(w, records_.data() + record, t.record_stride);
   }
 
   bool encodes_nearest() const override { return certificate().nearest(); }
@@ -149,11 +144,10 @@ class DenseBarycentricCodec final : public Codec {
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
     simd::decode_blocks(
-        in, count, out, stride, report, streaming,
+        *this, in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
           return simd::dense_decode(tables_, codes, n, xyz, deferred, stream);
-        },
-        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
+        });
   }
 
  private:

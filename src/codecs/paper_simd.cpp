@@ -685,6 +685,21 @@ HWY_INLINE void StoreXyz(VF x, VF y, VF z, float* xyz, bool stream) {
 #endif
 }
 
+// The float lattice point (w0 v0 + w1 v1) + w2 v2 of each lane, normalised
+// as p * (1 / sqrt(p.p)) and stored interleaved: the float decode both
+// barycentric decoders share (float_lattice_point in paper_simd.hpp is its
+// scalar reference). Lanes not `ok` are normalised by 1 and left to the
+// caller to defer.
+HWY_INLINE void StoreLatticePoints(VF w0, VF w1, VF w2, const VF corner[9], MF ok, float* xyz, bool stream) {
+  const VF one = hn::Set(DF32(), 1.0f);
+  VF p[3];
+  for (int a = 0; a < 3; ++a)
+    p[a] = hn::Add(hn::Add(hn::Mul(w0, corner[a]), hn::Mul(w1, corner[3 + a])), hn::Mul(w2, corner[6 + a]));
+  const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
+  const VF inv = hn::Div(one, hn::Sqrt(len2));
+  StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz, stream);
+}
+
 // Barycentric decode, 16 lanes on AVX-512: BarycentricCodec::decode_valid
 // (the same float operations in the same order) for valid codes; invalid
 // ones are deferred. kPermute: faces by FaceValue's permutes (AVX-512, at
@@ -702,7 +717,6 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
   const VI mask = hn::Set(di, static_cast<std::int32_t>((1u << c) - 1)),
            faces = hn::Set(di, static_cast<std::int32_t>(std::min<std::uint32_t>(t.faces, INT32_MAX))),
            dd = hn::Set(di, static_cast<std::int32_t>(t.d)), past = hn::Set(di, static_cast<std::int32_t>(t.d + 1));
-  const VF one = hn::Set(df, 1.0f);
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.float_corners + std::size_t{t.column_stride} * q;
   stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
@@ -715,14 +729,10 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
     const VI safe = hn::IfThenElseZero(valid, face);
     const VF wi = hn::ConvertTo(df, ci), wj = hn::ConvertTo(df, cj),
              wk = hn::ConvertTo(df, hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj)));
-    const auto corner = [&](int q) { return FaceValue(column[q], safe, kPermute); };
-    VF p[3];
-    for (int a = 0; a < 3; ++a)
-      p[a] = hn::Add(hn::Add(hn::Mul(wi, corner(a)), hn::Mul(wj, corner(3 + a))), hn::Mul(wk, corner(6 + a)));
+    VF corner[9];
+    for (int q = 0; q < 9; ++q) corner[q] = FaceValue(column[q], safe, kPermute);
     const MF ok = hn::RebindMask(df, valid);
-    const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
-    const VF inv = hn::Div(one, hn::Sqrt(len2));
-    StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz + 3 * i, stream);
+    StoreLatticePoints(wi, wj, wk, corner, ok, xyz + 3 * i, stream);
     if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
   }
   if (stream) hwy::FlushStream();
@@ -798,7 +808,7 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
            interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
            vertex_records = set(t.faces + t.edges), zero = hn::Zero(di), low16 = set(0xFFFF);
   const VF inv_interior = hn::Set(df, 1.0f / static_cast<float>(t.interior)),
-           inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1))), one = hn::Set(df, 1.0f);
+           inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.records + std::size_t{t.record_stride} * q;
   stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
@@ -826,13 +836,8 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
 #else
     for (int q = 0; q < 9; ++q) corner[q] = hn::GatherIndex(df, column[q], record);
 #endif
-    VF p[3];
-    for (int a = 0; a < 3; ++a)
-      p[a] = hn::Add(hn::Add(hn::Mul(fa, corner[a]), hn::Mul(fb, corner[3 + a])), hn::Mul(fc, corner[6 + a]));
     const MF ok = hn::RebindMask(df, valid);
-    const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
-    const VF inv = hn::Div(one, hn::Sqrt(len2));
-    StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz + 3 * i, stream);
+    StoreLatticePoints(fa, fb, fc, corner, ok, xyz + 3 * i, stream);
     if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
   }
   if (stream) hwy::FlushStream();

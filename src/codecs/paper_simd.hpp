@@ -17,6 +17,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -116,7 +117,22 @@ std::string target_name(std::int64_t target);
 void force_target(std::int64_t target);
 std::string current_target_name();
 
-// ---- the block loops shared by both codecs ----------------------------------
+// The float decode of a lattice point, the scalar reference of the
+// barycentric decode kernels: (w0 v0 + w1 v1) + w2 v2 with the corners as
+// floats (corner s, axis a at corners[(3 s + a) * stride]), then
+// p * (1 / sqrt(p.p)), each step one IEEE float operation (the library
+// builds with -ffp-contract=off). Within 4.001 u / h + u of the exact
+// direction, h the distance of the corners' plane from the origin
+// (docs/bounds.md).
+inline Float3 float_lattice_point(const float w[3], const float* corners, std::size_t stride) {
+  float p[3];
+  for (std::size_t a = 0; a < 3; ++a)
+    p[a] = (w[0] * corners[a * stride] + w[1] * corners[(3 + a) * stride]) + w[2] * corners[(6 + a) * stride];
+  const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
+  return {p[0] * inv, p[1] * inv, p[2] * inv};
+}
+
+// ---- the block loops shared by the codecs ------------------------------------
 
 constexpr std::size_t kBlock = 1024;
 
@@ -182,6 +198,16 @@ void decode_blocks(const std::uint32_t* in, std::size_t count, std::byte* out, s
     if (!direct)
       for (std::size_t i = 0; i < n; ++i) std::memcpy(p + i * stride, buffer + 3 * i, sizeof(Float3));
   }
+}
+
+// decode_blocks with the codec's own is_valid and decode_valid as the
+// reference for what the kernel defers.
+template <class Kernel>
+void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                   DecodeReport& report, bool streaming, Kernel kernel) {
+  decode_blocks(
+      in, count, out, stride, report, streaming, kernel, [&](std::uint32_t code) { return codec.is_valid(code); },
+      [&](std::uint32_t code) { return codec.decode_valid(code); });
 }
 
 }  // namespace normpack::simd

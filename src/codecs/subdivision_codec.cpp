@@ -241,11 +241,10 @@ class SubdivisionCodec final : public Codec {
     t.floats = table_.data();
     t.vertex_count = static_cast<std::uint32_t>(mesh_.vertices.size());
     simd::decode_blocks(
-        in, count, out, stride, report, streaming,
+        *this, in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
           return simd::subdivision_decode(t, codes, n, xyz, deferred, stream);
-        },
-        [&](std::uint32_t code) { return is_valid(code); }, [&](std::uint32_t code) { return decode_valid(code); });
+        });
   }
 
  private:
