@@ -21,45 +21,23 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codecs/cube_faces.hpp"
-#include "codecs/factories.hpp"
-#include "codecs/hull_bound_codec.hpp"
+#include "codecs/cube_grid_codec.hpp"
 
 namespace normpack {
 namespace {
 
-class BifsCodec final : public HullBoundCodec {
- public:
-  BifsCodec(unsigned bits, std::uint32_t n) : HullBoundCodec("bifs", "", bits, 6ull * n * n), n_(n) {}
-
-  bool is_valid(std::uint32_t code) const override { return code < 6ull * n_ * n_; }
-
-  Vec3 direction(std::uint32_t code) const override {
-    const std::uint32_t nn = n_ * n_, face = code / nn, i = (code % nn) / n_, j = code % n_;
-    return cube_faces::from_face(face, unwarp(i), unwarp(j));
-  }
-
-  std::uint32_t encode_unit(Vec3 n) const override {
-    const auto p = cube_faces::to_face(n);
-    return p.face * n_ * n_ + cell(p.u) * n_ + cell(p.v);
-  }
-
- private:
-  double unwarp(std::uint32_t i) const { return std::tan(((2.0 * i + 1.0) / n_ - 1.0) * (kPi / 4)); }
-  std::uint32_t cell(double u) const {
+// Cells uniform in w = (4 / pi) atan(u); a coordinate is floored to its cell.
+struct AngleWarp {
+  static double centre(std::uint32_t i, std::uint32_t n) { return std::tan(((2.0 * i + 1.0) / n - 1.0) * (kPi / 4)); }
+  static std::uint32_t cell(double u, std::uint32_t n) {
     const double w = std::atan(u) * (4 / kPi);
-    const double t = std::floor((w + 1.0) * 0.5 * n_);
-    return static_cast<std::uint32_t>(std::clamp(t, 0.0, static_cast<double>(n_ - 1)));
+    const double t = std::floor((w + 1.0) * 0.5 * n);
+    return static_cast<std::uint32_t>(std::clamp(t, 0.0, static_cast<double>(n - 1)));
   }
-  std::uint32_t n_;
 };
 
 }  // namespace
 
-std::unique_ptr<Codec> make_bifs_codec(const CodecSpec& spec) {
-  if (spec.bits < 3 || spec.bits > 32) throw bits_range_error("bifs", 3, 32, spec.bits);
-  const auto n = static_cast<std::uint32_t>(std::floor(std::sqrt(std::ldexp(1.0, static_cast<int>(spec.bits)) / 6)));
-  return std::make_unique<BifsCodec>(spec.bits, n);
-}
+std::unique_ptr<Codec> make_bifs_codec(const CodecSpec& spec) { return make_cube_grid_codec<AngleWarp>("bifs", spec); }
 
 }  // namespace normpack

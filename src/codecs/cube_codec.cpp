@@ -18,44 +18,22 @@
 #include <algorithm>
 #include <cmath>
 
-#include "codecs/cube_faces.hpp"
-#include "codecs/factories.hpp"
-#include "codecs/hull_bound_codec.hpp"
+#include "codecs/cube_grid_codec.hpp"
 
 namespace normpack {
 namespace {
 
-class CubeCodec final : public HullBoundCodec {
- public:
-  CubeCodec(unsigned bits, std::uint32_t n) : HullBoundCodec("cube", "", bits, 6ull * n * n), n_(n) {}
-
-  bool is_valid(std::uint32_t code) const override { return code < 6ull * n_ * n_; }
-
-  Vec3 direction(std::uint32_t code) const override {
-    const std::uint32_t nn = n_ * n_, face = code / nn, i = (code % nn) / n_, j = code % n_;
-    return cube_faces::from_face(face, centre(i), centre(j));
+// Cells uniform in the face coordinate u; a coordinate is floored to its cell.
+struct LinearWarp {
+  static double centre(std::uint32_t i, std::uint32_t n) { return (2.0 * i + 1.0) / n - 1.0; }
+  static std::uint32_t cell(double u, std::uint32_t n) {
+    const double t = std::floor((u + 1.0) * 0.5 * n);
+    return static_cast<std::uint32_t>(std::clamp(t, 0.0, static_cast<double>(n - 1)));
   }
-
-  std::uint32_t encode_unit(Vec3 n) const override {
-    const auto p = cube_faces::to_face(n);
-    return p.face * n_ * n_ + cell(p.u) * n_ + cell(p.v);
-  }
-
- private:
-  double centre(std::uint32_t i) const { return (2.0 * i + 1.0) / n_ - 1.0; }
-  std::uint32_t cell(double u) const {
-    const double t = std::floor((u + 1.0) * 0.5 * n_);
-    return static_cast<std::uint32_t>(std::clamp(t, 0.0, static_cast<double>(n_ - 1)));
-  }
-  std::uint32_t n_;
 };
 
 }  // namespace
 
-std::unique_ptr<Codec> make_cube_codec(const CodecSpec& spec) {
-  if (spec.bits < 3 || spec.bits > 32) throw bits_range_error("cube", 3, 32, spec.bits);
-  const auto n = static_cast<std::uint32_t>(std::floor(std::sqrt(std::ldexp(1.0, static_cast<int>(spec.bits)) / 6)));
-  return std::make_unique<CubeCodec>(spec.bits, n);
-}
+std::unique_ptr<Codec> make_cube_codec(const CodecSpec& spec) { return make_cube_grid_codec<LinearWarp>("cube", spec); }
 
 }  // namespace normpack
