@@ -14,6 +14,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <functional>
 #include <string>
 
 #include "normpack/catalogue.hpp"
@@ -151,14 +152,14 @@ TEST(Table1, PaperFiguresAreTheOnesPrinted) {
   }
 }
 
-// The acceptance criterion: counts exactly the paper's, and eps_max to one
-// unit in the paper's last printed digit, for the six solids. The one
-// exception is the rhombicuboctahedron at 24 bits (see docs/table1.md): the
-// paper prints 0.204, d = 255 gives 0.1018, d = 127 gives 0.204.
-TEST(Table1, SolidsMatchThePaperToThePrintedDigit) {
+// For each Table 1 row that `take` selects: its row of `normpack table1
+// --json` (F and V checked), then for each of its four cells the count
+// (checked) and check(base, key, paper cell, our eps_max in degrees).
+void check_table1_cells(const std::function<bool(const std::string&)>& take,
+                        const std::function<void(const std::string&, const std::string&, const Cell&, double)>& check) {
   for (const Row& row : kTable1) {
     const std::string base = row.base;
-    if (base.starts_with("covering")) continue;
+    if (!take(base)) continue;
     const json* j = table1_row(base);
     ASSERT_NE(j, nullptr) << base;
     SCOPED_TRACE(base);
@@ -169,35 +170,34 @@ TEST(Table1, SolidsMatchThePaperToThePrintedDigit) {
     for (auto [key, cell] : cells) {
       SCOPED_TRACE(key);
       EXPECT_EQ(j->at(key).at("unique").get<std::uint64_t>(), cell->unique);
-      const double ours = j->at(key).at("eps_max_deg").get<double>();
-      const double paper = std::stod(cell->eps), unit = last_digit_unit(cell->eps);
-      if (base == "rhombicuboctahedron" && std::string(key) == "bary24") {
-        EXPECT_NEAR(ours, 0.1018, 1e-4) << "the known difference changed: update docs/table1.md";
-        EXPECT_NEAR(ours * 255 / 127, paper, unit) << "the paper's figure is that of d = 127";
-        continue;
-      }
-      EXPECT_NEAR(ours, paper, unit * (1 + 1e-9)) << "paper printed " << cell->eps;
+      check(base, std::string(key), *cell, j->at(key).at("eps_max_deg").get<double>());
     }
   }
 }
 
+// The acceptance criterion: counts exactly the paper's, and eps_max to one
+// unit in the paper's last printed digit, for the six solids. The one
+// exception is the rhombicuboctahedron at 24 bits (see docs/table1.md): the
+// paper prints 0.204, d = 255 gives 0.1018, d = 127 gives 0.204.
+TEST(Table1, SolidsMatchThePaperToThePrintedDigit) {
+  check_table1_cells([](const std::string& base) { return !base.starts_with("covering"); },
+                     [](const std::string& base, const std::string& key, const Cell& cell, double ours) {
+                       const double paper = std::stod(cell.eps), unit = last_digit_unit(cell.eps);
+                       if (base == "rhombicuboctahedron" && key == "bary24") {
+                         EXPECT_NEAR(ours, 0.1018, 1e-4) << "the known difference changed: update docs/table1.md";
+                         EXPECT_NEAR(ours * 255 / 127, paper, unit) << "the paper's figure is that of d = 127";
+                         return;
+                       }
+                       EXPECT_NEAR(ours, paper, unit * (1 + 1e-9)) << "paper printed " << cell.eps;
+                     });
+}
+
 TEST(Table1, CoveringsWithinOnePercentOfThePaper) {
-  for (const Row& row : kTable1) {
-    const std::string base = row.base;
-    if (base != "covering-17" && base != "covering-34") continue;
-    const json* j = table1_row(base);
-    ASSERT_NE(j, nullptr) << base;
-    SCOPED_TRACE(base);
-    EXPECT_EQ(j->at("F").get<std::size_t>(), row.F);
-    EXPECT_EQ(j->at("V").get<std::size_t>(), row.V);
-    const std::pair<const char*, const Cell*> cells[] = {
-        {"sub12", &row.sub12}, {"sub16", &row.sub16}, {"bary16", &row.bary16}, {"bary24", &row.bary24}};
-    for (auto [key, cell] : cells) {
-      EXPECT_EQ(j->at(key).at("unique").get<std::uint64_t>(), cell->unique) << key;
-      const double ours = j->at(key).at("eps_max_deg").get<double>(), paper = std::stod(cell->eps);
-      EXPECT_NEAR(ours / paper, 1.0, 0.01) << key << ": ours " << ours << ", paper " << cell->eps;
-    }
-  }
+  check_table1_cells([](const std::string& base) { return base == "covering-17" || base == "covering-34"; },
+                     [](const std::string&, const std::string& key, const Cell& cell, double ours) {
+                       EXPECT_NEAR(ours / std::stod(cell.eps), 1.0, 0.01)
+                           << key << ": ours " << ours << ", paper " << cell.eps;
+                     });
 }
 
 TEST(Table1, FiguresAreTheLibrarys) {
