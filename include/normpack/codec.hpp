@@ -130,7 +130,7 @@ class Codec {
   // The certified maximum angle (radians) between a unit input and the exact
   // direction of its code: for the paper's methods, eps_max of the refined
   // polyhedron (Theorems 1 and 2), computed over all its faces. A float32
-  // round trip adds at most kFloatAllowance. May take O(codes) time on the
+  // round trip adds at most float_allowance(). May take O(codes) time on the
   // first call for large budgets; cached after that; thread-safe.
   virtual double error_bound() const = 0;
 
@@ -152,10 +152,10 @@ class Codec {
   // The most a float32 round trip can add to error_bound(), in radians: the
   // angle between decode(code) and direction(code), plus the encoder's double
   // rounding. kFloatAllowance for codecs whose decode rounds direction(code)
-  // to float; more for the barycentric codec, which computes its float
-  // directions in float arithmetic (no double division on the decode path):
-  // kFloatAllowance + 4.001 * 2^-24 / h, h the least distance of a base face
-  // plane from the origin (docs/bounds.md). So every float round trip errs by
+  // to float; more for the barycentric and dense-barycentric codecs, which
+  // compute their float directions in float arithmetic (no double division
+  // on the decode path): kFloatAllowance + 4.001 * 2^-24 / h, h the least
+  // distance of a base face plane from the origin (docs/bounds.md). So every float round trip errs by
   // at most error_bound() + float_allowance(). Constant; O(1).
   virtual double float_allowance() const { return kFloatAllowance; }
 
