@@ -1,12 +1,13 @@
-// SIMD batch kernels of the subdivision and barycentric codecs (see
-// paper_simd.hpp for the contract). Highway compiles this file once per
-// target (foreach_target.h) and HWY_DYNAMIC_DISPATCH picks the best the CPU
-// runs. Two kinds of kernel:
-// - exact repeats (the double kernels, decode): every lane performs the
-//   scalar reference's IEEE operations in order: unit_direction (codec.cpp),
-//   CubeGrid::cell (find_face.hpp), then the codec's encode_unit or
-//   direction; integer quantities are carried as exact doubles, so one mask
-//   type serves everything;
+// SIMD batch kernels of the subdivision and barycentric codecs, which the
+// dense-barycentric and table codecs use too (see paper_simd.hpp for the
+// contract). Highway compiles this file once per target (foreach_target.h)
+// and HWY_DYNAMIC_DISPATCH picks the best the CPU runs. Two kinds of kernel:
+// - exact repeats (the double encode kernels, the decodes): every lane
+//   performs the scalar reference's IEEE operations in order: for encoding
+//   unit_direction (codec.cpp), CubeGrid::cell (find_face.hpp), then the
+//   codec's encode_unit, integer quantities carried as exact doubles so that
+//   one mask type serves everything; for decoding the codec's decode_valid
+//   (a table copy, or float_lattice_point in float);
 // - float filters (the encoders' fast path): decisions in single precision,
 //   each kept only when a proven error bound shows the reference decides the
 //   same, the rest deferred (see "float filters" below).

@@ -1,8 +1,8 @@
 // SIMD batch kernels of the paper's two codecs, and the dense-barycentric
-// decode (paper_simd.cpp), compiled
-// for every x86 target Highway knows (SSE4, AVX2, AVX-512, ...) and chosen
-// at run time. Each kernel gives, lane by lane, its codec's scalar
-// reference's result (encode_unit, direction): either by repeating its
+// decode (paper_simd.cpp), compiled for every x86 target Highway knows
+// (SSSE3, SSE4, AVX2, AVX-512, ...) and chosen at run time. Each kernel
+// gives, lane by lane, its codec's scalar reference's result (encode_unit,
+// decode_valid): either by repeating its
 // operations in the same order, with no FMA contraction (the library builds
 // with -ffp-contract=off), or by deciding in float and deferring every lane
 // whose decision rounding could have changed. Codes and decoded floats are
