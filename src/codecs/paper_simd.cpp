@@ -899,25 +899,24 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;
 // only the last normal copies 12 bytes, so nothing beyond xyz[3 count] is
 // written. Bound by memory, not arithmetic; the same on every target.
-std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred, bool stream) {
+std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
+                          float* xyz, std::uint32_t* deferred, bool stream) {
   if (count == 0) return 0;
-  const std::uint32_t size = t.vertex_count;
-  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(t.floats, size, codes, count, xyz, deferred, stream);
+  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(table, size, codes, count, xyz, deferred, stream);
   std::size_t k = wide & 0xFFFFFFFFu;
   // Table entries are fetched a distance ahead: at 16 bits the table (1 MB)
   // misses L1 and L2 on random codes, and a miss waited for costs more than
   // the copy.
   constexpr std::size_t kAhead = 128;
   for (std::size_t i = wide >> 32; i + 1 < count; ++i) {
-    if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(t.floats + 3 * std::size_t{codes[i + kAhead]});
+    if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(table + 3 * std::size_t{codes[i + kAhead]});
     const std::uint32_t c = codes[i];
-    if (c < size) std::memcpy(xyz + 3 * i, t.floats + 3 * std::size_t{c}, 4 * sizeof(float));
+    if (c < size) std::memcpy(xyz + 3 * i, table + 3 * std::size_t{c}, 4 * sizeof(float));
     else deferred[k++] = static_cast<std::uint32_t>(i);
   }
   if (wide >> 32 == count) return k;
   const std::uint32_t c = codes[count - 1];
-  if (c < size) std::memcpy(xyz + 3 * (count - 1), t.floats + 3 * std::size_t{c}, 3 * sizeof(float));
+  if (c < size) std::memcpy(xyz + 3 * (count - 1), table + 3 * std::size_t{c}, 3 * sizeof(float));
   else deferred[k++] = static_cast<std::uint32_t>(count - 1);
   return k;
 }

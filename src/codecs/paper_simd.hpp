@@ -103,8 +103,10 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // with non-temporal stores where the target has them and xyz is 64-byte
 // aligned (fenced before returning, so that the output is visible to other
 // threads as usual).
-std::size_t subdivision_decode(const SubdivisionTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                               std::uint32_t* deferred, bool stream);
+// The lookup decode: table entry `code` (see lookup_table) for codes below
+// `size`, the rest deferred.
+std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
+                          float* xyz, std::uint32_t* deferred, bool stream);
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred, bool stream);
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
@@ -131,6 +133,10 @@ inline Float3 float_lattice_point(const float w[3], const float* corners, std::s
   const float inv = 1.0f / std::sqrt((p[0] * p[0] + p[1] * p[1]) + p[2] * p[2]);
   return {p[0] * inv, p[1] * inv, p[2] * inv};
 }
+
+// float_allowance() of a codec decoding by float_lattice_point, h the least
+// distance of its corners' planes from the origin (docs/bounds.md).
+inline double float_lattice_allowance(double h) { return kFloatAllowance + 4.001 * 0x1p-24 / h; }
 
 // ---- the block loops shared by the codecs ------------------------------------
 
@@ -167,14 +173,15 @@ void encode_blocks(const std::byte* in, std::size_t stride, std::size_t count, s
 }
 
 // Runs kernel(codes, n, xyz, deferred, stream) over blocks, writing a
-// strided float3 output, then the scalar reference (decode_valid) on what it
-// defers. When streaming into contiguous float3, a first short block brings
-// the output to a 64-byte boundary, so that every later block starts on one
-// (a block is 12 KiB) and no cache line is written both by the kernel's
-// non-temporal stores and by cached ones, except at the batch's two ends.
-template <class Kernel, class Valid, class DecodeValid>
-void decode_blocks(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
-                   DecodeReport& report, bool streaming, Kernel kernel, Valid is_valid, DecodeValid decode_valid) {
+// strided float3 output, then the codec's own reference (is_valid,
+// decode_valid) on what it defers. When streaming into contiguous float3, a
+// first short block brings the output to a 64-byte boundary, so that every
+// later block starts on one (a block is 12 KiB) and no cache line is written
+// both by the kernel's non-temporal stores and by cached ones, except at the
+// batch's two ends.
+template <class Kernel>
+void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                   DecodeReport& report, bool streaming, Kernel kernel) {
   static_assert(kBlock * sizeof(Float3) % 64 == 0);
   float buffer[3 * kBlock];
   std::uint32_t deferred[kBlock];
@@ -191,7 +198,7 @@ void decode_blocks(const std::uint32_t* in, std::size_t count, std::byte* out, s
     for (std::size_t s = 0; s < k; ++s) {
       const std::size_t i = deferred[s];
       Float3 f{};
-      if (is_valid(in[start + i])) f = decode_valid(in[start + i]);
+      if (codec.is_valid(in[start + i])) f = codec.decode_valid(in[start + i]);
       else if (report.invalid_count++ == 0) report.first_invalid = start + i;
       xyz[3 * i] = f.x, xyz[3 * i + 1] = f.y, xyz[3 * i + 2] = f.z;
     }
@@ -200,14 +207,29 @@ void decode_blocks(const std::uint32_t* in, std::size_t count, std::byte* out, s
   }
 }
 
-// decode_blocks with the codec's own is_valid and decode_valid as the
-// reference for what the kernel defers.
-template <class Kernel>
-void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
-                   DecodeReport& report, bool streaming, Kernel kernel) {
-  decode_blocks(
-      in, count, out, stride, report, streaming, kernel, [&](std::uint32_t code) { return codec.is_valid(code); },
-      [&](std::uint32_t code) { return codec.decode_valid(code); });
+// A table of directions as lookup_decode reads it: x, y, z of each as
+// floats (to_float3, so the default decode_valid's bits), then one float of
+// padding, which the last entry's 16-byte copy reads.
+inline std::vector<float> lookup_table(const std::vector<Vec3>& directions) {
+  std::vector<float> t;
+  t.reserve(3 * directions.size() + 1);
+  for (const Vec3& v : directions) {
+    const Float3 f = to_float3(v);
+    t.insert(t.end(), {f.x, f.y, f.z});
+  }
+  t.push_back(0.0f);
+  return t;
+}
+
+// decode_strided of a codec whose decode is one table lookup.
+inline void lookup_decode_blocks(const Codec& codec, const std::vector<float>& table, const std::uint32_t* in,
+                                 std::size_t count, std::byte* out, std::size_t stride, DecodeReport& report,
+                                 bool streaming) {
+  const auto size = static_cast<std::uint32_t>(table.size() / 3);
+  decode_blocks(codec, in, count, out, stride, report, streaming,
+                [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+                  return lookup_decode(table.data(), size, codes, n, xyz, deferred, stream);
+                });
 }
 
 }  // namespace normpack::simd

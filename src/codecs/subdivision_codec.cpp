@@ -192,12 +192,7 @@ class SubdivisionCodec final : public Codec {
       : Codec("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
         mesh_(subdivide(base, level)),
         grid_(nearest_grid_resolution(mesh_.vertices.size())) {
-    table_.reserve(3 * mesh_.vertices.size() + 1);
-    for (const Vec3& v : mesh_.vertices) {
-      const Float3 f = to_float3(v);
-      table_.insert(table_.end(), {f.x, f.y, f.z});
-    }
-    table_.push_back(0.0f);  // the last entry's 16-byte copy reads one float past it
+    table_ = simd::lookup_table(mesh_.vertices);
   }
 
   int level() const { return mesh_.level(); }
@@ -236,15 +231,7 @@ class SubdivisionCodec final : public Codec {
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
-    simd::SubdivisionTables t;
-    t.vertices = &mesh_.vertices[0].x;
-    t.floats = table_.data();
-    t.vertex_count = static_cast<std::uint32_t>(mesh_.vertices.size());
-    simd::decode_blocks(
-        *this, in, count, out, stride, report, streaming,
-        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
-          return simd::subdivision_decode(t, codes, n, xyz, deferred, stream);
-        });
+    simd::lookup_decode_blocks(*this, table_, in, count, out, stride, report, streaming);
   }
 
  private:
@@ -301,7 +288,7 @@ class SubdivisionCodec final : public Codec {
   }
 
   SubdivisionMesh mesh_;
-  std::vector<float> table_;  // x, y, z per vertex and one float of padding
+  std::vector<float> table_;  // the vertices as floats (simd::lookup_table)
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;

@@ -44,12 +44,7 @@ class TableCodec final : public Codec {
       : Codec("table", base, bits, words.size()), start_(make_dense_barycentric_codec({"dense-barycentric", base, bits})) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
-    // The float directions as the subdivision decode kernel reads them.
-    for (const Vec3& v : table_) {
-      const Float3 f = to_float3(v);
-      floats_.insert(floats_.end(), {f.x, f.y, f.z});
-    }
-    floats_.push_back(0.0f);  // the last entry's 16-byte copy reads one float past it
+    floats_ = simd::lookup_table(table_);
     // Delaunay neighbours from the hull's triangles (each edge seen twice),
     // and Theorem 1 over the same triangles.
     const auto loops = convex_hull(table_, HullFacets::triangulated);
@@ -98,18 +93,10 @@ class TableCodec final : public Codec {
     }
   }
 
-  // One lookup per code: the subdivision codec's decode kernel, which copies
-  // table entries (to_float3 of direction(code), as the default decode).
+  // One lookup per code (the default decode_valid's bits).
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
-    simd::SubdivisionTables t;
-    t.floats = floats_.data();
-    t.vertex_count = static_cast<std::uint32_t>(table_.size());
-    simd::decode_blocks(
-        *this, in, count, out, stride, report, streaming,
-        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
-          return simd::subdivision_decode(t, codes, n, xyz, deferred, stream);
-        });
+    simd::lookup_decode_blocks(*this, floats_, in, count, out, stride, report, streaming);
   }
 
  private:
@@ -130,7 +117,7 @@ class TableCodec final : public Codec {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::unique_ptr<Codec> start_;
   std::vector<Vec3> table_;
-  std::vector<float> floats_;  // x, y, z per code and one float of padding
+  std::vector<float> floats_;  // the directions as floats (simd::lookup_table)
   std::vector<std::uint32_t> offsets_, neighbours_;
   double bound_ = 0;
 };
