@@ -222,7 +222,7 @@ class BarycentricCodec final : public Codec {
       }
     }
     kernel_.emplace(locator_, faces_, weights_, owner_map_, layout_.coord_bits, layout_.d);
-    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / kernel_->plane_distance();
+    float_allowance_ = simd::float_lattice_allowance(kernel_->plane_distance());
   }
 
   const Certificate& certificate() const {

@@ -18,6 +18,17 @@
 
 namespace normpack {
 
+// The least distance from the origin of a face plane (h of the float
+// decode's allowance, docs/bounds.md).
+inline double least_plane_distance(const std::vector<CanonicalFace>& faces) {
+  double h = 1;
+  for (const CanonicalFace& f : faces) {
+    const Vec3* v = f.v;
+    h = std::min(h, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
+  }
+  return h;
+}
+
 class BarycentricKernelData {
  public:
   // owners: per face, 7 entries owner | p0 << 24 | p1 << 26 (see
@@ -56,10 +67,8 @@ class BarycentricKernelData {
           columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
         }
       }
-      const Vec3* v = faces[f].v;
-      plane_distance_ =
-          std::min(plane_distance_, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
     }
+    plane_distance_ = least_plane_distance(faces);
     const CellLists& lists = locator.lists();
     bool lists_fit = lists.items.size() < (1u << 27);
     for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
@@ -100,7 +109,7 @@ class BarycentricKernelData {
   std::vector<double> locate_, weight_table_, corner_table_;
   std::vector<float> columns_;  // the float filter's per-face columns, and decode's corners
   std::vector<std::uint32_t> cell_words_;  // the packed cell lists
-  double plane_distance_ = 1;
+  double plane_distance_ = 1;  // least_plane_distance(faces)
   simd::BarycentricTables tables_;
 };
 

@@ -75,22 +75,9 @@ class DenseBarycentricCodec final : public Codec {
   // for edge and vertex points, of an edge chord, which is farther) from the
   // origin (docs/bounds.md).
   Float3 decode_valid(std::uint32_t code) const override {
-    std::uint32_t record = 0;
-    float w[3] = {0, 0, 0};
-    const std::uint32_t d = lattice_.d();
-    const auto& t = tables_;
-    if (code < t.vertices) {
-      record = t.faces + t.edges + code, w[0] = static_cast<float>(d);
-    } else if (code < t.first_face_code) {
-      const std::uint32_t r = code - t.vertices, e = r / (d - 1), s = r % (d - 1) + 1;
-      record = t.faces + e, w[0] = static_cast<float>(d - s), w[1] = static_cast<float>(s);
-    } else {
-      const std::uint64_t r = code - t.first_face_code;
-      const InteriorWeights jk = dense_interior_unrank(r % t.interior);
-      record = static_cast<std::uint32_t>(r / t.interior);
-      w[0] = static_cast<float>(d - jk.j - jk.k), w[1] = static_cast<float>(jk.j), w[2] = static_cast<float>(jk.k);
-    }
-    return simd::float_lattice_point(w, records_.data() + record, t.record_stride);
+    const DenseLattice::Record r = lattice_.record(code);
+    const float w[3] = {static_cast<float>(r.w[0]), static_cast<float>(r.w[1]), static_cast<float>(r.w[2])};
+    return simd::float_lattice_point(w, records_.data() + r.index, tables_.record_stride);
   }
 
   bool encodes_nearest() const override { return certificate().nearest(); }
@@ -153,41 +140,31 @@ class DenseBarycentricCodec final : public Codec {
  private:
   void build_decode_tables() {
     const auto& faces = lattice_.faces();
-    const auto& edges = lattice_.edges();
     const auto& vertices = lattice_.vertices();
     simd::DenseTables& t = tables_;
     t.vertices = static_cast<std::uint32_t>(vertices.size());
-    t.edges = static_cast<std::uint32_t>(edges.size());
+    t.edges = static_cast<std::uint32_t>(lattice_.edges().size());
     t.faces = static_cast<std::uint32_t>(faces.size());
     t.d = lattice_.d();
     t.interior = static_cast<std::uint32_t>(lattice_.interior_count());
     t.first_face_code = static_cast<std::uint32_t>(lattice_.first_face_code());
     t.codes = static_cast<std::uint32_t>(std::min<std::uint64_t>(lattice_.codes(), UINT32_MAX));
-    const std::uint32_t records = t.faces + t.edges + t.vertices;
+    const auto records = static_cast<std::uint32_t>(lattice_.records());
     t.record_stride = records;
     records_.assign(9 * std::size_t{records}, 0.0f);
     corners4_.assign(12 * std::size_t{records}, 0.0f);
-    const auto put = [&](std::uint32_t r, const Vec3 (&c)[3]) {
+    for (std::uint32_t r = 0; r < records; ++r) {
+      const std::array<std::uint32_t, 3> id = lattice_.record_vertices(r);
       for (int s = 0; s < 3; ++s) {
-        const double v[3] = {c[s].x, c[s].y, c[s].z};
+        const Float3 f = to_float3(vertices[id[s]]);
+        const float v[3] = {f.x, f.y, f.z};
         for (int a = 0; a < 3; ++a) {
-          records_[(3 * s + a) * std::size_t{records} + r] = static_cast<float>(v[a]);
-          corners4_[12 * std::size_t{r} + 4 * s + a] = static_cast<float>(v[a]);
+          records_[(3 * s + a) * std::size_t{records} + r] = v[a];
+          corners4_[12 * std::size_t{r} + 4 * s + a] = v[a];
         }
       }
-    };
-    double plane_distance = 1;
-    for (std::uint32_t f = 0; f < t.faces; ++f) {
-      const Vec3* v = faces[f].v;
-      put(f, {v[0], v[1], v[2]});
-      plane_distance = std::min(plane_distance, std::abs(triple(v[0], v[1], v[2])) / norm(cross(v[1] - v[0], v[2] - v[0])));
     }
-    for (std::uint32_t e = 0; e < t.edges; ++e) {
-      const Vec3 p = vertices[edges[e].first], q = vertices[edges[e].second];
-      put(t.faces + e, {p, q, q});
-    }
-    for (std::uint32_t v = 0; v < t.vertices; ++v) put(t.faces + t.edges + v, {vertices[v], vertices[v], vertices[v]});
-    float_allowance_ = kFloatAllowance + 4.001 * 0x1p-24 / plane_distance;
+    float_allowance_ = simd::float_lattice_allowance(least_plane_distance(faces));
     // The kernel's float divisions need codes below 2^24; its rank table
     // stays within L2 up to d = 363 (65,341 interior points a face).
     if (lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 16) && t.d >= 3) {

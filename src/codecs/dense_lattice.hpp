@@ -102,21 +102,45 @@ class DenseLattice {
     return static_cast<std::uint32_t>(r / interior_);
   }
 
-  Vec3 direction(std::uint32_t code) const {
-    const double d = d_;
-    if (code < v0_) {
-      const Vec3 v = vertices_[code];
-      return barycentric_point(CanonicalFace{{code, code, code}, {v, v, v}}, d, 0, 0);
-    }
+  // A valid code as a record: one of faces, then edges, then base vertices
+  // (records() in all), the three base vertices it weighs, and their
+  // integer weights: the canonical face with (d - j - k, j, k) for a point
+  // inside it, (p, q, q) with (d - t, t, 0) for point t of edge (p, q), and
+  // (v, v, v) with (d, 0, 0) for base vertex v. direction() is that weighted
+  // sum, normalised; the float decode (paper_simd.hpp, DenseTables) reads
+  // the same records.
+  struct Record {
+    std::uint32_t index;
+    LatticeWeights w;
+  };
+  std::uint64_t records() const { return faces_.size() + edges_.size() + v0_; }
+  std::array<std::uint32_t, 3> record_vertices(std::uint64_t index) const {
+    const std::uint64_t F = faces_.size(), E = edges_.size();
+    if (index < F) return {faces_[index].id[0], faces_[index].id[1], faces_[index].id[2]};
+    if (index < F + E) return {edges_[index - F].first, edges_[index - F].second, edges_[index - F].second};
+    const auto v = static_cast<std::uint32_t>(index - F - E);
+    return {v, v, v};
+  }
+  Record record(std::uint32_t code) const {
+    const std::int64_t d = d_;
+    const std::uint64_t F = faces_.size(), E = edges_.size();
+    if (code < v0_) return {static_cast<std::uint32_t>(F + E + code), {d, 0, 0}};
     if (code < first_face_code_) {
       const std::uint64_t r = code - v0_;
-      const auto [p, q] = edges_[r / (d_ - 1)];
-      const std::uint32_t t = static_cast<std::uint32_t>(r % (d_ - 1)) + 1;
-      return barycentric_point(CanonicalFace{{p, q, q}, {vertices_[p], vertices_[q], vertices_[q]}}, d_ - t, t, 0);
+      const auto t = static_cast<std::int64_t>(r % (d_ - 1)) + 1;
+      return {static_cast<std::uint32_t>(F + r / (d_ - 1)), {d - t, t, 0}};
     }
-    LatticeWeights w;
-    const std::uint32_t f = face_of(code, w);
-    return point(f, w);
+    const std::uint64_t r = code - first_face_code_;
+    const auto jk = dense_interior_unrank(r % interior_);
+    return {static_cast<std::uint32_t>(r / interior_),
+            {d - static_cast<std::int64_t>(jk.j + jk.k), static_cast<std::int64_t>(jk.j), static_cast<std::int64_t>(jk.k)}};
+  }
+
+  Vec3 direction(std::uint32_t code) const {
+    const Record r = record(code);
+    const std::array<std::uint32_t, 3> id = record_vertices(r.index);
+    return barycentric_point(CanonicalFace{{id[0], id[1], id[2]}, {vertices_[id[0]], vertices_[id[1]], vertices_[id[2]]}},
+                             static_cast<double>(r.w[0]), static_cast<double>(r.w[1]), static_cast<double>(r.w[2]));
   }
 
   // The code of lattice point w (weights on face f's canonical vertices).
