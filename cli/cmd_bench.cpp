@@ -196,17 +196,21 @@ void add_bench_command(CLI::App& app) {
         if (!json) std::fprintf(stderr, "skipped %s at %u bits: %s\n", spec.method.c_str(), bits, e.what());
       }
     };
-    if (bits <= 24) add({"subdivision", "covering-17", bits}, normals);
-    add({"barycentric", "covering-34", bits}, normals);
-    // normpack's own choices at these bits (normpack best): the smallest
-    // certified bound, table-free and overall.
+    // The paper's two codecs, then normpack's own choices at these bits
+    // (normpack best: the smallest certified bound, table-free and overall),
+    // each once.
+    std::vector<CodecSpec> specs;
+    if (bits <= 24) specs.push_back({"subdivision", "covering-17", bits});
+    specs.push_back({"barycentric", "covering-34", bits});
     for (const bool table_free : {true, false})
       if (const auto choice = best_codec(bits, table_free)) {
         const CodecSpec& c = choice->spec;
-        const std::string name = c.method + ":" + (c.base.empty() ? "" : c.base + ":") + std::to_string(c.bits);
-        if (std::none_of(rows.begin(), rows.end(), [&](const Row& r) { return r.codec == name; }))
-          add(choice->spec, normals);
+        if (std::none_of(specs.begin(), specs.end(), [&](const CodecSpec& s) {
+              return s.method == c.method && s.base == c.base && s.bits == c.bits;
+            }))
+          specs.push_back(c);
       }
+    for (const CodecSpec& spec : specs) add(spec, normals);
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
     if (bits <= 32) rows.push_back(bench_meshopt(bits, normals, effective, reps));
 #endif

@@ -98,6 +98,8 @@ constexpr double kSnorm16Allowance = 2.6432e-5;
 // default) uses every core; n uses at most n threads. Thread-safe; applies to
 // calls that start after it.
 constexpr std::size_t kParallelBatch = std::size_t{1} << 16;
+void set_batch_threads(unsigned threads);
+unsigned batch_threads();  // as last set (0: every core)
 
 // Batch decodes whose output reaches this many bytes write it with
 // non-temporal stores where a kernel has them: the output outgrows the
@@ -105,8 +107,6 @@ constexpr std::size_t kParallelBatch = std::size_t{1} << 16;
 // writes. Smaller outputs stay in cache for the caller to use (streaming
 // them was measured slower: docs/performance.md).
 constexpr std::size_t kStreamingDecodeBytes = std::size_t{32} << 20;
-void set_batch_threads(unsigned threads);
-unsigned batch_threads();  // as last set (0: every core)
 
 class Codec {
  public:
@@ -155,8 +155,9 @@ class Codec {
   // to float; more for the barycentric and dense-barycentric codecs, which
   // compute their float directions in float arithmetic (no double division
   // on the decode path): kFloatAllowance + 4.001 * 2^-24 / h, h the least
-  // distance of a base face plane from the origin (docs/bounds.md). So every float round trip errs by
-  // at most error_bound() + float_allowance(). Constant; O(1).
+  // distance of a base face plane from the origin (docs/bounds.md). So every
+  // float round trip errs by at most error_bound() + float_allowance().
+  // Constant; O(1).
   virtual double float_allowance() const { return kFloatAllowance; }
 
   // Whether `code` is one this codec can decode.
