@@ -332,7 +332,7 @@ TEST(SimdBound, EveryTargetKeepsTheBound) {
 // and the least flat faces. The allowance is what the round-trip tests add to
 // the certified bound, so an allowance below the decode's real error fails
 // here first. (Measured: 0.7 u to 2.6 u, against allowances of 5.3 u to 13 u,
-// u = 2^-24.)
+// u = 2^-24: recorded as test properties.)
 TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
   for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "tetrahedron", 16},
                          Config{"barycentric", "octahedron", 16}, Config{"barycentric", "icosahedron", 15},
@@ -365,6 +365,9 @@ TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
     // the allowance above kFloatAllowance is needed, and not by a wide margin.
     EXPECT_GT(worst, 0.5 * 0x1p-24) << label(c);
     EXPECT_LT(worst, decode_allowance) << label(c);
+    // The figures docs/bounds.md quotes, in units of 2^-24 (--gtest_output=xml).
+    RecordProperty(label(c) + " worst_u", std::to_string(worst / 0x1p-24));
+    RecordProperty(label(c) + " allowance_u", std::to_string(decode_allowance / 0x1p-24));
   }
 }
 
