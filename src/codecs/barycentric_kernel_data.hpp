@@ -53,6 +53,8 @@ class BarycentricKernelData {
     columns_.assign(18 * std::size_t{stride}, 0.0f);
     tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
     tables_.column_stride = stride;
+    rows_.assign(24 * std::size_t{F}, 0.0f);
+    tables_.face_rows = rows_.data();
     double weight_norm = 0;
     bool planes_match = true;
     for (std::uint32_t f = 0; f < F; ++f) {
@@ -65,6 +67,8 @@ class BarycentricKernelData {
         for (int a = 0; a < 3; ++a) {
           columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
           columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
+          rows_[24 * std::size_t{f} + 4 * s + a] = static_cast<float>(wv[a]);
+          rows_[24 * std::size_t{f} + 12 + 4 * s + a] = static_cast<float>(vv[a]);
         }
       }
     }
@@ -108,6 +112,7 @@ class BarycentricKernelData {
   std::vector<std::uint32_t> owners_;
   std::vector<double> locate_, weight_table_, corner_table_;
   std::vector<float> columns_;  // the float filter's per-face columns, and decode's corners
+  std::vector<float> rows_;     // the same floats by face (BarycentricTables::face_rows)
   std::vector<std::uint32_t> cell_words_;  // the packed cell lists
   double plane_distance_ = 1;  // least_plane_distance(faces)
   simd::BarycentricTables tables_;

@@ -384,6 +384,62 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
   return hn::GatherIndex(DF32(), column, face);
 }
 
+#undef NORMPACK_ROW_LOADS  // this file is compiled once per target
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
+#define NORMPACK_ROW_LOADS 1
+// Three (x, y, z, pad) rows per lane, at rows + row_floats * index + 4 s
+// (s = 0, 1, 2), as nine vectors out[3 s + axis]: each lane's 16-byte row
+// loaded whole, lane 4 m + q into block m of register q, then a 4 x 4
+// transpose inside each 128-bit block leaves x, y and z in lane order. Data
+// movement only (the floats a gather would give), and on AVX2 and AVX-512 a
+// fraction of nine gathers' cost.
+template <class DFT = DF32>  // a template, so that `if constexpr` discards the other widths
+HWY_INLINE void LoadRows(const float* rows, std::size_t row_floats, VI index, VF out[9]) {
+  const DFT df;
+  const hn::Repartition<double, DFT> dd;
+  constexpr std::size_t N = hn::MaxLanes(df);
+  static_assert(N % 4 == 0 && N <= 16);
+  alignas(64) std::int32_t r[N];
+  hn::Store(index, DI32F(), r);
+  for (int s = 0; s < 3; ++s) {
+    VF g[4];
+    for (std::size_t q = 0; q < 4; ++q) {
+      const auto row = [&](std::size_t m) {
+        return hn::LoadU(hn::Full128<float>(), rows + row_floats * static_cast<std::size_t>(r[4 * m + q]) + 4 * s);
+      };
+      if constexpr (N == 4) {
+        g[q] = row(0);
+      } else if constexpr (N == 8) {
+        g[q] = hn::Combine(df, row(1), row(0));
+      } else {
+        const hn::Half<DFT> dh;
+        g[q] = hn::Combine(df, hn::Combine(dh, row(3), row(2)), hn::Combine(dh, row(1), row(0)));
+      }
+    }
+    const auto t0 = hn::BitCast(dd, hn::InterleaveLower(df, g[0], g[1]));
+    const auto t1 = hn::BitCast(dd, hn::InterleaveLower(df, g[2], g[3]));
+    const auto t2 = hn::BitCast(dd, hn::InterleaveUpper(df, g[0], g[1]));
+    const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(df, g[2], g[3]));
+    out[3 * s] = hn::BitCast(df, hn::InterleaveLower(dd, t0, t1));
+    out[3 * s + 1] = hn::BitCast(df, hn::InterleaveUpper(dd, t0, t1));
+    out[3 * s + 2] = hn::BitCast(df, hn::InterleaveLower(dd, t2, t3));
+  }
+}
+#endif
+
+
+// Nine per-face floats of each lane's face: the columns first, first + 1,
+// ... (FaceValue), or the same floats as the rows at rows + 24 f + offset
+// (BarycentricTables::face_rows) where the target loads rows, or gathered.
+template <bool kPermute>
+HWY_INLINE void FaceValues(const float* const* column, const float* rows, VI face, VF out[9]) {
+#ifdef NORMPACK_ROW_LOADS
+  if constexpr (!kPermute) return LoadRows(rows, 24, face, out);
+#endif
+  (void)rows;
+  for (int q = 0; q < 9; ++q) out[q] = FaceValue(column[q], face, kPermute);
+}
+
 // The float filter of encode_unit (barycentric_codec.cpp). Each decision
 // is the reference's unless deferred:
 // - FIND_FACE: a cell listing one face takes it, as the reference does; else
@@ -403,8 +459,9 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
 //   lattice point's own error bound (point_error_u) added to the unit
 //   vector's.
 // kPermute: per-face values by FaceValue's permutes (AVX-512, at most 64
-// faces), else gathers; a template parameter, and the columns in locals, so
-// that the loop neither branches on it nor reloads the table pointers.
+// faces), else by FaceValues (row loads or gathers); a template parameter,
+// and the columns in locals, so that the loop neither branches on it nor
+// reloads the table pointers.
 template <bool kPermute>
 HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const float* xyz, std::size_t count,
                                              std::uint32_t* out, std::uint32_t* deferred) {
@@ -420,19 +477,17 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const VF eps_w = hn::Set(df, dflt * 24 * kUnitRoundoff * t.weight_norm_max);
   const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
   const float delta = (16 + t.point_error_u) * kUnitRoundoff;
-  constexpr bool small = kPermute;
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
   const float* columns[18];
   for (int q = 0; q < 18; ++q) columns[q] = t.columns + std::size_t{t.column_stride} * q;
-  const auto column = [&](int q) { return columns[q]; };
   // The three weights of face f (canonical slot order).
   const auto weights = [&](VI f, VF x, VF y, VF z, VF w[3]) {
+    VF c[9];
+    FaceValues<kPermute>(columns, t.face_rows, f, c);
     for (int s = 0; s < 3; ++s)
-      w[s] = hn::Add(hn::Add(hn::Mul(FaceValue(column(3 * s), f, small), x),
-                             hn::Mul(FaceValue(column(3 * s + 1), f, small), y)),
-                     hn::Mul(FaceValue(column(3 * s + 2), f, small), z));
+      w[s] = hn::Add(hn::Add(hn::Mul(c[3 * s], x), hn::Mul(c[3 * s + 1], y)), hn::Mul(c[3 * s + 2], z));
   };
   std::size_t k = 0, i = 0;
   for (; i + N <= count; i += N) {
@@ -489,7 +544,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
     const auto multi = hn::Or(hn::Or(m1, m2), mm);
     VF corner[9];
-    for (int a = 0; a < 9; ++a) corner[a] = FaceValue(column(9 + a), face, small);
+    FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
     const VF far = hn::Set(df, 1e30f);
     VF best = far, second = far;
     VI qb[3] = {izero, izero, izero};
@@ -704,8 +759,9 @@ HWY_INLINE void StoreLatticePoints(VF w0, VF w1, VF w2, const VF corner[9], MF o
 // Barycentric decode, 16 lanes on AVX-512: BarycentricCodec::decode_valid
 // (the same float operations in the same order) for valid codes; invalid
 // ones are deferred. kPermute: faces by FaceValue's permutes (AVX-512, at
-// most 64 faces), else by gathers; a template parameter, and the columns in
-// locals, so that the loop has no branch and reloads nothing.
+// most 64 faces), else by FaceValues (row loads or gathers); a template
+// parameter, and the columns in locals, so that the loop has no branch and
+// reloads nothing.
 template <bool kPermute>
 HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const std::uint32_t* codes,
                                              std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
@@ -731,7 +787,7 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
     const VF wi = hn::ConvertTo(df, ci), wj = hn::ConvertTo(df, cj),
              wk = hn::ConvertTo(df, hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj)));
     VF corner[9];
-    for (int q = 0; q < 9; ++q) corner[q] = FaceValue(column[q], safe, kPermute);
+    FaceValues<kPermute>(column, t.face_rows + 12, safe, corner);
     const MF ok = hn::RebindMask(df, valid);
     StoreLatticePoints(wi, wj, wk, corner, ok, xyz + 3 * i, stream);
     if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
@@ -769,32 +825,6 @@ HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
   return q;
 }
 
-#if HWY_TARGET <= HWY_AVX3
-// The nine corner coordinates of 16 lanes' records (corner q = 3 s + axis):
-// each lane's 16-byte entry loaded whole, lane 4 m + q into block m of
-// register q, then a 4 x 4 transpose inside each 128-bit block leaves x, y
-// and z in lane order. Data movement only (the same floats a gather would
-// give), and a fraction of nine 16-lane gathers' cost.
-HWY_INLINE void LoadCorners(const float* corners4, VI record, VF corner[9]) {
-  alignas(64) std::int32_t r[16];
-  hn::Store(record, DI32F(), r);
-  for (int s = 0; s < 3; ++s) {
-    __m512 g[4];
-    for (int q = 0; q < 4; ++q) {
-      const auto entry = [&](int m) { return _mm_loadu_ps(corners4 + 12 * static_cast<std::size_t>(r[4 * m + q]) + 4 * s); };
-      __m512 v = _mm512_castps128_ps512(entry(0));
-      v = _mm512_insertf32x4(v, entry(1), 1);
-      v = _mm512_insertf32x4(v, entry(2), 2);
-      g[q] = _mm512_insertf32x4(v, entry(3), 3);
-    }
-    const __m512 t0 = _mm512_unpacklo_ps(g[0], g[1]), t1 = _mm512_unpacklo_ps(g[2], g[3]);
-    const __m512 t2 = _mm512_unpackhi_ps(g[0], g[1]), t3 = _mm512_unpackhi_ps(g[2], g[3]);
-    corner[3 * s] = VF{_mm512_shuffle_ps(t0, t1, _MM_SHUFFLE(1, 0, 1, 0))};
-    corner[3 * s + 1] = VF{_mm512_shuffle_ps(t0, t1, _MM_SHUFFLE(3, 2, 3, 2))};
-    corner[3 * s + 2] = VF{_mm512_shuffle_ps(t2, t3, _MM_SHUFFLE(1, 0, 1, 0))};
-  }
-}
-#endif
 
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
 // in paper_simd.hpp, then the barycentric float decode); invalid codes are
@@ -831,8 +861,8 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     const VI wc = hn::IfThenElseZero(is_face, kk);
     const VF fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
     VF corner[9];
-#if HWY_TARGET <= HWY_AVX3
-    LoadCorners(t.corners4, record, corner);
+#ifdef NORMPACK_ROW_LOADS
+    LoadRows(t.corners4, 12, record, corner);
     (void)column;
 #else
     for (int q = 0; q < 9; ++q) corner[q] = hn::GatherIndex(df, column[q], record);

@@ -69,6 +69,10 @@ struct BarycentricTables {
   // same memory; set even where the filter does not apply): decode reads
   // corner s, axis a at float_corners + (3 s + a) * column_stride.
   const float* float_corners = nullptr;
+  // The same per-face floats as 16-byte rows (x, y, z, 0), for targets that
+  // load a lane's rows whole instead of gathering: face f's weight vector s
+  // at face_rows + 24 f + 4 s, its corner s at face_rows + 24 f + 12 + 4 s.
+  const float* face_rows = nullptr;
   float weight_norm_max = 0, point_error_u = 0;
 };
 
@@ -89,7 +93,7 @@ struct DenseTables {
   const float* records = nullptr;
   std::uint32_t record_stride = 0;
   // The same corners as 16-byte entries: record r's corner s at
-  // corners4 + 12 r + 4 s, (x, y, z, 0) (AVX-512 loads them whole).
+  // corners4 + 12 r + 4 s, (x, y, z, 0) (loaded whole, as face_rows are).
   const float* corners4 = nullptr;
   const std::uint32_t* unrank = nullptr;
 };
