@@ -306,8 +306,8 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
 // Subdivision decode: on AVX-512, 16 codes at a time: their 16-byte table
 // entries loaded four to a register, packed by three two-source permutes
 // into 48 contiguous floats, written by three full stores (instead of 16
-// overlapping ones). Elsewhere, and for invalid codes, the caller's scalar
-// copy loop.
+// overlapping ones); on AVX2 the same with 8 codes and 24 floats. Elsewhere,
+// and for invalid codes, the caller's scalar copy loop.
 std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const std::uint32_t* codes,
                                   std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
   std::size_t i = 0, k = 0;
@@ -351,6 +351,45 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
       _mm512_stream_ps(xyz + 3 * i, o0), _mm512_stream_ps(xyz + 3 * i + 16, o1), _mm512_stream_ps(xyz + 3 * i + 32, o2);
     } else {
       _mm512_storeu_ps(xyz + 3 * i, o0), _mm512_storeu_ps(xyz + 3 * i + 16, o1), _mm512_storeu_ps(xyz + 3 * i + 32, o2);
+    }
+  }
+  if (stream) hwy::FlushStream();
+#elif HWY_TARGET == HWY_AVX2
+  // Eight codes: entries two to a register (g[q] holds normals 2q and
+  // 2q + 1), each output vector two one-source permutes and a blend. Only
+  // when streaming: into the caches, the overlapping 16-byte copies of the
+  // scalar loop were faster (on Zen 3: 500 against 400 M/s at 1 M codes;
+  // streaming 10 M, 560 against 500).
+  stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 32 == 0;
+  const std::size_t wide = stream ? count : 0;
+  const __m256i a0 = _mm256_setr_epi32(0, 1, 2, 4, 5, 6, 0, 0), b0 = _mm256_setr_epi32(0, 0, 0, 0, 0, 0, 0, 1);
+  const __m256i a1 = _mm256_setr_epi32(2, 4, 5, 6, 0, 0, 0, 0), b1 = _mm256_setr_epi32(0, 0, 0, 0, 0, 1, 2, 4);
+  const __m256i a2 = _mm256_setr_epi32(5, 6, 0, 0, 0, 0, 0, 0), b2 = _mm256_setr_epi32(0, 0, 0, 1, 2, 4, 5, 6);
+  const __m256i bias = _mm256_set1_epi32(INT32_MIN), limit = _mm256_set1_epi32(static_cast<std::int32_t>(size ^ 0x80000000u));
+  constexpr std::size_t kAhead = 128;
+  for (; i + 8 <= wide; i += 8) {
+    // Unsigned c < size, as a signed compare of both biased by 2^31.
+    const __m256i c = _mm256_xor_si256(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(codes + i)), bias);
+    if (_mm256_movemask_epi8(_mm256_cmpgt_epi32(limit, c)) != -1) {
+      for (std::size_t l = 0; l < 8; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
+      continue;
+    }
+    if (i + kAhead + 8 <= count)
+      for (std::size_t l = 0; l < 8; ++l) {
+        const std::uint32_t a = codes[i + kAhead + l];
+        if (a < size) hwy::Prefetch(table + 3 * std::size_t{a});
+      }
+    __m256 g[4];
+    for (int q = 0; q < 4; ++q)
+      g[q] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + 3 * std::size_t{codes[i + 2 * q]})),
+                                  _mm_loadu_ps(table + 3 * std::size_t{codes[i + 2 * q + 1]}), 1);
+    const __m256 o0 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[0], a0), _mm256_permutevar8x32_ps(g[1], b0), 0xC0);
+    const __m256 o1 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[1], a1), _mm256_permutevar8x32_ps(g[2], b1), 0xF0);
+    const __m256 o2 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[2], a2), _mm256_permutevar8x32_ps(g[3], b2), 0xFC);
+    if (stream) {
+      _mm256_stream_ps(xyz + 3 * i, o0), _mm256_stream_ps(xyz + 3 * i + 8, o1), _mm256_stream_ps(xyz + 3 * i + 16, o2);
+    } else {
+      _mm256_storeu_ps(xyz + 3 * i, o0), _mm256_storeu_ps(xyz + 3 * i + 8, o1), _mm256_storeu_ps(xyz + 3 * i + 16, o2);
     }
   }
   if (stream) hwy::FlushStream();
