@@ -21,6 +21,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "huge_page_allocator.hpp"
 #include "normpack/polyhedron.hpp"
 
 namespace normpack {
@@ -67,7 +68,9 @@ class FaceLocator {
 // Candidate lists per cell, compressed: cell c lists items[offsets[c]] ..
 // items[offsets[c + 1] - 1], ascending. Every list is non-empty.
 struct CellLists {
-  std::vector<std::uint32_t> offsets, items;
+  // Huge pages when large: the subdivision codec's lists reach 250 MB at 24
+  // bits, read at random (huge_page_allocator.hpp).
+  HugePageVector<std::uint32_t> offsets, items;
   std::size_t max_count() const {
     std::size_t m = 0;
     for (std::size_t c = 0; c + 1 < offsets.size(); ++c) m = std::max<std::size_t>(m, offsets[c + 1] - offsets[c]);

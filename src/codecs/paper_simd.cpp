@@ -271,33 +271,60 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
       i += m;
     }
   }
-  for (; i + N <= count; i += N) {
-    VF x, y, z;
-    MF defer;
-    const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
-    NormalizeF(x, y, z);
-    const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
-    const VI first = hn::GatherIndex(di, offsets, cell);
-    const VI n = hn::Sub(hn::GatherIndex(di, offsets, hn::Add(cell, hn::Set(di, 1))), first);
-    const VI last = hn::Sub(n, hn::Set(di, 1));
-    const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
-    VF best = far, second = far;
-    VI code = hn::Zero(di);
-    for (std::int32_t c = 0; c < most; ++c) {
-      const VI cv = hn::Set(di, c);
-      const VI v = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, last)));
-      const VI at = hn::Add(hn::ShiftLeft<1>(v), v);
-      const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, vtx, at), hn::GatherIndex(df, vtx + 1, at),
-                            hn::GatherIndex(df, vtx + 2, at));
-      const MF live = hn::RebindMask(df, hn::Lt(cv, n));
-      const MF better = hn::And(live, hn::Lt(d2, best));
-      second = hn::IfThenElse(better, best, hn::IfThenElse(hn::And(live, hn::Lt(d2, second)), d2, second));
-      best = hn::IfThenElse(better, d2, best);
-      code = hn::IfThenElse(hn::RebindMask(di, better), v, code);
+  // The lists, when they are too long or too many for slots (24 bits: a
+  // 25 MB offset grid, lists of about 8 in a 200 MB vertex table, so that
+  // every normal touches several lines nothing has cached). In chunks, by
+  // passes: cells, then their offsets, then their lists, then the vertices,
+  // each pass prefetching what the next reads, so that the misses of a
+  // whole chunk overlap instead of stalling one vector at a time.
+  const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
+  constexpr std::size_t kChunk = 128;
+  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
+  HWY_ALIGN std::int32_t cells[kChunk], early[kChunk], firsts[kChunk], counts[kChunk];
+  while (i + N <= count) {
+    const std::size_t m = std::min(kChunk, (count - i) / N * N);
+    for (std::size_t a = 0; a < m; a += N) {
+      VF x, y, z;
+      MF defer;
+      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
+      NormalizeF(x, y, z);
+      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+      hn::Store(cell, di, cells + a);
+      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
+      for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(offsets + cells[a + l]);
     }
-    defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
-    hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i));
-    k = DeferF(df, defer, i, deferred, k);
+    for (std::size_t a = 0; a < m; ++a) {
+      firsts[a] = offsets[cells[a]];
+      counts[a] = offsets[cells[a] + 1] - firsts[a];
+      hwy::Prefetch(items + firsts[a]);
+    }
+    for (std::size_t a = 0; a < m; ++a)
+      for (std::int32_t c = 0; c < counts[a]; ++c) hwy::Prefetch(vtx + 3 * static_cast<std::size_t>(items[firsts[a] + c]));
+    for (std::size_t a = 0; a < m; a += N) {
+      const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+      MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
+      const VI first = hn::Load(di, firsts + a), n = hn::Load(di, counts + a);
+      const VI last = hn::Sub(n, hn::Set(di, 1));
+      const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
+      VF best = far, second = far;
+      VI code = hn::Zero(di);
+      for (std::int32_t c = 0; c < most; ++c) {
+        const VI cv = hn::Set(di, c);
+        const VI v = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, last)));
+        const VI at = hn::Add(hn::ShiftLeft<1>(v), v);
+        const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, vtx, at), hn::GatherIndex(df, vtx + 1, at),
+                              hn::GatherIndex(df, vtx + 2, at));
+        const MF live = hn::RebindMask(df, hn::Lt(cv, n));
+        const MF better = hn::And(live, hn::Lt(d2, best));
+        second = hn::IfThenElse(better, best, hn::IfThenElse(hn::And(live, hn::Lt(d2, second)), d2, second));
+        best = hn::IfThenElse(better, d2, best);
+        code = hn::IfThenElse(hn::RebindMask(di, better), v, code);
+      }
+      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
+      hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
+      k = DeferF(df, defer, i + a, deferred, k);
+    }
+    i += m;
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;

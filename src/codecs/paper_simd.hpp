@@ -23,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "huge_page_allocator.hpp"
 #include "normpack/codec.hpp"
 
 namespace normpack::simd {
@@ -213,9 +214,11 @@ void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t coun
 
 // A table of directions as lookup_decode reads it: x, y, z of each as
 // floats (to_float3, so the default decode_valid's bits), then one float of
-// padding, which the last entry's 16-byte copy reads.
-inline std::vector<float> lookup_table(const std::vector<Vec3>& directions) {
-  std::vector<float> t;
+// padding, which the last entry's 16-byte copy reads. In huge pages where
+// the system has them (huge_page_allocator.hpp): at 24 bits the table is
+// 190 MB and every code a random lookup in it.
+inline HugePageVector<float> lookup_table(const std::vector<Vec3>& directions) {
+  HugePageVector<float> t;
   t.reserve(3 * directions.size() + 1);
   for (const Vec3& v : directions) {
     const Float3 f = to_float3(v);
@@ -226,7 +229,7 @@ inline std::vector<float> lookup_table(const std::vector<Vec3>& directions) {
 }
 
 // decode_strided of a codec whose decode is one table lookup.
-inline void lookup_decode_blocks(const Codec& codec, const std::vector<float>& table, const std::uint32_t* in,
+inline void lookup_decode_blocks(const Codec& codec, const HugePageVector<float>& table, const std::uint32_t* in,
                                  std::size_t count, std::byte* out, std::size_t stride, DecodeReport& report,
                                  bool streaming) {
   const auto size = static_cast<std::uint32_t>(table.size() / 3);

@@ -288,7 +288,7 @@ class SubdivisionCodec final : public Codec {
   }
 
   SubdivisionMesh mesh_;
-  std::vector<float> table_;  // the vertices as floats (simd::lookup_table)
+  HugePageVector<float> table_;  // the vertices as floats (simd::lookup_table)
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;

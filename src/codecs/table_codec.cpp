@@ -117,7 +117,7 @@ class TableCodec final : public Codec {
   static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
   std::unique_ptr<Codec> start_;
   std::vector<Vec3> table_;
-  std::vector<float> floats_;  // the directions as floats (simd::lookup_table)
+  HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
   std::vector<std::uint32_t> offsets_, neighbours_;
   double bound_ = 0;
 };
