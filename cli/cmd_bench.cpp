@@ -10,8 +10,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <random>
+#include <string>
 
+#include "codecs/paper_simd.hpp"
 #include "command.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"
@@ -32,6 +35,21 @@ struct Row {
 };
 
 using Clock = std::chrono::steady_clock;
+
+// The processor, as the kernel names it (Linux; "unknown" elsewhere): the
+// figures mean little without it, and the SIMD target beside it.
+std::string cpu_name() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, model = "unknown", family, number;
+  const auto value = [&] { return line.substr(line.find(':') + 2); };
+  while (std::getline(in, line) && line.find(':') != std::string::npos) {
+    if (line.rfind("model name", 0) == 0) model = value();
+    else if (line.rfind("cpu family", 0) == 0) family = value();
+    else if (line.rfind("model\t", 0) == 0) number = value();
+  }
+  if (!family.empty() && !number.empty()) model += " (family " + family + ", model " + number + ")";
+  return model;
+}
 
 // Best of `reps` timings of f(), in seconds.
 template <class F>
@@ -236,12 +254,14 @@ void add_bench_command(CLI::App& app) {
                        {"threads", effective},
                        {"encode_mps", r.encode_mps},
                        {"decode_mps", r.decode_mps},
-                       {"max_error_deg", r.max_error_deg}});
+                       {"max_error_deg", r.max_error_deg},
+                       {"simd_target", simd::current_target_name()}});
       print_json(out);
       return;
     }
     std::printf("%zu random unit normals, %u bits, %u thread%s (M normals/s; x = ratio to meshoptimizer)\n", count,
                 bits, effective, effective == 1 ? "" : "s");
+    std::printf("CPU: %s; SIMD target: %s\n", cpu_name().c_str(), simd::current_target_name().c_str());
     std::printf("%-34s %10s %7s %10s %7s %12s\n", "codec", "encode", "x", "decode", "x", "max err deg");
     for (const Row& r : rows) {
       std::printf("%-34s %10.1f %7.2f %10.1f %7.2f %12.5f\n", r.codec.c_str(), r.encode_mps,

@@ -449,3 +449,37 @@ TEST(CliTool, InfoAndVerifyReportTheCodecAndSizes) {
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("OK"), std::string::npos) << r.out;
 }
+
+// `normpack bench --json`: one object per codec with the keys the issue
+// names, positive speeds, the SIMD target that ran, meshoptimizer's and
+// Draco's rows beside normpack's, and every normpack codec's measured error
+// within its certified bound (plus the float round trip's allowance).
+TEST(CliTool, BenchJsonHasEveryKeyAndErrorsWithinTheBounds) {
+  const CliRun r = run("bench --bits 12 --count 20000 --reps 1 --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json rows = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(rows.is_array());
+  bool meshopt = false, draco = false, normpack_rows = false;
+  for (const nlohmann::json& row : rows) {
+    for (const char* key : {"codec", "bits", "threads", "encode_mps", "decode_mps", "max_error_deg", "simd_target"})
+      ASSERT_TRUE(row.contains(key)) << key << " in " << row.dump();
+    const std::string name = row["codec"];
+    EXPECT_EQ(row["bits"].get<unsigned>(), 12u) << name;
+    EXPECT_GE(row["threads"].get<unsigned>(), 1u) << name;
+    EXPECT_GT(row["encode_mps"].get<double>(), 0) << name;
+    EXPECT_GT(row["decode_mps"].get<double>(), 0) << name;
+    EXPECT_FALSE(row["simd_target"].get<std::string>().empty()) << name;
+    meshopt = meshopt || name.rfind("meshoptimizer", 0) == 0;
+    draco = draco || name.rfind("draco", 0) == 0;
+    const auto colon = name.find(':'), last = name.rfind(':');
+    if (colon == std::string::npos || colon == last) continue;  // the comparison coders: method:bits
+    normpack_rows = true;
+    const auto codec = make_codec({name.substr(0, colon), name.substr(colon + 1, last - colon - 1),
+                                   static_cast<unsigned>(std::stoul(name.substr(last + 1)))});
+    EXPECT_LE(row["max_error_deg"].get<double>(), degrees(codec->error_bound() + codec->float_allowance()) + 1e-9)
+        << name;
+  }
+  EXPECT_TRUE(meshopt);
+  EXPECT_TRUE(draco);
+  EXPECT_TRUE(normpack_rows);
+}
