@@ -11,21 +11,22 @@
 // arithmetic). The base names the lattice the table grew from and whose
 // encoder starts the search; its vertices do not enter the directions.
 //
-// Encoding is exactly nearest: the dense lattice-115 encoder gives a start
-// (the moved point of the same code is near), then a greedy walk over the
-// neighbours in the table's convex hull (its spherical Delaunay
-// triangulation) moves to any closer point while there is one. On a
-// Delaunay triangulation a point with no closer neighbour is the nearest of
-// all: its Voronoi cell is bounded by its Delaunay neighbours alone.
-// The bound is Theorem 1 over that hull (what certify_directions computes on
-// the same table; tests/test_table_codec.cpp checks that they agree).
+// Encoding is exactly nearest, by the grid search of nearest_grid.hpp (the
+// same as the subdivision codec's, and its SIMD kernel), over candidate
+// lists gathered from a coarse bucketing of the directions.
+// The bound is Theorem 1 over the table's convex hull (its spherical
+// Delaunay triangulation; what certify_directions computes on the same
+// table; tests/test_table_codec.cpp checks that they agree). Every
+// direction is within that bound of its nearest code, which the grid takes
+// as its covering radius.
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <vector>
 
 #include "codecs/factories.hpp"
+#include "codecs/nearest_grid.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/hull.hpp"
@@ -41,23 +42,17 @@ static_assert(std::size(kLattice115Bits16) == 65536);
 class TableCodec final : public Codec {
  public:
   TableCodec(std::string base, unsigned bits, std::span<const std::uint64_t> words)
-      : Codec("table", base, bits, words.size()), start_(make_dense_barycentric_codec({"dense-barycentric", base, bits})) {
+      : Codec("table", base, bits, words.size()) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
     floats_ = simd::lookup_table(table_);
-    // Delaunay neighbours from the hull's triangles (each edge seen twice),
-    // and Theorem 1 over the same triangles.
+    // Theorem 1 over the hull's triangles, each code a vertex of one.
     const auto loops = convex_hull(table_, HullFacets::triangulated);
-    offsets_.assign(table_.size() + 1, 0);
-    for (const auto& l : loops)
-      for (std::uint32_t i : l) ++offsets_[i + 1];
-    for (std::size_t i = 1; i < offsets_.size(); ++i) offsets_[i] += offsets_[i - 1];
-    neighbours_.resize(offsets_.back());
-    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    std::vector<bool> on_hull(table_.size());
     double s2 = 0;
     bool inside = true;
     for (const auto& l : loops) {
-      for (std::size_t k = 0; k < l.size(); ++k) neighbours_[fill[l[k]]++] = l[(k + 1) % l.size()];
+      for (std::uint32_t i : l) on_hull[i] = true;
       const Vec3 a = table_[l[0]], b = table_[l[1]], c = table_[l[2]];
       const Vec3 n = cross(b - a, c - a);
       if (dot(n, n) == 0) continue;  // a degenerate sliver of Qhull's triangulation
@@ -65,10 +60,11 @@ class TableCodec final : public Codec {
       s2 = std::max(s2, sin2_circumradius(a, b, c));
     }
     for (std::size_t i = 0; i < table_.size(); ++i)
-      if (offsets_[i] == offsets_[i + 1])
+      if (!on_hull[i])
         throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
     if (!inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
     bound_ = certified_angle_from_sin2(s2);
+    nearest_.emplace(table_, floats_, bound_, bucketed_near_query(table_));
   }
 
   double error_bound() const override { return bound_; }
@@ -76,21 +72,19 @@ class TableCodec final : public Codec {
   bool is_valid(std::uint32_t code) const override { return code < table_.size(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
-  std::uint32_t encode_unit(Vec3 n) const override { return walk(n, start_->encode_unit(n)); }
+  // The scalar reference of the SIMD kernel (paper_simd.cpp).
+  std::uint32_t encode_unit(Vec3 n) const override { return nearest_->nearest(n); }
 
  protected:
-  // The starts from the dense codec's batch encode (its SIMD kernels give
-  // its encode_unit's codes, and its report), then each item's walk.
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
-    const EncodeReport starts = start_->encode(StridedFloat3{in, stride, count}, std::span<std::uint32_t>(out, count));
-    report.invalid_count += starts.invalid_count;
-    report.first_invalid = std::min(report.first_invalid, starts.first_invalid);
-    for (std::size_t i = 0; i < count; ++i) {
-      Float3 f;
-      std::memcpy(&f, in + i * stride, sizeof f);
-      if (const auto u = unit_direction(to_vec3(f))) out[i] = walk(*u, out[i]);
-    }
+    const simd::SubdivisionTables t = nearest_->tables();
+    simd::encode_blocks(
+        in, stride, count, out, report,
+        [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+          return simd::subdivision_encode(t, xyz, n, o, deferred);
+        },
+        [&](Vec3 u) { return encode_unit(u); });
   }
 
   // One lookup per code (the default decode_valid's bits).
@@ -100,26 +94,10 @@ class TableCodec final : public Codec {
   }
 
  private:
-  std::uint32_t walk(Vec3 n, std::uint32_t best) const {
-    double best_dot = dot(n, table_[best]);
-    // Each step strictly increases the dot product, so the walk ends.
-    for (std::uint32_t from = kNone; from != best;) {
-      from = best;
-      for (std::uint32_t k = offsets_[from]; k != offsets_[from + 1]; ++k) {
-        const std::uint32_t j = neighbours_[k];
-        const double d = dot(n, table_[j]);
-        if (d > best_dot) best_dot = d, best = j;
-      }
-    }
-    return best;
-  }
-
-  static constexpr std::uint32_t kNone = 0xFFFFFFFFu;
-  std::unique_ptr<Codec> start_;
   std::vector<Vec3> table_;
   HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
-  std::vector<std::uint32_t> offsets_, neighbours_;
   double bound_ = 0;
+  std::optional<NearestVertexGrid> nearest_;  // over table_ and floats_, once bound_ is known
 };
 
 }  // namespace

@@ -1,0 +1,223 @@
+// NearestVertexGrid (nearest_grid.hpp): building the candidate lists.
+#include "codecs/nearest_grid.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <memory>
+#include <numbers>
+
+#include <tbb/parallel_for.h>
+
+namespace normpack {
+namespace {
+
+inline double chord2(Vec3 n, Vec3 v) {
+  const double dx = n.x - v.x, dy = n.y - v.y, dz = n.z - v.z;
+  return (dx * dx + dy * dy) + dz * dz;
+}
+
+// Grid resolution: about four cells per vertex, at most 1024 x 1024 per cube
+// face (25 MB of offsets).
+int nearest_grid_resolution(std::size_t vertices) {
+  const double r = std::ceil(2 * std::sqrt(static_cast<double>(vertices) / 6));
+  return static_cast<int>(std::clamp(r, 4.0, 1024.0));
+}
+
+CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& vertices, double covering_radius,
+                              const NearestVertexGrid::NearQuery& near_query) {
+  constexpr int kB = 8;  // cells per block side
+  const int res = grid.resolution();
+  const int per_side = (res + kB - 1) / kB;
+  const std::size_t blocks = 6u * per_side * per_side;
+  struct BlockOut {
+    std::vector<std::uint32_t> cells, counts, items;
+  };
+  std::vector<BlockOut> outs(blocks);
+  tbb::parallel_for(std::size_t{0}, blocks, [&](std::size_t blk) {
+    const int face = static_cast<int>(blk / (per_side * per_side));
+    const int bi = static_cast<int>(blk / per_side % per_side) * kB, bj = static_cast<int>(blk % per_side) * kB;
+    const auto first = static_cast<std::uint32_t>((face * res + bi) * res + bj);
+    const CubeGrid::Shape block = grid.rect(first, kB);
+    std::vector<std::uint32_t> cells;
+    std::vector<CubeGrid::Shape> shapes;
+    double r_max = 0;
+    for (int i = bi; i < std::min(bi + kB, res); ++i)
+      for (int j = bj; j < std::min(bj + kB, res); ++j) {
+        cells.push_back(static_cast<std::uint32_t>((face * res + i) * res + j));
+        shapes.push_back(grid.shape(cells.back()));
+        r_max = std::max(r_max, shapes.back().radius);
+      }
+    // Every vertex that can be a candidate of a cell of the block: within
+    // d0 + 2r of the cell's centre, d0 <= covering_radius, and the centre
+    // within the block's radius of the block's.
+    std::vector<std::uint32_t> near;
+    near_query(block.center, block.radius + covering_radius + 2 * r_max + 2 * CubeGrid::kAngleMargin, near);
+    std::sort(near.begin(), near.end());
+    near.erase(std::unique(near.begin(), near.end()), near.end());
+
+    BlockOut& out = outs[blk];
+    out.cells = cells;
+    std::vector<double> dist(near.size());
+    std::vector<std::uint32_t> cand, prune;
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const CubeGrid::Shape& s = shapes[c];
+      // Squared chords order the vertices as their angles do; one angle
+      // per cell (the nearest) and one chord threshold replace an asin per
+      // vertex. The threshold is rounded up by far more than its rounding.
+      double c0 = std::numeric_limits<double>::infinity();
+      for (std::size_t k = 0; k < near.size(); ++k) {
+        dist[k] = chord2(s.center, vertices[near[k]]);
+        c0 = std::min(c0, dist[k]);
+      }
+      const double d0 = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(c0)));
+      const double reach = d0 + 2 * s.radius + CubeGrid::kAngleMargin;
+      const double chord = 2 * std::sin(0.5 * std::min(reach, std::numbers::pi));
+      const double threshold = reach >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
+      cand.clear();
+      for (std::size_t k = 0; k < near.size(); ++k)
+        if (dist[k] <= threshold) cand.push_back(static_cast<std::uint32_t>(k));
+      // The four candidates nearest the centre prune the others.
+      prune = cand;
+      const std::size_t np = std::min<std::size_t>(4, prune.size());
+      std::partial_sort(prune.begin(), prune.begin() + np, prune.end(),
+                        [&](std::uint32_t a, std::uint32_t b) { return dist[a] < dist[b]; });
+      prune.resize(np);
+      std::uint32_t kept = 0;
+      for (const std::uint32_t k : cand) {
+        const Vec3 v = vertices[near[k]];
+        bool beaten = false;
+        for (const std::uint32_t p : prune) {
+          if (p == k) continue;
+          const Vec3 w = vertices[near[p]];
+          bool all = true;
+          for (const Vec3& q : s.corner) all = all && dot(q, w) - dot(q, v) > 1e-12;
+          if (all) {
+            beaten = true;
+            break;
+          }
+        }
+        if (!beaten) out.items.push_back(near[k]), ++kept;
+      }
+      out.counts.push_back(kept);
+    }
+  });
+
+  CellLists lists;
+  lists.offsets.assign(grid.cells() + 1, 0);
+  std::vector<const std::uint32_t*> where(grid.cells());
+  for (const BlockOut& b : outs) {
+    const std::uint32_t* p = b.items.data();
+    for (std::size_t c = 0; c < b.cells.size(); ++c) {
+      lists.offsets[b.cells[c] + 1] = b.counts[c];
+      where[b.cells[c]] = p;
+      p += b.counts[c];
+    }
+  }
+  for (std::uint32_t c = 0; c < grid.cells(); ++c) lists.offsets[c + 1] += lists.offsets[c];
+  lists.items.resize(lists.offsets.back());
+  for (std::uint32_t c = 0; c < grid.cells(); ++c)
+    std::copy(where[c], where[c] + (lists.offsets[c + 1] - lists.offsets[c]), lists.items.begin() + lists.offsets[c]);
+  return lists;
+}
+
+}  // namespace
+
+NearestVertexGrid::NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
+                                     double covering_radius, NearQuery near)
+    : vertices_(vertices),
+      floats_(floats),
+      covering_radius_(covering_radius + CubeGrid::kAngleMargin),
+      near_(std::move(near)),
+      grid_(nearest_grid_resolution(vertices.size())) {}
+
+const CellLists& NearestVertexGrid::lists() const {
+  std::call_once(built_, [&] { build(); });
+  return lists_;
+}
+
+std::uint32_t NearestVertexGrid::nearest(Vec3 n) const {
+  const CellLists& lists = this->lists();
+  const std::uint32_t c = grid_.cell(n);
+  const std::uint32_t b = lists.offsets[c], e = lists.offsets[c + 1];
+  std::uint32_t best = lists.items[b];
+  double best_d = chord2(n, vertices_[best]);
+  for (std::uint32_t k = b + 1; k < e; ++k) {
+    const double d = chord2(n, vertices_[lists.items[k]]);
+    if (d < best_d) best_d = d, best = lists.items[k];
+  }
+  return best;
+}
+
+void NearestVertexGrid::build() const {
+  lists_ = build_nearest_lists(grid_, vertices_, covering_radius_, near_);
+  // The slot layout when it pays: at most 64 MB, and lists longer than the
+  // slots in under 1% of the cells (they defer to the reference).
+  const std::size_t cells = grid_.cells();
+  std::size_t over = 0;
+  for (std::size_t c = 0; c < cells; ++c) over += lists_.offsets[c + 1] - lists_.offsets[c] > simd::kSlots;
+  if (cells * 64 > (std::size_t{64} << 20) || over * 100 > cells) return;
+  slots_.assign(cells * 4 * simd::kSlots, 4.0f);  // 64-byte aligned (HugePageAllocator)
+  for (std::size_t c = 0; c < cells; ++c) {
+    float* line = slots_.data() + c * 4 * simd::kSlots;
+    const std::uint32_t b = lists_.offsets[c], e = lists_.offsets[c + 1];
+    if (e - b > simd::kSlots) {
+      line[0] = std::numeric_limits<float>::quiet_NaN();
+      continue;
+    }
+    for (std::uint32_t s = 0; s < e - b; ++s) {
+      const std::uint32_t v = lists_.items[b + s];
+      std::memcpy(line + 4 * s, &floats_[3 * std::size_t{v}], 3 * sizeof(float));
+      std::memcpy(line + 4 * s + 3, &v, sizeof v);
+    }
+  }
+}
+
+simd::SubdivisionTables NearestVertexGrid::tables() const {
+  const CellLists& lists = this->lists();
+  simd::SubdivisionTables t;
+  t.vertices = &vertices_[0].x;
+  t.floats = floats_.data();
+  t.vertex_count = static_cast<std::uint32_t>(vertices_.size());
+  t.resolution = grid_.resolution();
+  t.offsets = lists.offsets.data();
+  t.items = lists.items.data();
+  t.slots = slots_.empty() ? nullptr : slots_.data();
+  return t;
+}
+
+NearestVertexGrid::NearQuery bucketed_near_query(const std::vector<Vec3>& vertices) {
+  // About 32 vertices a bucket.
+  const auto coarse = std::make_shared<CubeGrid>(
+      static_cast<int>(std::clamp(std::ceil(std::sqrt(static_cast<double>(vertices.size()) / 6 / 32)), 1.0, 256.0)));
+  const auto buckets = std::make_shared<CellLists>();
+  std::vector<std::uint32_t> cell(vertices.size());
+  buckets->offsets.assign(coarse->cells() + 1, 0);
+  for (std::size_t i = 0; i < vertices.size(); ++i) ++buckets->offsets[(cell[i] = coarse->cell(vertices[i])) + 1];
+  for (std::uint32_t c = 0; c < coarse->cells(); ++c) buckets->offsets[c + 1] += buckets->offsets[c];
+  buckets->items.resize(vertices.size());
+  std::vector<std::uint32_t> fill(buckets->offsets.begin(), buckets->offsets.end() - 1);
+  for (std::size_t i = 0; i < vertices.size(); ++i) buckets->items[fill[cell[i]]++] = static_cast<std::uint32_t>(i);
+  auto centers = std::make_shared<std::vector<Vec3>>();
+  double reach = 0;  // the largest bucket cap
+  for (std::uint32_t c = 0; c < coarse->cells(); ++c) {
+    const CubeGrid::Shape s = coarse->shape(c);
+    centers->push_back(s.center);
+    reach = std::max(reach, s.radius);
+  }
+  // A vertex lies in its (widened) bucket cell, so within the cell's cap:
+  // one within `radius` of the query's centre puts the bucket's centre
+  // within radius + reach, a dot product above cos(radius + reach) (less a
+  // margin for its rounding).
+  return [buckets, centers, reach](Vec3 center, double radius, std::vector<std::uint32_t>& out) {
+    const double limit = radius + reach + CubeGrid::kAngleMargin;
+    const double least = limit >= std::numbers::pi ? -2.0 : std::cos(limit) - 1e-12;
+    for (std::uint32_t c = 0; c < centers->size(); ++c) {
+      if (dot(center, (*centers)[c]) < least) continue;
+      out.insert(out.end(), buckets->items.begin() + buckets->offsets[c], buckets->items.begin() + buckets->offsets[c + 1]);
+    }
+  };
+}
+
+}  // namespace normpack

@@ -1,0 +1,76 @@
+// Exact nearest-vertex search over a fixed set of unit vectors, in O(1):
+// the subdivision codec's encoder, and the table codec's.
+//
+// A cube-map grid (find_face.hpp) lists, for each cell, every vertex that
+// can be nearest to some point of the cell; nearest() is the cell lookup
+// and the comparison of squared chords |n - v|^2 (in double) among its few
+// candidates. The lists are complete: for x in a cell with centre c and cap
+// radius r, and w0 the vertex nearest c, x's nearest vertex w has
+// angle(c, w) <= angle(c, w0) + 2r (triangle inequality), and every vertex
+// within that is listed except those a listed vertex w beats at all four
+// corners of the cell by a margin (x . (w - v) > 1e-12 there, hence in the
+// whole cell, which is their convex hull): v is then farther than w from
+// every point of the cell, by more than the double rounding of the
+// comparison. So nearest() is the argmin of the computed squared chord over
+// all vertices (the first listed, on an exact tie).
+//
+// The SIMD kernel (paper_simd.cpp, subdivision_encode) decides in float and
+// hands every lane whose decision its rounding could have changed to the
+// reference, so its batches give nearest()'s codes. Where every list has at
+// most 4 candidates (16 bits and below, about), the lists are also laid out
+// as one 64-byte line per cell, fetched ahead of use.
+//
+// Built on first use (O(cells x candidates): about 0.1 s for 2^16 vertices,
+// seconds for 2^24), then immutable; thread-safe.
+#pragma once
+
+#include <cstdint>
+#include <functional>
+#include <mutex>
+#include <vector>
+
+#include "codecs/find_face.hpp"
+#include "codecs/paper_simd.hpp"
+#include "huge_page_allocator.hpp"
+#include "normpack/vec3.hpp"
+
+namespace normpack {
+
+class NearestVertexGrid {
+ public:
+  // Appends every vertex within angle `radius` of unit `center` to `out`
+  // (more may be appended: each is measured again).
+  using NearQuery = std::function<void(Vec3 center, double radius, std::vector<std::uint32_t>& out)>;
+
+  // `vertices` (unit) and `floats` (simd::lookup_table(vertices)) must
+  // outlive the grid, unmoved. Every direction lies within angle
+  // `covering_radius` of some vertex.
+  NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats, double covering_radius,
+                    NearQuery near);
+
+  // The nearest vertex of unit n, as above.
+  std::uint32_t nearest(Vec3 n) const;
+
+  // What the SIMD kernel reads.
+  simd::SubdivisionTables tables() const;
+
+ private:
+  const CellLists& lists() const;
+  void build() const;
+
+  const std::vector<Vec3>& vertices_;
+  const HugePageVector<float>& floats_;
+  double covering_radius_;
+  NearQuery near_;
+  CubeGrid grid_;
+  mutable std::once_flag built_;
+  mutable CellLists lists_;
+  mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
+};
+
+// A NearQuery for any vertex set: the vertices bucketed by the cells of a
+// coarse cube-map grid, and every bucket whose cap reaches the query's
+// visited. `vertices` must outlive the query.
+NearestVertexGrid::NearQuery bucketed_near_query(const std::vector<Vec3>& vertices);
+
+}  // namespace normpack
