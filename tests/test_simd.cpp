@@ -1,5 +1,5 @@
-// The batch paths of the paper's two codecs, the dense-barycentric and the
-// table codec against their scalar reference,
+// The batch paths of the paper's two codecs, the dense-barycentric, table
+// and geodesic codecs against their scalar reference,
 // bit for bit: every SIMD target this binary holds (and the CPU runs), the
 // threaded path, the structure-of-arrays and snorm16 layouts; on random and
 // adversarial inputs at several budgets. Also: the subdivision encoder's
@@ -35,7 +35,7 @@ const Config kConfigs[] = {
     {"barycentric", "octahedron", 10},  {"barycentric", "icosahedron", 20}, {"barycentric", "tetrahedron", 14},
     {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
     {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
-    {"table", "lattice-115", 16},
+    {"table", "lattice-115", 16},             {"geodesic", "covering-34", 16},
 };
 
 Float3 jiggle(Vec3 v, std::mt19937_64& rng) {

@@ -6,22 +6,24 @@
 // of its lattice triangles (its Voronoi vertices), which lowers the largest
 // empty cap around it. The code is the table index; decoding is a lookup.
 //
-// Encoding is nearest-code: the dense lattice cell gives a start, then a
-// greedy walk over lattice neighbours moves to any closer point until none is
-// closer. When the certificate finds the lattice triangulation convex it is
-// the convex hull, i.e. the spherical Delaunay triangulation, of the table,
-// and on a Delaunay triangulation a point with no closer neighbour is the
-// nearest of all: the encoder is then exactly nearest (encodes_nearest()).
-// The bound is certify_lattice over the table itself.
+// Encoding is exactly nearest, by the grid search of nearest_grid.hpp (the
+// subdivision and table codecs', with their SIMD kernel), over lists from a
+// coarse bucketing of the table. The bound is certify_lattice over the table
+// itself: what a greedy walk over lattice neighbours from the dense lattice
+// cell can err by, so at least the table's covering radius, which the grid
+// takes; the nearest code is never farther than the walk's.
 #include <algorithm>
 #include <cmath>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
 
 #include "codecs/factories.hpp"
 #include "codecs/lattice_certificate.hpp"
+#include "codecs/nearest_grid.hpp"
+#include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/dense.hpp"
 
@@ -46,42 +48,33 @@ class GeodesicCodec final : public Codec {
     tbb::parallel_for(std::uint64_t{0}, unique_normals(),
                       [&](std::uint64_t c) { table_[c] = lattice_.direction(static_cast<std::uint32_t>(c)); });
     if (bits <= kRelaxBits && d >= 2) relax();
+    floats_ = simd::lookup_table(table_);
   }
 
   double error_bound() const override { return certificate().eps_max; }
-  bool encodes_nearest() const override { return certificate().convex; }
+  bool encodes_nearest() const override { return true; }
   bool is_valid(std::uint32_t code) const override { return code < unique_normals(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
-  std::uint32_t encode_unit(Vec3 n) const override {
-    LatticeWeights cand[3];
-    int count = 0;
-    const std::uint32_t f = lattice_.cell(n, cand, count);
-    std::uint32_t best = lattice_.code_of(f, cand[0]);
-    double best_dot = dot(n, table_[best]);
-    for (int c = 1; c < count; ++c) {
-      const std::uint32_t code = lattice_.code_of(f, cand[c]);
-      const double dd = dot(n, table_[code]);
-      if (dd > best_dot) best_dot = dd, best = code;
-    }
-    // Greedy walk; each step strictly increases the dot product, so it ends.
-    std::vector<std::pair<std::uint32_t, LatticeWeights>> reps;
-    for (bool moved = true; moved;) {
-      moved = false;
-      reps.clear();
-      lattice_.representations(best, reps);
-      const std::uint32_t from = best;
-      for (const auto& [g, w] : reps)
-        for (const auto& s : kSteps) {
-          const LatticeWeights q{w[0] + s[0], w[1] + s[1], w[2] + s[2]};
-          if (q[0] < 0 || q[1] < 0 || q[2] < 0) continue;
-          const std::uint32_t code = lattice_.code_of(g, q);
-          const double dd = dot(n, table_[code]);
-          if (dd > best_dot) best_dot = dd, best = code;
-        }
-      moved = best != from;
-    }
-    return best;
+  // The scalar reference of the SIMD kernel (paper_simd.cpp).
+  std::uint32_t encode_unit(Vec3 n) const override { return nearest().nearest(n); }
+
+ protected:
+  void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                      EncodeReport& report) const override {
+    const simd::SubdivisionTables t = nearest().tables();
+    simd::encode_blocks(
+        in, stride, count, out, report,
+        [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+          return simd::subdivision_encode(t, xyz, n, o, deferred);
+        },
+        [&](Vec3 u) { return encode_unit(u); });
+  }
+
+  // One lookup per code (the default decode_valid's bits).
+  void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                      DecodeReport& report, bool streaming) const override {
+    simd::lookup_decode_blocks(*this, floats_, in, count, out, stride, report, streaming);
   }
 
  private:
@@ -138,10 +131,21 @@ class GeodesicCodec final : public Codec {
     return certificate_;
   }
 
+  // Built on first use: its covering radius is the certified bound.
+  const NearestVertexGrid& nearest() const {
+    std::call_once(nearest_built_, [&] {
+      nearest_.emplace(table_, floats_, certificate().eps_max, bucketed_near_query(table_));
+    });
+    return *nearest_;
+  }
+
   DenseLattice lattice_;
   std::vector<Vec3> table_;
+  HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
+  mutable std::once_flag nearest_built_;
+  mutable std::optional<NearestVertexGrid> nearest_;
 };
 
 }  // namespace
