@@ -36,6 +36,8 @@ const Config kConfigs[] = {
     {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
     {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
     {"table", "lattice-115", 16},             {"geodesic", "covering-34", 16},
+    // The comparison methods' table decode (hull_bound_codec.hpp).
+    {"octahedral", "", 16}, {"fibonacci", "", 12}, {"healpix", "", 14}, {"cube", "", 16}, {"deering", "", 16},
 };
 
 Float3 jiggle(Vec3 v, std::mt19937_64& rng) {

@@ -8,12 +8,22 @@
 // than this figure: `normpack table3` measures by how much. Above
 // kMaxHullBits the hull does not fit in memory and error_bound() throws
 // std::domain_error.
+//
+// Batch decode: up to kMaxTableBits, the first batch of kTableBatch codes or
+// more builds a table of every code's decode_valid() (under 1 MB,
+// milliseconds; NaN for codes that are not valid), and batches then run the
+// lookup kernel of the table-index codecs (paper_simd.hpp): the same floats,
+// at the speed of one lookup instead of each method's trigonometry. Codes
+// whose entry is NaN go to the scalar path, which reports them.
 #pragma once
 
+#include <algorithm>
+#include <cmath>
 #include <mutex>
 #include <stdexcept>
 #include <string>
 
+#include "codecs/paper_simd.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/hull_certificate.hpp"
 
@@ -31,12 +41,51 @@ class HullBoundCodec : public Codec {
   bool encodes_nearest() const override { return false; }
   bool bound_covers_encoder() const override { return false; }
 
+  static constexpr unsigned kMaxTableBits = 16;
+  static constexpr std::size_t kTableBatch = 1024;
+
  protected:
   using Codec::Codec;
 
+  void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                      DecodeReport& report, bool streaming) const override {
+    if (count < kTableBatch || bits() > kMaxTableBits) return Codec::decode_strided(in, count, out, stride, report, streaming);
+    std::call_once(table_once_, [&] { build_table(); });
+    const auto size = static_cast<std::uint32_t>(table_.size() / 3);
+    simd::decode_blocks(*this, in, count, out, stride, report, streaming,
+                        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
+                          std::size_t k = simd::lookup_decode(table_.data(), size, codes, n, xyz, deferred, stream);
+                          if (!holes_) return k;
+                          // The invalid codes inside the table, in index order with the
+                          // kernel's own (codes past it), as decode_blocks reports them.
+                          const std::size_t past = k;
+                          for (std::size_t i = 0; i < n; ++i)
+                            if (codes[i] < size && std::isnan(table_[3 * std::size_t{codes[i]}]))
+                              deferred[k++] = static_cast<std::uint32_t>(i);
+                          if (past != 0 && k != past) std::inplace_merge(deferred, deferred + past, deferred + k);
+                          return k;
+                        });
+  }
+
  private:
+  // Up to the last valid code (the kernel defers every code past the table
+  // itself, so only invalid codes before it need the scan).
+  void build_table() const {
+    std::uint32_t end = std::uint32_t{1} << bits();
+    while (end > 0 && !is_valid(end - 1)) --end;
+    table_.assign(3 * std::size_t{end} + 1, 0.0f);  // one float of padding (lookup_table)
+    for (std::uint32_t c = 0; c < end; ++c) {
+      const Float3 f = is_valid(c) ? decode_valid(c) : Float3{NAN, NAN, NAN};
+      holes_ = holes_ || std::isnan(f.x);
+      table_[3 * std::size_t{c}] = f.x, table_[3 * std::size_t{c} + 1] = f.y, table_[3 * std::size_t{c} + 2] = f.z;
+    }
+  }
+
   mutable std::once_flag once_;
   mutable double bound_ = 0;
+  mutable std::once_flag table_once_;
+  mutable HugePageVector<float> table_;  // every code's float direction, NaN where invalid
+  mutable bool holes_ = false;           // whether any entry is NaN
 };
 
 // "<method> takes <lo> to <hi> bits, not <bits>"
