@@ -174,6 +174,17 @@ void NearestVertexGrid::build() const {
   }
 }
 
+void NearestVertexGrid::encode_batch(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                                     EncodeReport& report) const {
+  const simd::SubdivisionTables t = tables();
+  simd::encode_blocks(
+      in, stride, count, out, report,
+      [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+        return simd::subdivision_encode(t, xyz, n, o, deferred);
+      },
+      [&](Vec3 u) { return nearest(u); });
+}
+
 simd::SubdivisionTables NearestVertexGrid::tables() const {
   const CellLists& lists = this->lists();
   simd::SubdivisionTables t;

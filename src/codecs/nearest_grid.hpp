@@ -51,6 +51,12 @@ class NearestVertexGrid {
   // The nearest vertex of unit n, as above.
   std::uint32_t nearest(Vec3 n) const;
 
+  // nearest() of each of `count` float triples `stride` bytes apart, by the
+  // SIMD kernel and nearest() for what it defers: a codec's encode_strided
+  // when its encode_unit is nearest().
+  void encode_batch(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                    EncodeReport& report) const;
+
   // What the SIMD kernel reads.
   simd::SubdivisionTables tables() const;
 

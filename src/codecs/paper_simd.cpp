@@ -227,26 +227,31 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
   const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
   const VF far = hn::Set(df, 1e30f);
   std::size_t k = 0, i = 0;
+  // Both layouts go by passes over chunks, the first finding every lane's
+  // unit vector and cell and prefetching what the cell names (`ahead`), so
+  // that the table's cache misses overlap instead of stalling each vector
+  // in turn.
+  constexpr std::size_t kChunk = 256;
+  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
+  HWY_ALIGN std::int32_t cells[kChunk], early[kChunk];
+  const auto locate = [&](std::size_t m, auto ahead) {
+    for (std::size_t a = 0; a < m; a += N) {
+      VF x, y, z;
+      MF defer;
+      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
+      NormalizeF(x, y, z);
+      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+      hn::Store(cell, di, cells + a);
+      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
+      for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(ahead(cells[a + l]));
+    }
+  };
   if (t.slots) {
-    // Two passes over chunks: the first finds every lane's cell and
-    // prefetches its line, so that the table's cache misses (it is L3-sized)
-    // overlap instead of stalling each vector in turn.
-    constexpr std::size_t kChunk = 256;
-    HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
-    HWY_ALIGN std::int32_t cells[kChunk], early[kChunk];
+    // The slots: one line per cell (it is L3-sized at 16 bits).
     const float* slots = t.slots;
     while (i + N <= count) {
       const std::size_t m = std::min(kChunk, (count - i) / N * N);
-      for (std::size_t a = 0; a < m; a += N) {
-        VF x, y, z;
-        MF defer;
-        const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
-        NormalizeF(x, y, z);
-        hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
-        hn::Store(cell, di, cells + a);
-        hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
-        for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(slots + 16 * static_cast<std::size_t>(cells[a + l]));
-      }
+      locate(m, [&](std::int32_t cell) { return slots + 16 * static_cast<std::size_t>(cell); });
       for (std::size_t a = 0; a < m; a += N) {
         const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
         MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
@@ -272,27 +277,15 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
     }
   }
   // The lists, when they are too long or too many for slots (24 bits: a
-  // 25 MB offset grid, lists of about 8 in a 200 MB vertex table, so that
-  // every normal touches several lines nothing has cached). In chunks, by
-  // passes: cells, then their offsets, then their lists, then the vertices,
-  // each pass prefetching what the next reads, so that the misses of a
-  // whole chunk overlap instead of stalling one vector at a time.
+  // 25 MB offset grid, lists of about 8 in a 190 MB vertex table, so that
+  // every normal touches several lines nothing has cached): passes for the
+  // cells, their offsets, their lists, then the vertices, each prefetching
+  // what the next reads.
   const auto* offsets = reinterpret_cast<const std::int32_t*>(t.offsets);
-  constexpr std::size_t kChunk = 128;
-  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
-  HWY_ALIGN std::int32_t cells[kChunk], early[kChunk], firsts[kChunk], counts[kChunk];
+  HWY_ALIGN std::int32_t firsts[kChunk], counts[kChunk];
   while (i + N <= count) {
     const std::size_t m = std::min(kChunk, (count - i) / N * N);
-    for (std::size_t a = 0; a < m; a += N) {
-      VF x, y, z;
-      MF defer;
-      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
-      NormalizeF(x, y, z);
-      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
-      hn::Store(cell, di, cells + a);
-      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
-      for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(offsets + cells[a + l]);
-    }
+    locate(m, [&](std::int32_t cell) { return offsets + cell; });
     for (std::size_t a = 0; a < m; ++a) {
       firsts[a] = offsets[cells[a]];
       counts[a] = offsets[cells[a] + 1] - firsts[a];

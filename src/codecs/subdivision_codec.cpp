@@ -114,13 +114,7 @@ class SubdivisionCodec final : public Codec {
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
-    const simd::SubdivisionTables t = nearest_.tables();
-    simd::encode_blocks(
-        in, stride, count, out, report,
-        [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
-          return simd::subdivision_encode(t, xyz, n, o, deferred);
-        },
-        [&](Vec3 u) { return encode_unit(u); });
+    nearest_.encode_batch(in, stride, count, out, report);
   }
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
