@@ -68,8 +68,8 @@ class FaceLocator {
 // Candidate lists per cell, compressed: cell c lists items[offsets[c]] ..
 // items[offsets[c + 1] - 1], ascending. Every list is non-empty.
 struct CellLists {
-  // Huge pages when large: the subdivision codec's lists reach 250 MB at 24
-  // bits, read at random (huge_page_allocator.hpp).
+  // Huge pages when large: the subdivision codec's lists take about 240 MB
+  // at 24 bits, read at random (huge_page_allocator.hpp).
   HugePageVector<std::uint32_t> offsets, items;
   std::size_t max_count() const {
     std::size_t m = 0;

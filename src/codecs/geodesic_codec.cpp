@@ -15,7 +15,6 @@
 #include <algorithm>
 #include <cmath>
 #include <mutex>
-#include <optional>
 #include <stdexcept>
 
 #include <tbb/parallel_for.h>
@@ -43,7 +42,10 @@ constexpr std::int64_t kSteps[6][3] = {{1, -1, 0}, {1, 0, -1}, {0, 1, -1}, {-1, 
 class GeodesicCodec final : public Codec {
  public:
   GeodesicCodec(Polyhedron base, unsigned bits, std::uint32_t d)
-      : Codec("geodesic", base.name, bits, dense_code_count(base.faces.size(), d)), lattice_(base, d) {
+      : Codec("geodesic", base.name, bits, dense_code_count(base.faces.size(), d)),
+        lattice_(base, d),
+        nearest_(table_, floats_,
+                 [this] { return NearestVertexGrid::Source{certificate().eps_max, bucketed_near_query(table_)}; }) {
     table_.resize(unique_normals());
     tbb::parallel_for(std::uint64_t{0}, unique_normals(),
                       [&](std::uint64_t c) { table_[c] = lattice_.direction(static_cast<std::uint32_t>(c)); });
@@ -57,12 +59,12 @@ class GeodesicCodec final : public Codec {
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
   // The scalar reference of the SIMD kernel (paper_simd.cpp).
-  std::uint32_t encode_unit(Vec3 n) const override { return nearest().nearest(n); }
+  std::uint32_t encode_unit(Vec3 n) const override { return nearest_.nearest(n); }
 
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
-    nearest().encode_batch(in, stride, count, out, report);
+    nearest_.encode_batch(in, stride, count, out, report);
   }
 
   // One lookup per code (the default decode_valid's bits).
@@ -125,21 +127,12 @@ class GeodesicCodec final : public Codec {
     return certificate_;
   }
 
-  // Built on first use: its covering radius is the certified bound.
-  const NearestVertexGrid& nearest() const {
-    std::call_once(nearest_built_, [&] {
-      nearest_.emplace(table_, floats_, certificate().eps_max, bucketed_near_query(table_));
-    });
-    return *nearest_;
-  }
-
   DenseLattice lattice_;
   std::vector<Vec3> table_;
   HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
-  mutable std::once_flag nearest_built_;
-  mutable std::optional<NearestVertexGrid> nearest_;
+  NearestVertexGrid nearest_;  // over table_ and floats_, the certified bound its covering radius
 };
 
 }  // namespace

@@ -73,12 +73,12 @@ class HullBoundCodec : public Codec {
   void build_table() const {
     std::uint32_t end = std::uint32_t{1} << bits();
     while (end > 0 && !is_valid(end - 1)) --end;
-    table_.assign(3 * std::size_t{end} + 1, 0.0f);  // one float of padding (lookup_table)
-    for (std::uint32_t c = 0; c < end; ++c) {
-      const Float3 f = is_valid(c) ? decode_valid(c) : Float3{NAN, NAN, NAN};
-      holes_ = holes_ || std::isnan(f.x);
-      table_[3 * std::size_t{c}] = f.x, table_[3 * std::size_t{c} + 1] = f.y, table_[3 * std::size_t{c} + 2] = f.z;
-    }
+    table_ = simd::lookup_table(end, [&](std::size_t c) {
+      const auto code = static_cast<std::uint32_t>(c);
+      if (is_valid(code)) return decode_valid(code);
+      holes_ = true;
+      return Float3{NAN, NAN, NAN};
+    });
   }
 
   mutable std::once_flag once_;

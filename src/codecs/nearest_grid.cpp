@@ -125,12 +125,8 @@ CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& ver
 }  // namespace
 
 NearestVertexGrid::NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
-                                     double covering_radius, NearQuery near)
-    : vertices_(vertices),
-      floats_(floats),
-      covering_radius_(covering_radius + CubeGrid::kAngleMargin),
-      near_(std::move(near)),
-      grid_(nearest_grid_resolution(vertices.size())) {}
+                                     std::function<Source()> source)
+    : vertices_(vertices), floats_(floats), source_(std::move(source)), grid_(nearest_grid_resolution(vertices.size())) {}
 
 const CellLists& NearestVertexGrid::lists() const {
   std::call_once(built_, [&] { build(); });
@@ -151,7 +147,8 @@ std::uint32_t NearestVertexGrid::nearest(Vec3 n) const {
 }
 
 void NearestVertexGrid::build() const {
-  lists_ = build_nearest_lists(grid_, vertices_, covering_radius_, near_);
+  const Source source = source_();
+  lists_ = build_nearest_lists(grid_, vertices_, source.covering_radius + CubeGrid::kAngleMargin, source.near);
   // The slot layout when it pays: at most 64 MB, and lists longer than the
   // slots in under 1% of the cells (they defer to the reference).
   const std::size_t cells = grid_.cells();
@@ -188,9 +185,7 @@ void NearestVertexGrid::encode_batch(const std::byte* in, std::size_t stride, st
 simd::SubdivisionTables NearestVertexGrid::tables() const {
   const CellLists& lists = this->lists();
   simd::SubdivisionTables t;
-  t.vertices = &vertices_[0].x;
   t.floats = floats_.data();
-  t.vertex_count = static_cast<std::uint32_t>(vertices_.size());
   t.resolution = grid_.resolution();
   t.offsets = lists.offsets.data();
   t.items = lists.items.data();

@@ -1,5 +1,6 @@
 // Exact nearest-vertex search over a fixed set of unit vectors, in O(1):
-// the subdivision codec's encoder, and the table codec's.
+// the encoder of every codec whose code indexes a table of directions
+// (subdivision, the stored table, geodesic).
 //
 // A cube-map grid (find_face.hpp) lists, for each cell, every vertex that
 // can be nearest to some point of the cell; nearest() is the cell lookup
@@ -20,8 +21,10 @@
 // most 4 candidates (16 bits and below, about), the lists are also laid out
 // as one 64-byte line per cell, fetched ahead of use.
 //
-// Built on first use (O(cells x candidates): about 0.1 s for 2^16 vertices,
-// seconds for 2^24), then immutable; thread-safe.
+// Built on first use (O(cells x candidates); on Zen 3, 0.03 s for the 2^16
+// table, 0.25 s for the 16-bit subdivision, 23 s for the 24-bit one), then
+// immutable; thread-safe. Constructing
+// one costs nothing, so a codec that only decodes never pays for it.
 #pragma once
 
 #include <cstdint>
@@ -42,11 +45,17 @@ class NearestVertexGrid {
   // (more may be appended: each is measured again).
   using NearQuery = std::function<void(Vec3 center, double radius, std::vector<std::uint32_t>& out)>;
 
+  // What the build needs from the codec, asked for on first use: an angle
+  // within which every direction has a vertex, and a NearQuery.
+  struct Source {
+    double covering_radius;
+    NearQuery near;
+  };
+
   // `vertices` (unit) and `floats` (simd::lookup_table(vertices)) must
-  // outlive the grid, unmoved. Every direction lies within angle
-  // `covering_radius` of some vertex.
-  NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats, double covering_radius,
-                    NearQuery near);
+  // outlive the grid, unmoved, and be filled before its first use.
+  NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
+                    std::function<Source()> source);
 
   // The nearest vertex of unit n, as above.
   std::uint32_t nearest(Vec3 n) const;
@@ -57,17 +66,14 @@ class NearestVertexGrid {
   void encode_batch(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                     EncodeReport& report) const;
 
-  // What the SIMD kernel reads.
-  simd::SubdivisionTables tables() const;
-
  private:
   const CellLists& lists() const;
   void build() const;
+  simd::SubdivisionTables tables() const;  // what the SIMD kernel reads
 
   const std::vector<Vec3>& vertices_;
   const HugePageVector<float>& floats_;
-  double covering_radius_;
-  NearQuery near_;
+  std::function<Source()> source_;
   CubeGrid grid_;
   mutable std::once_flag built_;
   mutable CellLists lists_;

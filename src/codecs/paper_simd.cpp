@@ -486,7 +486,6 @@ HWY_INLINE void LoadRows(const float* rows, std::size_t row_floats, VI index, VF
 }
 #endif
 
-
 // Nine per-face floats of each lane's face: the columns first, first + 1,
 // ... (FaceValue), or the same floats as the rows at rows + 24 f + offset
 // (BarycentricTables::face_rows) where the target loads rows, or gathered.
@@ -883,7 +882,6 @@ HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
   }
   return q;
 }
-
 
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
 // in paper_simd.hpp, then the barycentric float decode); invalid codes are

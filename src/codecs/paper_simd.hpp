@@ -29,9 +29,7 @@
 namespace normpack::simd {
 
 struct SubdivisionTables {
-  const double* vertices = nullptr;  // x, y, z of each vertex (Vec3 array)
-  const float* floats = nullptr;     // the same rounded to float, x, y, z per vertex, one float of padding after
-  std::uint32_t vertex_count = 0;
+  const float* floats = nullptr;  // the vertices as floats, x, y, z each, one float of padding after (lookup_table)
   std::int32_t resolution = 0;  // CubeGrid
   const std::uint32_t* offsets = nullptr;
   const std::uint32_t* items = nullptr;  // candidate vertices per cell
@@ -213,19 +211,24 @@ void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t coun
 }
 
 // A table of directions as lookup_decode reads it: x, y, z of each as
-// floats (to_float3, so the default decode_valid's bits), then one float of
-// padding, which the last entry's 16-byte copy reads. In huge pages where
-// the system has them (huge_page_allocator.hpp): at 24 bits the table is
-// 190 MB and every code a random lookup in it.
-inline HugePageVector<float> lookup_table(const std::vector<Vec3>& directions) {
-  HugePageVector<float> t;
-  t.reserve(3 * directions.size() + 1);
-  for (const Vec3& v : directions) {
-    const Float3 f = to_float3(v);
-    t.insert(t.end(), {f.x, f.y, f.z});
+// floats, then one float of padding, which the last entry's 16-byte copy
+// reads. In huge pages where the system has them (huge_page_allocator.hpp):
+// at 24 bits the table is 190 MB and every code a random lookup in it.
+// `direction(c)` gives entry c's floats, for c < n.
+template <class Direction>
+HugePageVector<float> lookup_table(std::size_t n, Direction direction) {
+  HugePageVector<float> t(3 * n + 1, 0.0f);
+  for (std::size_t c = 0; c < n; ++c) {
+    const Float3 f = direction(c);
+    t[3 * c] = f.x, t[3 * c + 1] = f.y, t[3 * c + 2] = f.z;
   }
-  t.push_back(0.0f);
   return t;
+}
+
+// The same of a codec's directions, rounded to float (to_float3, so the
+// default decode_valid's bits).
+inline HugePageVector<float> lookup_table(const std::vector<Vec3>& directions) {
+  return lookup_table(directions.size(), [&](std::size_t c) { return to_float3(directions[c]); });
 }
 
 // decode_strided of a codec whose decode is one table lookup.

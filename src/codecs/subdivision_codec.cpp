@@ -86,19 +86,17 @@ struct HierarchyQuery {
   }
 };
 
-NearestVertexGrid nearest_grid(const SubdivisionMesh& mesh, const HugePageVector<float>& table) {
-  HierarchyQuery query(mesh);
-  const double covering = query.leaf_radius();
-  return NearestVertexGrid(mesh.vertices, table, covering, std::move(query));
-}
-
 class SubdivisionCodec final : public Codec {
  public:
   SubdivisionCodec(Polyhedron base, unsigned bits, int level)
       : Codec("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
         mesh_(subdivide(base, level)),
         table_(simd::lookup_table(mesh_.vertices)),
-        nearest_(nearest_grid(mesh_, table_)) {}
+        nearest_(mesh_.vertices, table_, [this] {
+          HierarchyQuery query(mesh_);
+          const double covering = query.leaf_radius();
+          return NearestVertexGrid::Source{covering, std::move(query)};
+        }) {}
 
   int level() const { return mesh_.level(); }
 

@@ -8,8 +8,8 @@
 // triangles' circumradii, re-hulling between rounds). The table is stored,
 // fixed forever, in table_lattice-115_16.inc: one 48-bit word per code, two
 // 24-bit octahedral coordinates (docs/codes.md gives the exact decoding
-// arithmetic). The base names the lattice the table grew from and whose
-// encoder starts the search; its vertices do not enter the directions.
+// arithmetic). The base names the lattice the table grew from; its vertices
+// do not enter the directions.
 //
 // Encoding is exactly nearest, by the grid search of nearest_grid.hpp (the
 // same as the subdivision codec's, and its SIMD kernel), over candidate
@@ -21,7 +21,6 @@
 // as its covering radius.
 #include <algorithm>
 #include <cmath>
-#include <optional>
 #include <stdexcept>
 #include <vector>
 
@@ -42,7 +41,8 @@ static_assert(std::size(kLattice115Bits16) == 65536);
 class TableCodec final : public Codec {
  public:
   TableCodec(std::string base, unsigned bits, std::span<const std::uint64_t> words)
-      : Codec("table", base, bits, words.size()) {
+      : Codec("table", base, bits, words.size()),
+        nearest_(table_, floats_, [this] { return NearestVertexGrid::Source{bound_, bucketed_near_query(table_)}; }) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
     floats_ = simd::lookup_table(table_);
@@ -64,7 +64,6 @@ class TableCodec final : public Codec {
         throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
     if (!inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
     bound_ = certified_angle_from_sin2(s2);
-    nearest_.emplace(table_, floats_, bound_, bucketed_near_query(table_));
   }
 
   double error_bound() const override { return bound_; }
@@ -73,12 +72,12 @@ class TableCodec final : public Codec {
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
   // The scalar reference of the SIMD kernel (paper_simd.cpp).
-  std::uint32_t encode_unit(Vec3 n) const override { return nearest_->nearest(n); }
+  std::uint32_t encode_unit(Vec3 n) const override { return nearest_.nearest(n); }
 
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
-    nearest_->encode_batch(in, stride, count, out, report);
+    nearest_.encode_batch(in, stride, count, out, report);
   }
 
   // One lookup per code (the default decode_valid's bits).
@@ -91,7 +90,7 @@ class TableCodec final : public Codec {
   std::vector<Vec3> table_;
   HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
   double bound_ = 0;
-  std::optional<NearestVertexGrid> nearest_;  // over table_ and floats_, once bound_ is known
+  NearestVertexGrid nearest_;  // over table_ and floats_, bound_ its covering radius
 };
 
 }  // namespace
