@@ -8,14 +8,23 @@
 // *_threads benchmarks, which use every core. Compare ratios within one run
 // only: the machines are shared. `normpack bench` measures the same at 10 M
 // normals with any thread count.
+//
+// The OnTarget/ benchmarks run the same batch calls with each SIMD target
+// this binary holds and the CPU runs forced in turn (Highway's
+// SetSupportedTargetsForTest), so one run compares AVX-512, AVX2, SSE4 and
+// the scalar fallback:
+//
+//   build/bench/normpack_bench --benchmark_filter=OnTarget
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <cstring>
 #include <memory>
 #include <random>
+#include <string>
 #include <vector>
 
+#include "codecs/paper_simd.hpp"
 #include "normpack/codec.hpp"
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
@@ -176,6 +185,54 @@ BENCHMARK_CAPTURE(BM_DracoEncode, oct24, 24)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_DracoDecode, oct24, 24)->Unit(benchmark::kMillisecond);
 #endif
 
+// A batch encode or decode with one SIMD target forced, one thread.
+void BM_OnTarget(benchmark::State& state, std::int64_t target, bool encode, const char* method, const char* base,
+                 unsigned bits) {
+  const Threads threads(1);
+  const auto& c = codec(method, base, bits);
+  std::vector<std::uint32_t> codes(kCount);
+  c.encode(normals(), codes);
+  std::vector<normpack::Float3> out(kCount);
+  normpack::simd::force_target(target);
+  for (auto _ : state) {
+    if (encode) c.encode(normals(), codes);
+    else c.decode(codes, out);
+    benchmark::DoNotOptimize(codes.data());
+    benchmark::DoNotOptimize(out.data());
+  }
+  normpack::simd::force_target(0);  // back to the best the CPU runs
+  state.SetItemsProcessed(state.iterations() * kCount);
+}
+
+// Registered at run time: the targets are the CPU's.
+void register_on_target() {
+  struct Config {
+    const char *name, *method, *base;
+    unsigned bits;
+  };
+  static const Config configs[] = {{"subdivision_covering17_16", "subdivision", "covering-17", 16},
+                                   {"barycentric_covering34_16", "barycentric", "covering-34", 16},
+                                   {"barycentric_covering34_24", "barycentric", "covering-34", 24},
+                                   {"dense_barycentric_lattice115_16", "dense-barycentric", "lattice-115", 16},
+                                   {"table_lattice115_16", "table", "lattice-115", 16}};
+  for (const Config& c : configs)
+    for (const bool encode : {true, false})
+      for (const std::int64_t target : normpack::simd::compiled_targets()) {
+        const std::string name = std::string("OnTarget/") + (encode ? "Encode/" : "Decode/") + c.name + "/" +
+                                 normpack::simd::target_name(target);
+        benchmark::RegisterBenchmark(name.c_str(), BM_OnTarget, target, encode, c.method, c.base, c.bits)
+            ->Unit(benchmark::kMillisecond)
+            ->UseRealTime();
+      }
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  register_on_target();
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
