@@ -126,7 +126,7 @@ CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& ver
 
 NearestVertexGrid::NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
                                      std::function<Source()> source)
-    : vertices_(vertices), floats_(floats), source_(std::move(source)), grid_(nearest_grid_resolution(vertices.size())) {}
+    : vertices_(vertices), floats_(floats), source_(std::move(source)) {}
 
 const CellLists& NearestVertexGrid::lists() const {
   std::call_once(built_, [&] { build(); });
@@ -147,6 +147,9 @@ std::uint32_t NearestVertexGrid::nearest(Vec3 n) const {
 }
 
 void NearestVertexGrid::build() const {
+  // Sized here, not at construction: the codec fills `vertices` after it
+  // constructs the grid.
+  grid_ = CubeGrid(nearest_grid_resolution(vertices_.size()));
   const Source source = source_();
   lists_ = build_nearest_lists(grid_, vertices_, source.covering_radius + CubeGrid::kAngleMargin, source.near);
   // The slot layout when it pays: at most 64 MB, and lists longer than the

@@ -21,7 +21,7 @@
 // most 4 candidates (16 bits and below, about), the lists are also laid out
 // as one 64-byte line per cell, fetched ahead of use.
 //
-// Built on first use (O(cells x candidates); on Zen 3, 0.03 s for the 2^16
+// Built on first use (O(cells x candidates); on Zen 3, 0.16 s for the 2^16
 // table, 0.25 s for the 16-bit subdivision, 23 s for the 24-bit one), then
 // immutable; thread-safe. Constructing
 // one costs nothing, so a codec that only decodes never pays for it.
@@ -74,7 +74,7 @@ class NearestVertexGrid {
   const std::vector<Vec3>& vertices_;
   const HugePageVector<float>& floats_;
   std::function<Source()> source_;
-  CubeGrid grid_;
+  mutable CubeGrid grid_{1};  // sized by build()
   mutable std::once_flag built_;
   mutable CellLists lists_;
   mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
