@@ -2,7 +2,7 @@ find_package(benchmark CONFIG REQUIRED)
 find_package(meshoptimizer CONFIG)
 find_package(draco CONFIG)
 
-add_executable(normpack_bench bench_codecs.cpp)
+add_executable(normpack_bench bench_codecs.cpp bench_lookup_ceiling.cpp)
 target_link_libraries(normpack_bench PRIVATE normpack::normpack benchmark::benchmark)
 # The OnTarget benchmarks force SIMD targets through the library's own
 # (src/codecs/paper_simd.hpp) compiled_targets and force_target.

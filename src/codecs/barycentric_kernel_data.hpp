@@ -53,7 +53,7 @@ class BarycentricKernelData {
     columns_.assign(18 * std::size_t{stride}, 0.0f);
     tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
     tables_.column_stride = stride;
-    rows_.assign(24 * std::size_t{F}, 0.0f);
+    rows_.assign((std::size_t{F} << simd::kFaceRowShift), 0.0f);
     tables_.face_rows = rows_.data();
     double weight_norm = 0;
     bool planes_match = true;
@@ -67,8 +67,8 @@ class BarycentricKernelData {
         for (int a = 0; a < 3; ++a) {
           columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
           columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
-          rows_[24 * std::size_t{f} + 4 * s + a] = static_cast<float>(wv[a]);
-          rows_[24 * std::size_t{f} + 12 + 4 * s + a] = static_cast<float>(vv[a]);
+          rows_[(std::size_t{f} << simd::kFaceRowShift) + 4 * s + a] = static_cast<float>(wv[a]);
+          rows_[(std::size_t{f} << simd::kFaceRowShift) + 12 + 4 * s + a] = static_cast<float>(vv[a]);
         }
       }
     }

@@ -152,7 +152,7 @@ class DenseBarycentricCodec final : public Codec {
     const auto records = static_cast<std::uint32_t>(lattice_.records());
     t.record_stride = records;
     records_.assign(9 * std::size_t{records}, 0.0f);
-    corners4_.assign(12 * std::size_t{records}, 0.0f);
+    corners4_.assign(std::size_t{records} << simd::kCornerRowShift, 0.0f);
     for (std::uint32_t r = 0; r < records; ++r) {
       const std::array<std::uint32_t, 3> id = lattice_.record_vertices(r);
       for (int s = 0; s < 3; ++s) {
@@ -160,7 +160,7 @@ class DenseBarycentricCodec final : public Codec {
         const float v[3] = {f.x, f.y, f.z};
         for (int a = 0; a < 3; ++a) {
           records_[(3 * s + a) * std::size_t{records} + r] = v[a];
-          corners4_[12 * std::size_t{r} + 4 * s + a] = v[a];
+          corners4_[(std::size_t{r} << simd::kCornerRowShift) + 4 * s + a] = v[a];
         }
       }
     }

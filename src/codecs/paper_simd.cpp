@@ -446,26 +446,30 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
 #undef NORMPACK_ROW_LOADS  // this file is compiled once per target
 #if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
 #define NORMPACK_ROW_LOADS 1
-// Three (x, y, z, pad) rows per lane, at rows + row_floats * index + 4 s
+// Three (x, y, z, pad) rows per lane, at rows + 2^kShift index + 4 s
 // (s = 0, 1, 2), as nine vectors out[3 s + axis]: each lane's 16-byte row
 // loaded whole, lane 4 m + q into block m of register q, then a 4 x 4
 // transpose inside each 128-bit block leaves x, y and z in lane order. Data
 // movement only (the floats a gather would give), and on AVX2 and AVX-512 a
-// fraction of nine gathers' cost.
-template <class DFT = DF32>  // a template, so that `if constexpr` discards the other widths
-HWY_INLINE void LoadRows(const float* rows, std::size_t row_floats, VI index, VF out[9]) {
+// fraction of nine gathers' cost. The power-of-two stride lets one vector
+// shift scale every lane's offset, and unsigned offsets widen for free, so
+// that each row address is one extract and an addressing mode: the AVX2
+// barycentric decode loop is 129 instructions per 8 normals, 170 with the
+// 96-byte stride before (by gcc 12; on Zen 3 the speed moved within noise,
+// its time going to the normalisation's latency instead).
+template <int kShift, class DFT = DF32>  // DFT a template, so that `if constexpr` discards the other widths
+HWY_INLINE void LoadRows(const float* rows, VI index, VF out[9]) {
   const DFT df;
   const hn::Repartition<double, DFT> dd;
   constexpr std::size_t N = hn::MaxLanes(df);
-  static_assert(N % 4 == 0 && N <= 16);
-  alignas(64) std::int32_t r[N];
-  hn::Store(index, DI32F(), r);
+  static_assert(N % 4 == 0 && N <= 16 && kShift >= 4);
+  alignas(64) std::uint32_t r[N];
+  hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::ShiftLeft<kShift>(index)),
+            hn::RebindToUnsigned<DI32F>(), r);
   for (int s = 0; s < 3; ++s) {
     VF g[4];
     for (std::size_t q = 0; q < 4; ++q) {
-      const auto row = [&](std::size_t m) {
-        return hn::LoadU(hn::Full128<float>(), rows + row_floats * static_cast<std::size_t>(r[4 * m + q]) + 4 * s);
-      };
+      const auto row = [&](std::size_t m) { return hn::LoadU(hn::Full128<float>(), rows + r[4 * m + q] + 4 * s); };
       if constexpr (N == 4) {
         g[q] = row(0);
       } else if constexpr (N == 8) {
@@ -487,12 +491,12 @@ HWY_INLINE void LoadRows(const float* rows, std::size_t row_floats, VI index, VF
 #endif
 
 // Nine per-face floats of each lane's face: the columns first, first + 1,
-// ... (FaceValue), or the same floats as the rows at rows + 24 f + offset
+// ... (FaceValue), or the same floats as the rows at rows + 32 f + offset
 // (BarycentricTables::face_rows) where the target loads rows, or gathered.
 template <bool kPermute>
 HWY_INLINE void FaceValues(const float* const* column, const float* rows, VI face, VF out[9]) {
 #ifdef NORMPACK_ROW_LOADS
-  if constexpr (!kPermute) return LoadRows(rows, 24, face, out);
+  if constexpr (!kPermute) return LoadRows<kFaceRowShift>(rows, face, out);
 #endif
   (void)rows;
   for (int q = 0; q < 9; ++q) out[q] = FaceValue(column[q], face, kPermute);
@@ -919,7 +923,7 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     const VF fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
     VF corner[9];
 #ifdef NORMPACK_ROW_LOADS
-    LoadRows(t.corners4, 12, record, corner);
+    LoadRows<kCornerRowShift>(t.corners4, record, corner);
     (void)column;
 #else
     for (int q = 0; q < 9; ++q) corner[q] = hn::GatherIndex(df, column[q], record);

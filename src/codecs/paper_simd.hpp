@@ -43,6 +43,9 @@ constexpr int kSlots = 4;
 // Finest barycentric lattice the float encode filter takes (beyond, its
 // floor margins grow with d and the double kernel is faster).
 constexpr std::uint32_t kFloatFilterMaxD = 1u << 12;
+// Strides, as powers of two floats, of the per-face and per-record rows the
+// kernels load whole (BarycentricTables::face_rows, DenseTables::corners4).
+constexpr int kFaceRowShift = 5, kCornerRowShift = 4;
 
 struct BarycentricTables {
   std::int32_t resolution = 0;  // CubeGrid
@@ -70,7 +73,8 @@ struct BarycentricTables {
   const float* float_corners = nullptr;
   // The same per-face floats as 16-byte rows (x, y, z, 0), for targets that
   // load a lane's rows whole instead of gathering: face f's weight vector s
-  // at face_rows + 24 f + 4 s, its corner s at face_rows + 24 f + 12 + 4 s.
+  // at face_rows + 2^kFaceRowShift f + 4 s, its corner s 12 floats further
+  // (the last 8 of the 32 are padding).
   const float* face_rows = nullptr;
   float weight_norm_max = 0, point_error_u = 0;
 };
@@ -92,7 +96,8 @@ struct DenseTables {
   const float* records = nullptr;
   std::uint32_t record_stride = 0;
   // The same corners as 16-byte entries: record r's corner s at
-  // corners4 + 12 r + 4 s, (x, y, z, 0) (loaded whole, as face_rows are).
+  // corners4 + 2^kCornerRowShift r + 4 s, (x, y, z, 0) (loaded whole, as
+  // face_rows are; the last 4 of the 16 floats are padding).
   const float* corners4 = nullptr;
   const std::uint32_t* unrank = nullptr;
 };
