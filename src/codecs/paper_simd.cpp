@@ -803,19 +803,68 @@ HWY_INLINE void StoreXyz(VF x, VF y, VF z, float* xyz, bool stream) {
 #endif
 }
 
-// The float lattice point (w0 v0 + w1 v1) + w2 v2 of each lane, normalised
-// as p * (1 / sqrt(p.p)) and stored interleaved: the float decode both
+// The float lattice point p = (w0 v0 + w1 v1) + w2 v2 of each lane and its
+// p.p (1 where not `ok`): the first half of the float decode both
 // barycentric decoders share (float_lattice_point in paper_simd.hpp is its
-// scalar reference). Lanes not `ok` are normalised by 1 and left to the
-// caller to defer.
-HWY_INLINE void StoreLatticePoints(VF w0, VF w1, VF w2, const VF corner[9], MF ok, float* xyz, bool stream) {
-  const VF one = hn::Set(DF32(), 1.0f);
-  VF p[3];
+// scalar reference); DecodeLatticePoints does the rest.
+HWY_INLINE void LatticePoint(VF w0, VF w1, VF w2, const VF corner[9], MF ok, VF p[3], VF& len2) {
   for (int a = 0; a < 3; ++a)
     p[a] = hn::Add(hn::Add(hn::Mul(w0, corner[a]), hn::Mul(w1, corner[3 + a])), hn::Mul(w2, corner[6 + a]));
-  const VF len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])), one);
-  const VF inv = hn::Div(one, hn::Sqrt(len2));
-  StoreXyz(hn::Mul(p[0], inv), hn::Mul(p[1], inv), hn::Mul(p[2], inv), xyz, stream);
+  len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])),
+                        hn::Set(DF32(), 1.0f));
+}
+
+// Decodes `count` codes: point(i, p, len2) gives the lattice points of codes
+// i .. i + N - 1 (LatticePoint) and which are valid; each is normalised as
+// p * (1 / sqrt(p.p)), stored interleaved; invalid lanes (normalised by 1)
+// and the last count % N codes are deferred, in index order.
+// kTwoPasses: in blocks, two passes each, the points into a buffer, then
+// their normalisation. In one pass, the square root and division (about 25
+// cycles of latency) hold the reorder window up behind the next vector's
+// loads and transposes; apart, the first pass has no long chain and the
+// second is short enough for many to overlap. On Zen 3, barycentric decode
+// at 1 M codes (bench/, OnTarget/Decode/barycentric, medians of three):
+// AVX2 397 -> 437 M/s, SSE4 257 -> 289 against 0.3.0; the dense decoder, whose points take
+// twice the work, lost a tenth to a fifth and stays in one pass, and so does
+// AVX-512 until it is measured (no machine with it at hand).
+// `stream` (and xyz 64-byte aligned): non-temporal stores, on AVX-512 (on
+// AVX2, Zen 3, staging each block in L1 to stream it from there moved
+// nothing beyond the noise at 10 M codes).
+template <bool kTwoPasses, class PointFn>
+HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::uint32_t* deferred, bool stream,
+                                           const PointFn& point) {
+  const DF32 df;
+  const std::size_t N = hn::Lanes(df);
+  constexpr std::size_t kPass = 128;  // a multiple of every target's lanes; the buffer, 2 KB, stays in L1
+  stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
+  HWY_ALIGN float buffer[4][kPass];
+  const VF one = hn::Set(df, 1.0f);
+  const auto store = [&](VF x, VF y, VF z, VF len2, float* out) {
+    const VF inv = hn::Div(one, hn::Sqrt(len2));
+    StoreXyz(hn::Mul(x, inv), hn::Mul(y, inv), hn::Mul(z, inv), out, stream);
+  };
+  std::size_t k = 0, i = 0;
+  for (; kTwoPasses && i + kPass <= count; i += kPass) {
+    for (std::size_t b = 0; b < kPass; b += N) {
+      VF p[3], len2;
+      const MF ok = point(i + b, p, len2);
+      for (int a = 0; a < 3; ++a) hn::Store(p[a], df, buffer[a] + b);
+      hn::Store(len2, df, buffer[3] + b);
+      if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i + b, deferred, k);
+    }
+    for (std::size_t b = 0; b < kPass; b += N)
+      store(hn::Load(df, buffer[0] + b), hn::Load(df, buffer[1] + b), hn::Load(df, buffer[2] + b),
+            hn::Load(df, buffer[3] + b), xyz + 3 * (i + b));
+  }
+  for (; i + N <= count; i += N) {
+    VF p[3], len2;
+    const MF ok = point(i, p, len2);
+    store(p[0], p[1], p[2], len2, xyz + 3 * i);
+    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
+  }
+  if (stream) hwy::FlushStream();
+  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
+  return k;
 }
 
 // Barycentric decode, 16 lanes on AVX-512: BarycentricCodec::decode_valid
@@ -829,7 +878,6 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
                                              std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
   const DF32 df;
   const DI32F di;
-  const std::size_t N = hn::Lanes(df);
   const int c = static_cast<int>(t.coord_bits);
   // Every quantity below fits a signed lane: the face field has at most
   // 32 - 2c <= 30 bits, i + j < 2^31.
@@ -838,9 +886,7 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
            dd = hn::Set(di, static_cast<std::int32_t>(t.d)), past = hn::Set(di, static_cast<std::int32_t>(t.d + 1));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.float_corners + std::size_t{t.column_stride} * q;
-  stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
-  std::size_t k = 0, i = 0;
-  for (; i + N <= count; i += N) {
+  return DecodeLatticePoints<(HWY_TARGET > HWY_AVX3)>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
     const VI code = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
     const VI face = hn::BitCast(di, hn::ShiftRightSame(hn::BitCast(hn::RebindToUnsigned<DF32>(), code), 2 * c));
     const VI ci = hn::And(hn::ShiftRightSame(code, c), mask), cj = hn::And(code, mask);
@@ -851,12 +897,9 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
     VF corner[9];
     FaceValues<kPermute>(column, t.face_rows + 12, safe, corner);
     const MF ok = hn::RebindMask(df, valid);
-    StoreLatticePoints(wi, wj, wk, corner, ok, xyz + 3 * i, stream);
-    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
-  }
-  if (stream) hwy::FlushStream();
-  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
-  return k;
+    LatticePoint(wi, wj, wk, corner, ok, p, len2);
+    return ok;
+  });
 }
 
 std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
@@ -894,7 +937,6 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
                         std::uint32_t* deferred, bool stream) {
   const DF32 df;
   const DI32F di;
-  const std::size_t N = hn::Lanes(df);
   const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
   const VI total = set(t.codes), v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d),
            interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
@@ -903,9 +945,7 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
            inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.records + std::size_t{t.record_stride} * q;
-  stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
-  std::size_t k = 0, i = 0;
-  for (; i + N <= count; i += N) {
+  return DecodeLatticePoints<false>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
     const VI raw = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
     const auto valid = hn::And(hn::Not(hn::Lt(raw, zero)), hn::Lt(raw, total));  // codes < 2^24 < 2^31
     const VI code = hn::IfThenElseZero(valid, raw);
@@ -929,12 +969,9 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     for (int q = 0; q < 9; ++q) corner[q] = hn::GatherIndex(df, column[q], record);
 #endif
     const MF ok = hn::RebindMask(df, valid);
-    StoreLatticePoints(fa, fb, fc, corner, ok, xyz + 3 * i, stream);
-    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
-  }
-  if (stream) hwy::FlushStream();
-  for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
-  return k;
+    LatticePoint(fa, fb, fc, corner, ok, p, len2);
+    return ok;
+  });
 }
 
 // ---- dispatch helpers -----------------------------------------------------------
