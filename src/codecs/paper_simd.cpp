@@ -216,6 +216,56 @@ HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
   return hn::Gt(hn::Sub(s, b), margin);
 }
 
+#undef NORMPACK_ROW_LOADS  // this file is compiled once per target
+#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
+#define NORMPACK_ROW_LOADS 1
+// kRows 16-byte rows per lane, at rows + 2^kShift index + 4 s (s < kRows),
+// as vectors out[kComponents s + a], a < kComponents of each row's four
+// floats (3: x, y, z, the pad dropped): each lane's row loaded whole, lane
+// 4 m + q into block m of register q, then a 4 x 4 transpose inside each
+// 128-bit block leaves the components in lane order. Data movement only
+// (the floats a gather would give), and on AVX2 and AVX-512 a fraction of
+// the gathers' cost. The power-of-two stride lets one vector shift scale
+// every lane's offset, and unsigned offsets widen for free, so that each row
+// address is one extract and an addressing mode: the AVX2 barycentric
+// decode loop is 129 instructions per 8 normals, 170 with the 96-byte stride
+// before (by gcc 12; on Zen 3 the speed moved within noise, its time going
+// to the normalisation's latency instead).
+template <int kShift, int kRows = 3, int kComponents = 3, class DFT = DF32>  // DFT: so that `if constexpr` discards the other widths
+HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
+  const DFT df;
+  const hn::Repartition<double, DFT> dd;
+  constexpr std::size_t N = hn::MaxLanes(df);
+  static_assert(N % 4 == 0 && N <= 16 && kShift >= 4 && kRows <= (1 << (kShift - 2)) && kComponents <= 4);
+  alignas(64) std::uint32_t r[N];
+  hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::ShiftLeft<kShift>(index)),
+            hn::RebindToUnsigned<DI32F>(), r);
+  for (int s = 0; s < kRows; ++s) {
+    VF g[4];
+    for (std::size_t q = 0; q < 4; ++q) {
+      const auto row = [&](std::size_t m) { return hn::LoadU(hn::Full128<float>(), rows + r[4 * m + q] + 4 * s); };
+      if constexpr (N == 4) {
+        g[q] = row(0);
+      } else if constexpr (N == 8) {
+        g[q] = hn::Combine(df, row(1), row(0));
+      } else {
+        const hn::Half<DFT> dh;
+        g[q] = hn::Combine(df, hn::Combine(dh, row(3), row(2)), hn::Combine(dh, row(1), row(0)));
+      }
+    }
+    const auto t0 = hn::BitCast(dd, hn::InterleaveLower(df, g[0], g[1]));
+    const auto t1 = hn::BitCast(dd, hn::InterleaveLower(df, g[2], g[3]));
+    const auto t2 = hn::BitCast(dd, hn::InterleaveUpper(df, g[0], g[1]));
+    const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(df, g[2], g[3]));
+    VF* o = out + kComponents * s;
+    o[0] = hn::BitCast(df, hn::InterleaveLower(dd, t0, t1));
+    o[1] = hn::BitCast(df, hn::InterleaveUpper(dd, t0, t1));
+    o[2] = hn::BitCast(df, hn::InterleaveLower(dd, t2, t3));
+    if constexpr (kComponents == 4) o[3] = hn::BitCast(df, hn::InterleaveUpper(dd, t2, t3));
+  }
+}
+#endif
+
 // ---- subdivision --------------------------------------------------------------
 
 std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
@@ -255,19 +305,30 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
       for (std::size_t a = 0; a < m; a += N) {
         const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
         MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
-        const VI line = hn::ShiftLeft<4>(hn::Load(di, cells + a));
+        // slot[4 c + a]: slot c's x, y, z, index bits. Below AVX-512 each
+        // lane's line is loaded as four rows, not by 16 gathers: on Zen 3,
+        // AVX2, `normpack bench --bits 16` encodes subdivision:covering-17
+        // at 113 M/s (2.6x meshoptimizer's), 72 before (1.7x); AVX-512 keeps
+        // the gathers it was measured with.
+        VF slot[4 * kSlots];
+        const VI cell = hn::Load(di, cells + a);
+#if defined(NORMPACK_ROW_LOADS) && HWY_TARGET > HWY_AVX3
+        LoadRows<4, kSlots, 4>(slots, cell, slot);
+#else
+        for (int c = 0; c < kSlots; ++c) {
+          const VI at = hn::Add(hn::ShiftLeft<4>(cell), hn::Set(di, 4 * c));
+          for (int q = 0; q < 4; ++q) slot[4 * c + q] = hn::GatherIndex(df, slots + q, at);
+        }
+#endif
         VF best = far, second = far;
         VI code = hn::Zero(di);
         for (int c = 0; c < kSlots; ++c) {
-          const VI at = hn::Add(line, hn::Set(di, 4 * c));
-          const VF d2 = Chord2F(x, y, z, hn::GatherIndex(df, slots, at), hn::GatherIndex(df, slots + 1, at),
-                                hn::GatherIndex(df, slots + 2, at));
+          const VF d2 = Chord2F(x, y, z, slot[4 * c], slot[4 * c + 1], slot[4 * c + 2]);
           if (c == 0) defer = hn::Or(defer, hn::IsNaN(d2));
           const MF better = hn::Lt(d2, best);
           second = hn::IfThenElse(better, best, hn::Min(d2, second));
           best = hn::IfThenElse(better, d2, best);
-          code = hn::IfThenElse(hn::RebindMask(di, better),
-                                hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(slots + 3), at), code);
+          code = hn::IfThenElse(hn::RebindMask(di, better), hn::BitCast(di, slot[4 * c + 3]), code);
         }
         defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
         hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
@@ -442,53 +503,6 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
   (void)small;
   return hn::GatherIndex(DF32(), column, face);
 }
-
-#undef NORMPACK_ROW_LOADS  // this file is compiled once per target
-#if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
-#define NORMPACK_ROW_LOADS 1
-// Three (x, y, z, pad) rows per lane, at rows + 2^kShift index + 4 s
-// (s = 0, 1, 2), as nine vectors out[3 s + axis]: each lane's 16-byte row
-// loaded whole, lane 4 m + q into block m of register q, then a 4 x 4
-// transpose inside each 128-bit block leaves x, y and z in lane order. Data
-// movement only (the floats a gather would give), and on AVX2 and AVX-512 a
-// fraction of nine gathers' cost. The power-of-two stride lets one vector
-// shift scale every lane's offset, and unsigned offsets widen for free, so
-// that each row address is one extract and an addressing mode: the AVX2
-// barycentric decode loop is 129 instructions per 8 normals, 170 with the
-// 96-byte stride before (by gcc 12; on Zen 3 the speed moved within noise,
-// its time going to the normalisation's latency instead).
-template <int kShift, class DFT = DF32>  // DFT a template, so that `if constexpr` discards the other widths
-HWY_INLINE void LoadRows(const float* rows, VI index, VF out[9]) {
-  const DFT df;
-  const hn::Repartition<double, DFT> dd;
-  constexpr std::size_t N = hn::MaxLanes(df);
-  static_assert(N % 4 == 0 && N <= 16 && kShift >= 4);
-  alignas(64) std::uint32_t r[N];
-  hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::ShiftLeft<kShift>(index)),
-            hn::RebindToUnsigned<DI32F>(), r);
-  for (int s = 0; s < 3; ++s) {
-    VF g[4];
-    for (std::size_t q = 0; q < 4; ++q) {
-      const auto row = [&](std::size_t m) { return hn::LoadU(hn::Full128<float>(), rows + r[4 * m + q] + 4 * s); };
-      if constexpr (N == 4) {
-        g[q] = row(0);
-      } else if constexpr (N == 8) {
-        g[q] = hn::Combine(df, row(1), row(0));
-      } else {
-        const hn::Half<DFT> dh;
-        g[q] = hn::Combine(df, hn::Combine(dh, row(3), row(2)), hn::Combine(dh, row(1), row(0)));
-      }
-    }
-    const auto t0 = hn::BitCast(dd, hn::InterleaveLower(df, g[0], g[1]));
-    const auto t1 = hn::BitCast(dd, hn::InterleaveLower(df, g[2], g[3]));
-    const auto t2 = hn::BitCast(dd, hn::InterleaveUpper(df, g[0], g[1]));
-    const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(df, g[2], g[3]));
-    out[3 * s] = hn::BitCast(df, hn::InterleaveLower(dd, t0, t1));
-    out[3 * s + 1] = hn::BitCast(df, hn::InterleaveUpper(dd, t0, t1));
-    out[3 * s + 2] = hn::BitCast(df, hn::InterleaveLower(dd, t2, t3));
-  }
-}
-#endif
 
 // Nine per-face floats of each lane's face: the columns first, first + 1,
 // ... (FaceValue), or the same floats as the rows at rows + 32 f + offset
