@@ -75,10 +75,27 @@ class BarycentricKernelData {
     plane_distance_ = least_plane_distance(faces);
     const CellLists& lists = locator.lists();
     bool lists_fit = lists.items.size() < (1u << 27);
+    // The filter's lists: each cell's faces deepest first, by how far inside
+    // each the cell's centre lies (the least of its signed distances to the
+    // face's edge planes), so that a lane's face is most often the first it
+    // tests. The filter takes only a face a lane is clearly inside, which no
+    // other face contains, so the order changes no decision; the reference
+    // and the double kernel keep the ascending lists, whose first containing
+    // face is FaceLocator::find's.
+    filter_items_.assign(lists.items.begin(), lists.items.end());
     for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
-      const std::uint32_t n = lists.offsets[c + 1] - lists.offsets[c];
+      const std::uint32_t b = lists.offsets[c], n = lists.offsets[c + 1] - b;
       lists_fit = lists_fit && n < 16;
-      cell_words_.push_back(lists.offsets[c] << 4 | n);
+      cell_words_.push_back(b << 4 | n);
+      if (n < 2) continue;
+      const Vec3 centre = locator.grid().shape(static_cast<std::uint32_t>(c)).center;
+      const auto depth = [&](std::uint32_t f) {
+        const FaceLocator::Face& e = locator.locator().face(f);
+        return std::min({dot(e.e0, centre) / norm(e.e0), dot(e.e1, centre) / norm(e.e1),
+                         dot(e.e2, centre) / norm(e.e2)});
+      };
+      std::stable_sort(filter_items_.begin() + b, filter_items_.begin() + b + n,
+                       [&](std::uint32_t f, std::uint32_t g) { return depth(f) > depth(g); });
     }
     // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
     // most (vertex, product and two sums, u each per component), and has
@@ -88,6 +105,7 @@ class BarycentricKernelData {
     if (planes_match && lists_fit && weight_norm <= 1) {
       tables_.columns = columns_.data();
       tables_.cell_words = cell_words_.data();
+      tables_.filter_items = filter_items_.data();
     }
     tables_.resolution = locator.grid().resolution();
     tables_.offsets = lists.offsets.data();
@@ -113,7 +131,7 @@ class BarycentricKernelData {
   std::vector<double> locate_, weight_table_, corner_table_;
   std::vector<float> columns_;  // the float filter's per-face columns, and decode's corners
   std::vector<float> rows_;     // the same floats by face (BarycentricTables::face_rows)
-  std::vector<std::uint32_t> cell_words_;  // the packed cell lists
+  std::vector<std::uint32_t> cell_words_, filter_items_;  // the float filter's cell lists
   double plane_distance_ = 1;  // least_plane_distance(faces)
   simd::BarycentricTables tables_;
 };

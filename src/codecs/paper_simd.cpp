@@ -554,7 +554,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
   const float delta = (16 + t.point_error_u) * kUnitRoundoff;
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
-  const auto* items = reinterpret_cast<const std::int32_t*>(t.items);
+  const auto* items = reinterpret_cast<const std::int32_t*>(t.filter_items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
   const float* columns[18];
   for (int q = 0; q < 18; ++q) columns[q] = t.columns + std::size_t{t.column_stride} * q;

@@ -63,10 +63,12 @@ struct BarycentricTables {
   // columns: 18 per-face quantities, column q at columns + q * column_stride
   // (at least 64 entries, zero-padded): the canonical weight vectors
   // (q = 3 s + axis), then the canonical corners (9 + 3 s + axis).
-  // cell_words: per grid cell, offset << 4 | count of its face list.
+  // cell_words: per grid cell, offset << 4 | count of its face list in
+  // filter_items, the same faces as `items` but likeliest first.
   const float* columns = nullptr;
   std::uint32_t column_stride = 0;
   const std::uint32_t* cell_words = nullptr;
+  const std::uint32_t* filter_items = nullptr;
   // The canonical corners rounded to float, as columns like `columns` (the
   // same memory; set even where the filter does not apply): decode reads
   // corner s, axis a at float_corners + (3 s + a) * column_stride.
