@@ -53,7 +53,7 @@ class BarycentricKernelData {
     columns_.assign(18 * std::size_t{stride}, 0.0f);
     tables_.float_corners = columns_.data() + 9 * std::size_t{stride};
     tables_.column_stride = stride;
-    rows_.assign((std::size_t{F} << simd::kFaceRowShift), 0.0f);
+    rows_.assign(std::size_t{F} << simd::kFaceRowShift, 0.0f);
     tables_.face_rows = rows_.data();
     double weight_norm = 0;
     bool planes_match = true;

@@ -230,8 +230,9 @@ HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
 // address is one extract and an addressing mode: the AVX2 barycentric
 // decode loop is 129 instructions per 8 normals, 170 with the 96-byte stride
 // before (by gcc 12; on Zen 3 the speed moved within noise, its time going
-// to the normalisation's latency instead).
-template <int kShift, int kRows = 3, int kComponents = 3, class DFT = DF32>  // DFT: so that `if constexpr` discards the other widths
+// to the normalisation's latency instead). DFT is a template parameter so
+// that `if constexpr` discards the other widths.
+template <int kShift, int kRows = 3, int kComponents = 3, class DFT = DF32>
 HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
   const DFT df;
   const hn::Repartition<double, DFT> dd;
@@ -838,9 +839,9 @@ HWY_INLINE void LatticePoint(VF w0, VF w1, VF w2, const VF corner[9], MF ok, VF 
 // loads and transposes; apart, the first pass has no long chain and the
 // second is short enough for many to overlap. On Zen 3, barycentric decode
 // at 1 M codes (bench/, OnTarget/Decode/barycentric, medians of three):
-// AVX2 397 -> 437 M/s, SSE4 257 -> 289 against 0.3.0; the dense decoder, whose points take
-// twice the work, lost a tenth to a fifth and stays in one pass, and so does
-// AVX-512 until it is measured (no machine with it at hand).
+// AVX2 397 -> 437 M/s, SSE4 257 -> 289 against 0.3.0; the dense decoder,
+// whose points take twice the work, lost a tenth to a fifth and stays in one
+// pass, and so does AVX-512 until it is measured (no machine with it here).
 // `stream` (and xyz 64-byte aligned): non-temporal stores, on AVX-512 (on
 // AVX2, Zen 3, staging each block in L1 to stream it from there moved
 // nothing beyond the noise at 10 M codes).
@@ -900,7 +901,8 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
            dd = hn::Set(di, static_cast<std::int32_t>(t.d)), past = hn::Set(di, static_cast<std::int32_t>(t.d + 1));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.float_corners + std::size_t{t.column_stride} * q;
-  return DecodeLatticePoints<(HWY_TARGET > HWY_AVX3)>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
+  constexpr bool kTwoPasses = HWY_TARGET > HWY_AVX3;
+  return DecodeLatticePoints<kTwoPasses>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
     const VI code = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
     const VI face = hn::BitCast(di, hn::ShiftRightSame(hn::BitCast(hn::RebindToUnsigned<DF32>(), code), 2 * c));
     const VI ci = hn::And(hn::ShiftRightSame(code, c), mask), cj = hn::And(code, mask);
