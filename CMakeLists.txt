@@ -15,6 +15,12 @@ option(NORMPACK_BUILD_CLI "Build the normpack command-line tool" ON)
 set(NORMPACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
 option(NORMPACK_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; instruments everything)" OFF)
 
+# The tests drive the command-line tool too (NORMPACK_CLI in tests/).
+if(NORMPACK_BUILD_TESTS AND NOT NORMPACK_BUILD_CLI)
+  message(FATAL_ERROR "NORMPACK_BUILD_TESTS needs NORMPACK_BUILD_CLI=ON: the tests run the normpack tool; "
+                      "turn the tests off (-DNORMPACK_BUILD_TESTS=OFF) to build without it")
+endif()
+
 if(NORMPACK_SANITIZE)
   add_compile_options(-fsanitize=${NORMPACK_SANITIZE} -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=${NORMPACK_SANITIZE})
