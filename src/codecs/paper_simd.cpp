@@ -316,8 +316,9 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
 #if defined(NORMPACK_ROW_LOADS) && HWY_TARGET > HWY_AVX3
         LoadRows<4, kSlots, 4>(slots, cell, slot);
 #else
+        const VI line = hn::ShiftLeft<4>(cell);
         for (int c = 0; c < kSlots; ++c) {
-          const VI at = hn::Add(hn::ShiftLeft<4>(cell), hn::Set(di, 4 * c));
+          const VI at = hn::Add(line, hn::Set(di, 4 * c));
           for (int q = 0; q < 4; ++q) slot[4 * c + q] = hn::GatherIndex(df, slots + q, at);
         }
 #endif
@@ -506,8 +507,9 @@ HWY_INLINE VF FaceValue(const float* column, VI face, bool small) {
 }
 
 // Nine per-face floats of each lane's face: the columns first, first + 1,
-// ... (FaceValue), or the same floats as the rows at rows + 32 f + offset
-// (BarycentricTables::face_rows) where the target loads rows, or gathered.
+// ... (FaceValue), or the same floats as the rows at rows +
+// 2^kFaceRowShift f + offset (BarycentricTables::face_rows) where the
+// target loads rows, or gathered.
 template <bool kPermute>
 HWY_INLINE void FaceValues(const float* const* column, const float* rows, VI face, VF out[9]) {
 #ifdef NORMPACK_ROW_LOADS
@@ -515,6 +517,14 @@ HWY_INLINE void FaceValues(const float* const* column, const float* rows, VI fac
 #endif
   (void)rows;
   for (int q = 0; q < 9; ++q) out[q] = FaceValue(column[q], face, kPermute);
+}
+
+// The float lattice point p = (w0 v0 + w1 v1) + w2 v2 of each lane, in the
+// order of float_lattice_point (paper_simd.hpp), which the encoder's error
+// bound (point_error_u) and the decoders' bits both rest on.
+HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
+  for (int a = 0; a < 3; ++a)
+    p[a] = hn::Add(hn::Add(hn::Mul(w0, corner[a]), hn::Mul(w1, corner[3 + a])), hn::Mul(w2, corner[6 + a]));
 }
 
 // The float filter of encode_unit (barycentric_codec.cpp). Each decision
@@ -639,8 +649,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       }
       const VF q0 = hn::ConvertTo(df, q[0]), q1 = hn::ConvertTo(df, q[1]), q2 = hn::ConvertTo(df, q[2]);
       VF p[3];
-      for (int a = 0; a < 3; ++a)
-        p[a] = hn::Add(hn::Add(hn::Mul(q0, corner[a]), hn::Mul(q1, corner[3 + a])), hn::Mul(q2, corner[6 + a]));
+      CornerSum(q0, q1, q2, corner, p);
       NormalizeF(p[0], p[1], p[2]);
       const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
       const MF live = hn::RebindMask(df, valid);
@@ -818,13 +827,12 @@ HWY_INLINE void StoreXyz(VF x, VF y, VF z, float* xyz, bool stream) {
 #endif
 }
 
-// The float lattice point p = (w0 v0 + w1 v1) + w2 v2 of each lane and its
-// p.p (1 where not `ok`): the first half of the float decode both
-// barycentric decoders share (float_lattice_point in paper_simd.hpp is its
-// scalar reference); DecodeLatticePoints does the rest.
+// The float lattice point of each lane (CornerSum) and its p.p (1 where
+// not `ok`): the first half of the float decode both barycentric decoders
+// share (float_lattice_point in paper_simd.hpp is its scalar reference);
+// DecodeLatticePoints does the rest.
 HWY_INLINE void LatticePoint(VF w0, VF w1, VF w2, const VF corner[9], MF ok, VF p[3], VF& len2) {
-  for (int a = 0; a < 3; ++a)
-    p[a] = hn::Add(hn::Add(hn::Mul(w0, corner[a]), hn::Mul(w1, corner[3 + a])), hn::Mul(w2, corner[6 + a]));
+  CornerSum(w0, w1, w2, corner, p);
   len2 = hn::IfThenElse(ok, hn::Add(hn::Add(hn::Mul(p[0], p[0]), hn::Mul(p[1], p[1])), hn::Mul(p[2], p[2])),
                         hn::Set(DF32(), 1.0f));
 }
