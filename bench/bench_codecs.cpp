@@ -214,7 +214,10 @@ void register_on_target() {
                                    {"barycentric_covering34_16", "barycentric", "covering-34", 16},
                                    {"barycentric_covering34_24", "barycentric", "covering-34", 24},
                                    {"dense_barycentric_lattice115_16", "dense-barycentric", "lattice-115", 16},
-                                   {"table_lattice115_16", "table", "lattice-115", 16}};
+                                   {"table_lattice115_16", "table", "lattice-115", 16},
+                                   {"octahedral_16", "octahedral", "", 16},
+                                   {"octahedral_precise_16", "octahedral-precise", "", 16},
+                                   {"octahedral_24", "octahedral", "", 24}};
   for (const Config& c : configs)
     for (const bool encode : {true, false})
       for (const std::int64_t target : normpack::simd::compiled_targets()) {

@@ -216,7 +216,8 @@ void add_bench_command(CLI::App& app) {
     };
     // The paper's two codecs, then normpack's own choices at these bits
     // (normpack best: the smallest certified bound, table-free and overall),
-    // each once.
+    // each once, then normpack's octahedral (meshoptimizer's codes, on
+    // normpack's kernels) for the same method side by side.
     std::vector<CodecSpec> specs;
     if (bits <= 24) specs.push_back({"subdivision", "covering-17", bits});
     specs.push_back({"barycentric", "covering-34", bits});
@@ -228,6 +229,7 @@ void add_bench_command(CLI::App& app) {
             }))
           specs.push_back(c);
       }
+    specs.push_back({"octahedral", "", bits});
     for (const CodecSpec& spec : specs) add(spec, normals);
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
     if (bits <= 32) rows.push_back(bench_meshopt(bits, normals, effective, reps));
@@ -238,7 +240,7 @@ void add_bench_command(CLI::App& app) {
     if (all) {
       const std::vector<Float3> some(normals.begin(), normals.begin() + std::min<std::size_t>(count, 1'000'000));
       for (const MethodInfo& m : codec_methods()) {
-        if (m.name == "subdivision" || m.name == "barycentric") continue;
+        if (m.name == "subdivision" || m.name == "barycentric" || m.name == "octahedral") continue;
         add({m.name, m.takes_base ? "icosahedron" : "", bits}, some);
       }
     }

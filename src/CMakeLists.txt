@@ -17,19 +17,19 @@ target_include_directories(normpack
 target_compile_features(normpack PUBLIC cxx_std_20)
 target_compile_options(normpack PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(normpack PRIVATE Qhull::qhull_r TBB::tbb)
-# SIMD batch paths (src/codecs/paper_simd.cpp): Highway, one binary for every
+# SIMD batch paths (src/codecs/paper_simd.cpp, octahedral_simd.cpp): Highway, one binary for every
 # x86 target (dynamic dispatch). No FMA contraction anywhere in the library:
 # every target and the scalar reference must round identically.
 find_package(hwy CONFIG REQUIRED)
 target_link_libraries(normpack PRIVATE hwy::hwy)
 target_compile_options(normpack PRIVATE -ffp-contract=off)
-# Targets left out of paper_simd.cpp (a Highway target expression such as
+# Targets left out of the SIMD kernels (a Highway target expression such as
 # HWY_SSSE3|HWY_SSE4|HWY_AVX2): the sanitizer stage of scripts/test.sh builds
 # only AVX-512 and the baseline, since instrumenting every target's copy of
 # the kernels is most of its build time; the Release stage tests them all.
 set(NORMPACK_SIMD_DISABLED_TARGETS "" CACHE STRING "Highway targets not to compile into the SIMD kernels")
 if(NORMPACK_SIMD_DISABLED_TARGETS)
-  set_source_files_properties(codecs/paper_simd.cpp PROPERTIES
+  set_source_files_properties(codecs/paper_simd.cpp codecs/octahedral_simd.cpp PROPERTIES
     COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${NORMPACK_SIMD_DISABLED_TARGETS})")
 endif()
 # OBJ input (src/mesh/obj_reader.cpp); the float64 build, for exact coordinates.

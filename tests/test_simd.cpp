@@ -36,8 +36,13 @@ const Config kConfigs[] = {
     {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
     {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
     {"table", "lattice-115", 16},             {"geodesic", "covering-34", 16},
+    // The octahedral methods' own kernels (octahedral_simd.hpp), odd and
+    // even budgets, the finest where the float filter defers most.
+    {"octahedral", "", 4}, {"octahedral", "", 9}, {"octahedral", "", 16}, {"octahedral", "", 24}, {"octahedral", "", 32},
+    {"octahedral-precise", "", 4}, {"octahedral-precise", "", 13}, {"octahedral-precise", "", 16},
+    {"octahedral-precise", "", 24}, {"octahedral-precise", "", 32},
     // The comparison methods' table decode (hull_bound_codec.hpp).
-    {"octahedral", "", 16}, {"fibonacci", "", 12}, {"healpix", "", 14}, {"cube", "", 16}, {"deering", "", 16},
+    {"fibonacci", "", 12}, {"healpix", "", 14}, {"cube", "", 16}, {"deering", "", 16},
 };
 
 Float3 jiggle(Vec3 v, std::mt19937_64& rng) {
@@ -80,6 +85,24 @@ std::vector<Float3> inputs_for(const Codec& codec, std::size_t n, std::uint64_t 
     in.push_back(to_float3(normalized(Vec3{r.x, std::copysign(r.x, r.y), r.z})));
     in.push_back(to_float3(normalized(Vec3{1, 0, r.z})));
     in.push_back(to_float3(normalized(Vec3{1, r.y, r.y})));
+  }
+  // The octahedral methods' decision boundaries: grid positions (gx, gy)
+  // with a half-integer (octahedral rounds there) or integer (octahedral-
+  // precise floors there) coordinate, in both hemispheres, unfolded as
+  // octahedral_map.hpp's direction does.
+  if (codec.method().starts_with("octahedral")) {
+    const double s = static_cast<double>((1u << (codec.bits() / 2 - 1)) - 1);
+    std::uniform_real_distribution<double> coord(-s, s);
+    for (int t = 0; t < 3000; ++t) {
+      double gx = std::round(coord(rng)) + (t % 2 ? 0.5 : 0.0), gy = coord(rng);
+      if (t % 3 == 0) std::swap(gx, gy);
+      const double gz = s - std::abs(gx) - std::abs(gy);
+      const auto unfold = [&](double g) { return gz >= 0 ? g : g >= 0 ? g + gz : g - gz; };
+      const double x = unfold(gx), y = unfold(gy);
+      const Vec3 v = normalized(Vec3{x, y, gz});
+      in.push_back(to_float3(v));
+      in.push_back(jiggle(v, rng));
+    }
   }
   for (int x = -1; x <= 1; ++x)
     for (int y = -1; y <= 1; ++y)
@@ -197,7 +220,8 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 
 // Threads and layouts: the same codes, floats and reports as one thread.
 TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {
-  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24}}) {
+  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24},
+                         Config{"octahedral-precise", "", 24}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     std::vector<Float3> in = inputs_for(*codec, 400000, 77);
     in[300001] = Float3{0, 0, 0};  // invalid inputs inside later chunks
@@ -226,12 +250,15 @@ TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {
       ASSERT_TRUE(codec->decode(one, MutableSoaFloat3{x.data(), y.data(), z.data(), in.size()}).ok());
       for (std::size_t i = 0; i < in.size(); ++i) ASSERT_EQ((Float3{x[i], y[i], z[i]}), back1[i]);
 
-      // snorm16: the rounded float output, within the documented allowance.
+      // snorm16: the rounded float output, within the documented allowance
+      // (of the bound, where it covers the encoder).
       std::vector<Snorm16x3> sn(in.size());
       ASSERT_TRUE(codec->decode(one, sn).ok());
+      for (std::size_t i = 0; i < in.size(); i += 7)
+        ASSERT_EQ(sn[i].x, static_cast<std::int16_t>(std::lrint(back1[i].x * 32767.0)));
+      if (!codec->bound_covers_encoder()) continue;
       const double bound = codec->error_bound() + codec->float_allowance() + kSnorm16Allowance;
       for (std::size_t i = 0; i < in.size(); i += 7) {
-        ASSERT_EQ(sn[i].x, static_cast<std::int16_t>(std::lrint(back1[i].x * 32767.0)));
         const auto u = unit_direction(to_vec3(in[i]));
         if (!u) continue;
         const Vec3 s{sn[i].x / 32767.0, sn[i].y / 32767.0, sn[i].z / 32767.0};

@@ -17,18 +17,14 @@
 #include <cmath>
 
 #include "codecs/factories.hpp"
-#include "codecs/hull_bound_codec.hpp"
-#include "codecs/octahedral_map.hpp"
+#include "codecs/octahedral_grid_codec.hpp"
 
 namespace normpack {
 namespace {
 
-class OctahedralCodec final : public HullBoundCodec {
+class OctahedralCodec final : public OctahedralGridCodec {
  public:
-  explicit OctahedralCodec(unsigned bits) : HullBoundCodec("octahedral", "", bits, octahedral::Grid(bits).unique()), g_(bits) {}
-
-  bool is_valid(std::uint32_t code) const override { return g_.is_valid(code); }
-  Vec3 direction(std::uint32_t code) const override { return g_.direction(code); }
+  explicit OctahedralCodec(unsigned bits) : OctahedralGridCodec("octahedral", bits, false) {}
 
   std::uint32_t encode_unit(Vec3 n) const override {
     double fx, fy;
@@ -41,7 +37,6 @@ class OctahedralCodec final : public HullBoundCodec {
     v = v < -1 ? -1 : v > 1 ? 1 : v;
     return static_cast<std::int32_t>(v * g_.s + (v >= 0 ? 0.5 : -0.5));
   }
-  octahedral::Grid g_;
 };
 
 }  // namespace

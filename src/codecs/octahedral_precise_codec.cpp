@@ -15,19 +15,14 @@
 #include <cmath>
 
 #include "codecs/factories.hpp"
-#include "codecs/hull_bound_codec.hpp"
-#include "codecs/octahedral_map.hpp"
+#include "codecs/octahedral_grid_codec.hpp"
 
 namespace normpack {
 namespace {
 
-class OctahedralPreciseCodec final : public HullBoundCodec {
+class OctahedralPreciseCodec final : public OctahedralGridCodec {
  public:
-  explicit OctahedralPreciseCodec(unsigned bits)
-      : HullBoundCodec("octahedral-precise", "", bits, octahedral::Grid(bits).unique()), g_(bits) {}
-
-  bool is_valid(std::uint32_t code) const override { return g_.is_valid(code); }
-  Vec3 direction(std::uint32_t code) const override { return g_.direction(code); }
+  explicit OctahedralPreciseCodec(unsigned bits) : OctahedralGridCodec("octahedral-precise", bits, true) {}
 
   std::uint32_t encode_unit(Vec3 n) const override {
     double fx, fy;
@@ -46,9 +41,6 @@ class OctahedralPreciseCodec final : public HullBoundCodec {
     }
     return g_.pack(bx, by);
   }
-
- private:
-  octahedral::Grid g_;
 };
 
 }  // namespace

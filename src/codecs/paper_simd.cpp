@@ -19,6 +19,8 @@
 #include <hwy/highway.h>
 
 #include "codecs/paper_simd.hpp"
+// Per target, like this file: the float filters' shared primitives.
+#include "codecs/float_filter-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace normpack::simd {
@@ -110,30 +112,9 @@ HWY_INLINE void StoreCodes(V code, std::uint32_t* out) {
 
 // ---- float filters ---------------------------------------------------------------
 //
-// The float kernels decide in single precision, 16 lanes on AVX-512, and
-// keep a decision only when its rounding cannot have changed it: every
-// quantity compared carries a proven error bound (below), and a lane whose
-// decision lies within that bound of a boundary is deferred to the double
-// reference. So the codes are the reference's, on every target, and the
-// float path only decides which lanes need the reference.
-
-using DF32 = hn::ScalableTag<float>;
-using VF = hn::Vec<DF32>;
-using MF = hn::Mask<DF32>;
-using DI32F = hn::RebindToSigned<DF32>;
-using VI = hn::Vec<DI32F>;
-
-constexpr float kUnitRoundoff = 0x1p-24f;  // u: |fl(x) - x| <= u |x|
-
-// Appends the indices (base + lane) of the true lanes of m.
-HWY_INLINE std::size_t DeferF(DF32 df, MF m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
-  if (hn::AllFalse(df, m)) return k;
-  uint8_t bits[(HWY_MAX_BYTES / 4 + 7) / 8 + 8] = {};
-  hn::StoreMaskBits(df, m, bits);
-  for (std::size_t l = 0; l < hn::Lanes(df); ++l)
-    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
-  return k;
-}
+// Decisions in single precision, each kept only where its proven error bound
+// shows the reference decides the same (float_filter-inl.h: the idea and the
+// shared primitives, DeferF, NormalizeF, Chord2F, ClearlyNearer).
 
 // Raw float triples, their float unit vectors and the cube-map cell, or
 // `defer` where the float cell might differ from CubeGrid::cell of the
@@ -185,35 +166,6 @@ HWY_INLINE VI LoadCellF(const float* xyz, float resolution, VF& x, VF& y, VF& z,
   const VI j = hn::ConvertTo(di, hn::Min(hn::Max(fq, zero), top));
   const VI r = hn::Set(di, static_cast<std::int32_t>(resolution));
   return hn::Add(hn::Mul(hn::Add(hn::Mul(face, r), i), r), j);
-}
-
-// Unit vectors in float: each component within 8u of the exact unit vector's
-// (squares and sums 3u, sqrt and division 2.5u, the product u, with room).
-HWY_INLINE void NormalizeF(VF& x, VF& y, VF& z) {
-  const DF32 df;
-  const VF s = hn::Add(hn::Add(hn::Mul(x, x), hn::Mul(y, y)), hn::Mul(z, z));
-  const VF k = hn::Div(hn::Set(df, 1.0f), hn::Sqrt(s));
-  x = hn::Mul(x, k), y = hn::Mul(y, k), z = hn::Mul(z, k);
-}
-
-HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
-  const VF dx = hn::Sub(nx, vx), dy = hn::Sub(ny, vy), dz = hn::Sub(nz, vz);
-  return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
-}
-
-// Whether the nearest of two squared chords computed in float (b <= s) is
-// the nearest exactly and in the reference's double arithmetic. The
-// difference vector n - v is off by delta = 16u at most (the unit vector 8u
-// per component, the float vertex u, the subtraction u |n - v|; as vectors,
-// with room), so a computed c2 is off by at most 2 sqrt(c2) delta + 3
-// delta^2 + 4u c2; the double reference is off by under 3e-15
-// per chord, which the delta terms cover many times over.
-HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
-  const DF32 df;
-  const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),
-                                    hn::Mul(hn::Set(df, 4 * kUnitRoundoff), hn::Add(b, s))),
-                            hn::Set(df, 6 * delta * delta + 1e-14f));
-  return hn::Gt(hn::Sub(s, b), margin);
 }
 
 #undef NORMPACK_ROW_LOADS  // this file is compiled once per target

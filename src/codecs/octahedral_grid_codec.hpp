@@ -1,0 +1,53 @@
+// What the two octahedral methods share (octahedral_codec.cpp,
+// octahedral_precise_codec.cpp): the grid, its validity and directions
+// (octahedral_map.hpp), and the SIMD batch paths (octahedral_simd.hpp),
+// which give each method's scalar reference's codes and floats bit for bit.
+// Decoding computes every code's direction directly, at every budget,
+// instead of HullBoundCodec's table (which stops at 16 bits).
+#pragma once
+
+#include <string>
+#include <utility>
+
+#include "codecs/hull_bound_codec.hpp"
+#include "codecs/octahedral_map.hpp"
+#include "codecs/octahedral_simd.hpp"
+#include "codecs/paper_simd.hpp"
+
+namespace normpack {
+
+class OctahedralGridCodec : public HullBoundCodec {
+ public:
+  bool is_valid(std::uint32_t code) const override { return g_.is_valid(code); }
+  Vec3 direction(std::uint32_t code) const override { return g_.direction(code); }
+
+ protected:
+  // `precise`: which encode_unit the derived class implements, for the kernel.
+  OctahedralGridCodec(std::string method, unsigned bits, bool precise)
+      : HullBoundCodec(std::move(method), "", bits, octahedral::Grid(bits).unique()), g_(bits), precise_(precise) {}
+
+  void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                      EncodeReport& report) const override {
+    simd::encode_blocks(
+        in, stride, count, out, report,
+        [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+          return simd::octahedral_encode(g_.k, precise_, xyz, n, o, deferred);
+        },
+        [&](Vec3 u) { return encode_unit(u); });
+  }
+
+  void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                      DecodeReport& report, bool streaming) const override {
+    simd::decode_blocks(*this, in, count, out, stride, report, streaming,
+                        [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool) {
+                          return simd::octahedral_decode(g_.k, codes, n, xyz, deferred);
+                        });
+  }
+
+  octahedral::Grid g_;
+
+ private:
+  bool precise_;
+};
+
+}  // namespace normpack

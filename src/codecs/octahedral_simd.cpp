@@ -1,0 +1,181 @@
+// SIMD batch kernels of the octahedral methods (octahedral_simd.hpp for the
+// contract). Highway compiles this file once per target (foreach_target.h)
+// and HWY_DYNAMIC_DISPATCH picks the best the CPU runs.
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "codecs/octahedral_simd.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include "codecs/octahedral_simd.hpp"
+// Per target, like this file.
+#include "codecs/float_filter-inl.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace normpack::simd {
+namespace HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// The octahedral encoders (octahedral_map.hpp's project, then each method's
+// encode_unit) as a float filter, every decision the reference's or deferred.
+//
+// The grid coordinate a = s fx (and s fy) from the raw float triple: the
+// projection is scale-free, so no unit vector is needed. With l the float
+// L1 norm (2 roundings), fl(1 / l) (one more) and the product (one), x / l1
+// is within 4.001u of the exact x / l1 relatively, so within 4.001u; the
+// folded 1 - |y| within 5.002u (one more rounding, of a value <= 1); times
+// s and rounded, a is within 6.01 u s of the exact s fx. The reference's
+// double value is within 1e-14 s of it, and a - floor(a) is exact but for
+// -1 < a < 0, where it rounds once (u). So eps = 8 u s, and:
+// - octahedral rounds half away from zero: a lane is kept unless a lies
+//   within eps of a half-integer, and then a's nearest integer is the code;
+// - octahedral-precise floors: kept unless a lies within eps of an integer;
+//   then of the four neighbours (the fold in integers, exact; each
+//   normalised in float, 8u a component, as is the input) the nearest by
+//   squared chord, kept where ClearlyNearer separates it from the second
+//   with delta = 32u (the difference vector 16u + 2u a component, times
+//   sqrt 3). The reference's largest dot product picks the smallest chord
+//   (for unit vectors 2 - 2 dot), within its 1e-15, which the margin covers.
+// Lanes with no direction, or magnitudes outside [2^-40, 2^40] (where the
+// squares of NormalizeF could overflow or lose precision), are deferred.
+template <bool kPrecise>
+HWY_INLINE std::size_t OctahedralEncodeLoop(unsigned k, const float* xyz, std::size_t count, std::uint32_t* out,
+                                            std::uint32_t* deferred) {
+  const DF32 df;
+  const DI32F di;
+  const std::size_t N = hn::Lanes(df);
+  const std::int32_t s_int = (std::int32_t{1} << (k - 1)) - 1;
+  const VF s = hn::Set(df, static_cast<float>(s_int)), eps = hn::Set(df, 8 * kUnitRoundoff * static_cast<float>(s_int));
+  const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df), half = hn::Set(df, 0.5f);
+  const VI mask = hn::Set(di, static_cast<std::int32_t>((std::uint32_t{1} << k) - 1)), si = hn::Set(di, s_int),
+           izero = hn::Zero(di);
+  const int shift = static_cast<int>(k);
+  std::size_t kept = 0, i = 0;
+  for (; i + N <= count; i += N) {
+    VF x, y, z;
+    hn::LoadInterleaved3(df, xyz + 3 * i, x, y, z);
+    const MF finite = hn::And(hn::And(hn::IsFinite(x), hn::IsFinite(y)), hn::IsFinite(z));
+    const VF m = hn::Max(hn::Max(hn::Abs(x), hn::Abs(y)), hn::Abs(z));
+    MF defer = hn::Not(hn::And(finite, hn::And(hn::Ge(m, hn::Set(df, 0x1p-40f)), hn::Le(m, hn::Set(df, 0x1p40f)))));
+    x = hn::IfThenElse(defer, one, x), y = hn::IfThenElseZero(hn::Not(defer), y),
+    z = hn::IfThenElseZero(hn::Not(defer), z);
+    const VF inv = hn::Div(one, hn::Add(hn::Add(hn::Abs(x), hn::Abs(y)), hn::Abs(z)));
+    const VF px = hn::Mul(x, inv), py = hn::Mul(y, inv);
+    // project: the lower hemisphere (z < 0; -0 is upper, as in the
+    // reference) folds, with the sign of x >= 0 (so -0 counts as +).
+    const MF lower = hn::Lt(z, zero);
+    const VF sx = hn::IfThenElse(hn::Ge(x, zero), one, hn::Neg(one)), sy = hn::IfThenElse(hn::Ge(y, zero), one, hn::Neg(one));
+    const VF fx = hn::IfThenElse(lower, hn::Mul(hn::Sub(one, hn::Abs(py)), sx), px);
+    const VF fy = hn::IfThenElse(lower, hn::Mul(hn::Sub(one, hn::Abs(px)), sy), py);
+    const VF ax = hn::Mul(fx, s), ay = hn::Mul(fy, s);
+    const VF flx = hn::Floor(ax), fly = hn::Floor(ay);
+    const VF rx = hn::Sub(ax, flx), ry = hn::Sub(ay, fly);
+    VI cx, cy;
+    if constexpr (!kPrecise) {
+      defer = hn::Or(defer, hn::Or(hn::Lt(hn::Abs(hn::Sub(rx, half)), eps), hn::Lt(hn::Abs(hn::Sub(ry, half)), eps)));
+      cx = hn::ConvertTo(di, hn::Round(ax)), cy = hn::ConvertTo(di, hn::Round(ay));
+    } else {
+      const VF near1 = hn::Sub(one, eps);
+      defer = hn::Or(defer, hn::Or(hn::Or(hn::Lt(rx, eps), hn::Gt(rx, near1)), hn::Or(hn::Lt(ry, eps), hn::Gt(ry, near1))));
+      const VF lo = hn::Neg(s);
+      const VI x0 = hn::ConvertTo(di, hn::Min(hn::Max(flx, lo), s)), y0 = hn::ConvertTo(di, hn::Min(hn::Max(fly, lo), s));
+      NormalizeF(x, y, z);
+      VF best = hn::Set(df, 1e30f), second = best;
+      cx = x0, cy = y0;
+      for (int c = 0; c < 4; ++c) {
+        const VI gx = hn::Min(hn::Add(x0, hn::Set(di, c & 1)), si), gy = hn::Min(hn::Add(y0, hn::Set(di, c >> 1)), si);
+        // Grid::direction's fold, in integers.
+        const VI gz = hn::Sub(hn::Sub(si, hn::Abs(gx)), hn::Abs(gy));
+        const auto fold = hn::Lt(gz, izero);
+        const VI ux = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(gx, izero), hn::Sub(gx, gz), hn::Add(gx, gz)), gx);
+        const VI uy = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(gy, izero), hn::Sub(gy, gz), hn::Add(gy, gz)), gy);
+        VF vx = hn::ConvertTo(df, ux), vy = hn::ConvertTo(df, uy), vz = hn::ConvertTo(df, gz);
+        NormalizeF(vx, vy, vz);
+        const VF d2 = Chord2F(x, y, z, vx, vy, vz);
+        const MF better = hn::Lt(d2, best);
+        second = hn::IfThenElse(better, best, hn::Min(d2, second));
+        best = hn::IfThenElse(better, d2, best);
+        const auto take = hn::RebindMask(di, better);
+        cx = hn::IfThenElse(take, gx, cx), cy = hn::IfThenElse(take, gy, cy);
+      }
+      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, 32 * kUnitRoundoff)));
+    }
+    // Grid::pack.
+    const VI code = hn::Or(hn::And(cx, mask), hn::ShiftLeftSame(hn::And(cy, mask), shift));
+    hn::StoreU(hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), code), di, reinterpret_cast<std::int32_t*>(out + i));
+    kept = DeferF(df, defer, i, deferred, kept);
+  }
+  for (; i < count; ++i) deferred[kept++] = static_cast<std::uint32_t>(i);
+  return kept;
+}
+
+std::size_t OctahedralEncode(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
+                             std::uint32_t* deferred) {
+  if (precise) return OctahedralEncodeLoop<true>(k, xyz, count, out, deferred);
+  return OctahedralEncodeLoop<false>(k, xyz, count, out, deferred);
+}
+
+// Grid::is_valid and Grid::direction, then to_float3, lane by lane: the
+// fields sign-extended, the fold in integers, and in double the sum of
+// squares (exact: integers below 2^17), sqrt, 1 / it and the three
+// products, each rounded as the reference rounds it, then to float.
+std::size_t OctahedralDecode(unsigned k, const std::uint32_t* codes, std::size_t count, float* xyz,
+                             std::uint32_t* deferred) {
+  using D = hn::ScalableTag<double>;
+  const D d;
+  const hn::Rebind<std::int32_t, D> di;
+  const hn::Rebind<std::uint32_t, D> du;
+  const hn::Rebind<float, D> df;
+  const std::size_t N = hn::Lanes(d);
+  const std::int32_t s_int = (std::int32_t{1} << (k - 1)) - 1;
+  const auto si = hn::Set(di, s_int), lo = hn::Set(di, -s_int), izero = hn::Zero(di);
+  const auto one = hn::Set(d, 1.0);
+  const int up = 32 - static_cast<int>(k), top = 32 - 2 * static_cast<int>(k);
+  std::size_t kept = 0, i = 0;
+  for (; i + N <= count; i += N) {
+    const auto raw = hn::LoadU(du, codes + i);
+    const auto code = hn::BitCast(di, raw);
+    auto x = hn::ShiftRightSame(hn::ShiftLeftSame(code, up), up);
+    auto y = hn::ShiftRightSame(hn::ShiftLeftSame(code, top), up);
+    auto valid = hn::And(hn::Not(hn::Lt(x, lo)), hn::Not(hn::Lt(y, lo)));
+    if (top > 0)
+      valid = hn::And(valid, hn::RebindMask(di, hn::Eq(hn::ShiftRightSame(raw, 2 * static_cast<int>(k)), hn::Zero(du))));
+    const auto z = hn::Sub(hn::Sub(si, hn::Abs(x)), hn::Abs(y));
+    const auto fold = hn::Lt(z, izero);
+    x = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(x, izero), hn::Sub(x, z), hn::Add(x, z)), x);
+    y = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(y, izero), hn::Sub(y, z), hn::Add(y, z)), y);
+    const auto X = hn::PromoteTo(d, x), Y = hn::PromoteTo(d, y), Z = hn::PromoteTo(d, z);
+    const auto inv = hn::Div(one, hn::Sqrt(hn::Add(hn::Add(hn::Mul(X, X), hn::Mul(Y, Y)), hn::Mul(Z, Z))));
+    hn::StoreInterleaved3(hn::DemoteTo(df, hn::Mul(inv, X)), hn::DemoteTo(df, hn::Mul(inv, Y)),
+                          hn::DemoteTo(df, hn::Mul(inv, Z)), df, xyz + 3 * i);
+    if (HWY_UNLIKELY(!hn::AllTrue(di, valid))) {  // invalid codes: an input error, rare
+      std::uint8_t bits[(HWY_MAX_BYTES / 8 + 7) / 8 + 8] = {};
+      hn::StoreMaskBits(di, hn::Not(valid), bits);
+      for (std::size_t l = 0; l < N; ++l)
+        if (bits[l / 8] >> (l % 8) & 1) deferred[kept++] = static_cast<std::uint32_t>(i + l);
+    }
+  }
+  for (; i < count; ++i) deferred[kept++] = static_cast<std::uint32_t>(i);
+  return kept;
+}
+
+}  // namespace HWY_NAMESPACE
+}  // namespace normpack::simd
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace normpack::simd {
+
+HWY_EXPORT(OctahedralEncode);
+HWY_EXPORT(OctahedralDecode);
+
+std::size_t octahedral_encode(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
+                              std::uint32_t* deferred) {
+  return HWY_DYNAMIC_DISPATCH(OctahedralEncode)(k, precise, xyz, count, out, deferred);
+}
+std::size_t octahedral_decode(unsigned k, const std::uint32_t* codes, std::size_t count, float* xyz,
+                              std::uint32_t* deferred) {
+  return HWY_DYNAMIC_DISPATCH(OctahedralDecode)(k, codes, count, xyz, deferred);
+}
+
+}  // namespace normpack::simd
+#endif  // HWY_ONCE
