@@ -11,8 +11,10 @@
 #include <cstring>
 #include <limits>
 #include <random>
+#include <tuple>
 
 #include "codecs/find_face.hpp"
+#include "codecs/octahedral_simd.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/codec.hpp"
@@ -92,7 +94,7 @@ std::vector<Float3> inputs_for(const Codec& codec, std::size_t n, std::uint64_t 
   // octahedral_map.hpp's direction does.
   if (codec.method().starts_with("octahedral")) {
     const double s = static_cast<double>((1u << (codec.bits() / 2 - 1)) - 1);
-    std::uniform_real_distribution<double> coord(-s, s);
+    std::uniform_real_distribution<double> coord(-(s - 1), s - 1);  // |gx| + 0.5 stays inside the square
     for (int t = 0; t < 3000; ++t) {
       double gx = std::round(coord(rng)) + (t % 2 ? 0.5 : 0.0), gy = coord(rng);
       if (t % 3 == 0) std::swap(gx, gy);
@@ -102,6 +104,14 @@ std::vector<Float3> inputs_for(const Codec& codec, std::size_t n, std::uint64_t 
       const Vec3 v = normalized(Vec3{x, y, gz});
       in.push_back(to_float3(v));
       in.push_back(jiggle(v, rng));
+    }
+    // -0 counts as positive in the fold's signs (x >= 0), as +0 does.
+    for (int t = 0; t < 200; ++t) {
+      const Vec3 r = random_unit(rng);
+      const float a = static_cast<float>(std::abs(r.x)), b = -static_cast<float>(std::abs(r.z)) - 1e-3f;
+      in.push_back(Float3{-0.0f, a, b});
+      in.push_back(Float3{a, -0.0f, b});
+      in.push_back(Float3{-0.0f, -a, b});
     }
   }
   for (int x = -1; x <= 1; ++x)
@@ -217,6 +227,31 @@ TEST_P(SimdTargets, EveryTargetMatchesTheScalarReferenceBitForBit) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](const auto& info) { return test_name(info.param); });
+
+// The octahedral float filter keeps what its margins allow: on random unit
+// vectors it defers about 16 u s of the lanes for each coordinate's
+// rounding (u = 2^-24, s = 2^(k-1) - 1), more for precise's chord test. A
+// filter that deferred everything would pass the bit-for-bit test above.
+TEST(OctahedralFilter, KeepsAlmostEveryLaneOnEveryTarget) {
+  std::mt19937_64 rng(5);
+  std::vector<float> xyz;
+  for (int i = 0; i < 100000; ++i) {
+    const Float3 f = to_float3(random_unit(rng));
+    xyz.insert(xyz.end(), {f.x, f.y, f.z});
+  }
+  const std::size_t n = xyz.size() / 3;
+  std::vector<std::uint32_t> out(n), deferred(n);
+  for (const std::int64_t target : simd::compiled_targets()) {
+    simd::force_target(target);
+    for (const auto& [k, precise, most] : {std::tuple{8u, false, 0.001}, std::tuple{12u, false, 0.01},
+                                           std::tuple{8u, true, 0.01}, std::tuple{12u, true, 0.03}}) {
+      const std::size_t kept = n - simd::octahedral_encode(k, precise, xyz.data(), n, out.data(), deferred.data());
+      EXPECT_GE(static_cast<double>(kept) / n, 1 - most)
+          << simd::target_name(target) << " k " << k << (precise ? " precise" : "");
+    }
+  }
+  simd::force_target(0);
+}
 
 // Threads and layouts: the same codes, floats and reports as one thread.
 TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {

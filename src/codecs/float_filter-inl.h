@@ -57,12 +57,14 @@ HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
 }
 
 // Whether the nearest of two squared chords computed in float (b <= s) is
-// the nearest exactly and in the reference's double arithmetic. The
-// difference vector n - v is off by delta = 16u at most (the unit vector 8u
-// per component, the float vertex u, the subtraction u |n - v|; as vectors,
-// with room), so a computed c2 is off by at most 2 sqrt(c2) delta + 3
-// delta^2 + 4u c2; the double reference is off by under 3e-15
-// per chord, which the delta terms cover many times over.
+// the nearest exactly and in the reference's double arithmetic, given that
+// each computed difference vector n - v is off by at most delta (as a
+// vector): a computed c2 is then off by at most 2 sqrt(c2) delta + 3
+// delta^2 + 4u c2, and the double reference by under 3e-15 per chord,
+// which the delta terms cover many times over. The default, 16u, is the
+// paper kernels' (the unit vector 8u per component, the float vertex u,
+// the subtraction u |n - v|; as vectors, with room); each caller with
+// another derives its own.
 HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
   const DF32 df;
   const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),

@@ -21,7 +21,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 // The grid coordinate a = s fx (and s fy) from the raw float triple: the
 // projection is scale-free, so no unit vector is needed. With l the float
 // L1 norm (2 roundings), fl(1 / l) (one more) and the product (one), x / l1
-// is within 4.001u of the exact x / l1 relatively, so within 4.001u; the
+// is within 4.001u of the exact x / l1 relatively (or 2^-150 absolutely,
+// where the product underflows), so within 4.001u; the
 // folded 1 - |y| within 5.002u (one more rounding, of a value <= 1); times
 // s and rounded, a is within 6.01 u s of the exact s fx. The reference's
 // double value is within 1e-14 s of it, and a - floor(a) is exact but for
