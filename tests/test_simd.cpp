@@ -1,5 +1,5 @@
-// The batch paths of the paper's two codecs, the dense-barycentric, table
-// and geodesic codecs against their scalar reference,
+// The batch paths of the paper's two codecs, the dense-barycentric, table,
+// geodesic and octahedral codecs against their scalar reference,
 // bit for bit: every SIMD target this binary holds (and the CPU runs), the
 // threaded path, the structure-of-arrays and snorm16 layouts; on random and
 // adversarial inputs at several budgets. Also: the subdivision encoder's
