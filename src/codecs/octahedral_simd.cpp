@@ -7,8 +7,9 @@
 #include <hwy/highway.h>
 
 #include "codecs/octahedral_simd.hpp"
-// Per target, like this file.
-#include "codecs/float_filter-inl.h"
+#include "codecs/paper_simd.hpp"
+// Per target, like this file: what the kernel files share.
+#include "codecs/kernel_primitives-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace normpack::simd {
@@ -115,6 +116,76 @@ std::size_t OctahedralEncode(unsigned k, bool precise, const float* xyz, std::si
   return OctahedralEncodeLoop<false>(k, xyz, count, out, deferred);
 }
 
+// The same encoders in double, for the lanes the float filter defers:
+// unit_direction (LoadUnit), project, then each method's encode_unit, every
+// operation the reference's in its order (integers carried as exact doubles),
+// so the codes are the reference's; only lanes with no direction are
+// deferred again.
+template <bool kPrecise>
+HWY_INLINE std::size_t OctahedralEncodeDoubleLoop(unsigned k, const float* xyz, std::size_t count,
+                                                  std::uint32_t* out, std::uint32_t* deferred) {
+  const D d;
+  const hn::Rebind<std::int32_t, D> di;
+  const std::size_t N = hn::Lanes(d);
+  const std::int32_t s_int = (std::int32_t{1} << (k - 1)) - 1;
+  const V s = hn::Set(d, static_cast<double>(s_int)), one = hn::Set(d, 1.0), zero = hn::Zero(d);
+  const V minus_one = hn::Neg(one), half = hn::Set(d, 0.5), minus_half = hn::Neg(half);
+  const auto sign = [&](V v) { return hn::IfThenElse(hn::Ge(v, zero), one, minus_one); };
+  const auto mask = hn::Set(di, static_cast<std::int32_t>((std::uint32_t{1} << k) - 1));
+  const int shift = static_cast<int>(k);
+  std::size_t kept = 0, i = 0;
+  for (; i + N <= count; i += N) {
+    V x, y, z;
+    M bad;
+    LoadUnit(xyz + 3 * i, x, y, z, bad);
+    // octahedral::project.
+    const V l1 = hn::Add(hn::Add(hn::Abs(x), hn::Abs(y)), hn::Abs(z));
+    const V px = hn::Div(x, l1), py = hn::Div(y, l1);
+    const M upper = hn::Ge(z, zero);
+    const V fx = hn::IfThenElse(upper, px, hn::Mul(hn::Sub(one, hn::Abs(py)), sign(px)));
+    const V fy = hn::IfThenElse(upper, py, hn::Mul(hn::Sub(one, hn::Abs(px)), sign(py)));
+    V cx, cy;
+    if constexpr (!kPrecise) {
+      // OctahedralCodec::snorm: clamp, v s + 0.5 with v's sign, truncate.
+      const auto snorm = [&](V v) {
+        v = hn::Min(hn::Max(v, minus_one), one);
+        return hn::Trunc(hn::Add(hn::Mul(v, s), hn::IfThenElse(hn::Ge(v, zero), half, minus_half)));
+      };
+      cx = snorm(fx), cy = snorm(fy);
+    } else {
+      const V lo = hn::Neg(s);
+      const V x0 = hn::Min(hn::Max(hn::Floor(hn::Mul(fx, s)), lo), s), y0 = hn::Min(hn::Max(hn::Floor(hn::Mul(fy, s)), lo), s);
+      V best = hn::Set(d, -2.0);
+      cx = x0, cy = y0;
+      for (int c = 0; c < 4; ++c) {
+        const V gx = hn::Min(hn::Add(x0, hn::Set(d, c & 1)), s), gy = hn::Min(hn::Add(y0, hn::Set(d, c >> 1)), s);
+        // Grid::direction: the fold (exact in double), then normalized.
+        const V gz = hn::Sub(hn::Sub(s, hn::Abs(gx)), hn::Abs(gy));
+        const M fold = hn::Lt(gz, zero);
+        const V ux = hn::IfThenElse(fold, hn::IfThenElse(hn::Ge(gx, zero), hn::Add(gx, gz), hn::Sub(gx, gz)), gx);
+        const V uy = hn::IfThenElse(fold, hn::IfThenElse(hn::Ge(gy, zero), hn::Add(gy, gz), hn::Sub(gy, gz)), gy);
+        const V inv = hn::Div(one, hn::Sqrt(hn::Add(hn::Add(hn::Mul(ux, ux), hn::Mul(uy, uy)), hn::Mul(gz, gz))));
+        const V dot = hn::Add(hn::Add(hn::Mul(x, hn::Mul(inv, ux)), hn::Mul(y, hn::Mul(inv, uy))), hn::Mul(z, hn::Mul(inv, gz)));
+        const M better = hn::Gt(dot, best);
+        best = hn::IfThenElse(better, dot, best);
+        cx = hn::IfThenElse(better, gx, cx), cy = hn::IfThenElse(better, gy, cy);
+      }
+    }
+    // Grid::pack.
+    const auto code = hn::Or(hn::And(hn::DemoteTo(di, cx), mask), hn::ShiftLeftSame(hn::And(hn::DemoteTo(di, cy), mask), shift));
+    hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i));
+    kept = Defer(d, bad, i, deferred, kept);
+  }
+  for (; i < count; ++i) deferred[kept++] = static_cast<std::uint32_t>(i);
+  return kept;
+}
+
+std::size_t OctahedralEncodeDouble(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
+                                   std::uint32_t* deferred) {
+  if (precise) return OctahedralEncodeDoubleLoop<true>(k, xyz, count, out, deferred);
+  return OctahedralEncodeDoubleLoop<false>(k, xyz, count, out, deferred);
+}
+
 // Grid::is_valid and Grid::direction, then to_float3, lane by lane: the
 // fields sign-extended, the fold in integers, and in double the sum of
 // squares (exact: integers below 2^17), sqrt, 1 / it and the three
@@ -167,11 +238,26 @@ HWY_AFTER_NAMESPACE();
 namespace normpack::simd {
 
 HWY_EXPORT(OctahedralEncode);
+HWY_EXPORT(OctahedralEncodeDouble);
 HWY_EXPORT(OctahedralDecode);
 
 std::size_t octahedral_encode(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
                               std::uint32_t* deferred) {
+  const std::size_t kept = HWY_DYNAMIC_DISPATCH(OctahedralEncode)(k, precise, xyz, count, out, deferred);
+  if (kept < 16) return kept;
+  // What the float filter leaves (6% of random lanes at 32 bits, 20% for
+  // precise) goes through the double kernel before the scalar reference.
+  return rerun_deferred(xyz, out, deferred, kept, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
+    return HWY_DYNAMIC_DISPATCH(OctahedralEncodeDouble)(k, precise, in, n, o, again);
+  });
+}
+std::size_t octahedral_encode_float(unsigned k, bool precise, const float* xyz, std::size_t count,
+                                    std::uint32_t* out, std::uint32_t* deferred) {
   return HWY_DYNAMIC_DISPATCH(OctahedralEncode)(k, precise, xyz, count, out, deferred);
+}
+std::size_t octahedral_encode_double(unsigned k, bool precise, const float* xyz, std::size_t count,
+                                     std::uint32_t* out, std::uint32_t* deferred) {
+  return HWY_DYNAMIC_DISPATCH(OctahedralEncodeDouble)(k, precise, xyz, count, out, deferred);
 }
 std::size_t octahedral_decode(unsigned k, const std::uint32_t* codes, std::size_t count, float* xyz,
                               std::uint32_t* deferred) {

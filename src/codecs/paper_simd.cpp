@@ -19,30 +19,16 @@
 #include <hwy/highway.h>
 
 #include "codecs/paper_simd.hpp"
-// Per target, like this file: the float filters' shared primitives.
-#include "codecs/float_filter-inl.h"
+// Per target, like this file: what the kernel files share.
+#include "codecs/kernel_primitives-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace normpack::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
-using D = hn::ScalableTag<double>;
-using V = hn::Vec<D>;
-using M = hn::Mask<D>;
 using DI64 = hn::RebindToSigned<D>;
 using DI32 = hn::Rebind<std::int32_t, D>;
-using DF = hn::Rebind<float, D>;
-
-// Appends the indices (base + lane) of the true lanes of m.
-HWY_INLINE std::size_t Defer(D d, M m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
-  if (hn::AllFalse(d, m)) return k;
-  uint8_t bits[(HWY_MAX_BYTES / 8 + 7) / 8 + 8] = {};
-  hn::StoreMaskBits(d, m, bits);
-  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
-    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
-  return k;
-}
 
 HWY_INLINE hn::Vec<DI64> ToI64(V v) { return hn::ConvertTo(DI64(), v); }
 
@@ -55,28 +41,6 @@ HWY_INLINE V GatherU32(const std::uint32_t* base, V index) {
   const auto i32 = hn::DemoteTo(di32, index);
   const auto g = hn::GatherIndex(di32, reinterpret_cast<const std::int32_t*>(base), i32);
   return hn::ConvertTo(D(), hn::PromoteTo(DI64(), g));
-}
-
-// unit_direction (codec.cpp) of float triples: lanes with no direction are
-// flagged in `bad` and get (1, 0, 0).
-HWY_INLINE void LoadUnit(const float* xyz, V& x, V& y, V& z, M& bad) {
-  const D d;
-  const DF df;
-  hn::Vec<DF> fx, fy, fz;
-  hn::LoadInterleaved3(df, xyz, fx, fy, fz);
-  x = hn::PromoteTo(d, fx), y = hn::PromoteTo(d, fy), z = hn::PromoteTo(d, fz);
-  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
-  const M finite = hn::And(hn::And(hn::IsFinite(x), hn::IsFinite(y)), hn::IsFinite(z));
-  x = hn::IfThenElseZero(finite, x), y = hn::IfThenElseZero(finite, y), z = hn::IfThenElseZero(finite, z);
-  V m = hn::Max(hn::Max(hn::Abs(x), hn::Abs(y)), hn::Abs(z));
-  bad = hn::Or(hn::Not(finite), hn::Eq(m, zero));
-  x = hn::IfThenElse(bad, one, x);
-  m = hn::IfThenElse(bad, one, m);
-  const V inv = hn::Div(one, m);
-  const V sx = hn::Mul(inv, x), sy = hn::Mul(inv, y), sz = hn::Mul(inv, z);
-  const V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(sx, sx), hn::Mul(sy, sy)), hn::Mul(sz, sz)));
-  const V k = hn::Div(one, len);
-  x = hn::Mul(k, sx), y = hn::Mul(k, sy), z = hn::Mul(k, sz);
 }
 
 // CubeGrid::cell.
@@ -113,8 +77,8 @@ HWY_INLINE void StoreCodes(V code, std::uint32_t* out) {
 // ---- float filters ---------------------------------------------------------------
 //
 // Decisions in single precision, each kept only where its proven error bound
-// shows the reference decides the same (float_filter-inl.h: the idea and the
-// shared primitives, DeferF, NormalizeF, Chord2F, ClearlyNearer).
+// shows the reference decides the same (kernel_primitives-inl.h: the idea and
+// the shared primitives, DeferF, NormalizeF, Chord2F, ClearlyNearer).
 
 // Raw float triples, their float unit vectors and the cube-map cell, or
 // `defer` where the float cell might differ from CubeGrid::cell of the
@@ -982,22 +946,9 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
   // What the float filter leaves (1 to 2% at 24 bits) goes through the
   // double kernel, which gives the reference's codes, before the scalar
   // reference sees the few it leaves in turn: a fifth of the cost.
-  float buffer[3 * kBlock];
-  std::uint32_t codes[kBlock], again[kBlock];
-  std::size_t start = 0, kept = 0;
-  while (start < k) {
-    const std::size_t n = std::min(kBlock, k - start);
-    for (std::size_t s = 0; s < n; ++s) std::memcpy(buffer + 3 * s, xyz + 3 * std::size_t{deferred[start + s]}, 12);
-    const std::size_t m = HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, buffer, n, codes, again);
-    std::size_t a = 0;
-    for (std::size_t s = 0; s < n; ++s) {
-      const std::uint32_t index = deferred[start + s];
-      if (a < m && again[a] == s) deferred[kept++] = index, ++a;
-      else out[index] = codes[s];
-    }
-    start += n;
-  }
-  return kept;
+  return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
+    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, in, n, o, again);
+  });
 }
 // One load and one store per code, no SIMD needed: the padded table entry
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;

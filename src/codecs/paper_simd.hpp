@@ -152,6 +152,31 @@ inline double float_lattice_allowance(double h) { return kFloatAllowance + 4.001
 
 constexpr std::size_t kBlock = 1024;
 
+// Runs the lanes a kernel deferred (deferred[0, k), ascending indices into
+// xyz) through `exact`, a kernel of the same signature that defers fewer,
+// writing its codes into out; returns what it defers in turn, left in
+// deferred (ascending).
+template <class Kernel>
+std::size_t rerun_deferred(const float* xyz, std::uint32_t* out, std::uint32_t* deferred, std::size_t k,
+                           Kernel exact) {
+  float buffer[3 * kBlock];
+  std::uint32_t codes[kBlock], again[kBlock];
+  std::size_t start = 0, kept = 0;
+  while (start < k) {
+    const std::size_t n = std::min(kBlock, k - start);
+    for (std::size_t s = 0; s < n; ++s) std::memcpy(buffer + 3 * s, xyz + 3 * std::size_t{deferred[start + s]}, 12);
+    const std::size_t m = exact(buffer, n, codes, again);
+    std::size_t a = 0;
+    for (std::size_t s = 0; s < n; ++s) {
+      const std::uint32_t index = deferred[start + s];
+      if (a < m && again[a] == s) deferred[kept++] = index, ++a;
+      else out[index] = codes[s];
+    }
+    start += n;
+  }
+  return kept;
+}
+
 // Runs kernel(xyz, n, out, deferred) over blocks of a strided float3 input,
 // then the scalar reference (unit_direction + encode_unit) on what it defers.
 template <class Kernel, class Scalar>

@@ -1,6 +1,8 @@
-// The float filters' shared primitives, for every Highway target (included
-// by each per-target kernel file, after hwy/highway.h, as Highway's -inl.h
-// headers are: the guard below toggles once per target).
+// What the per-target kernel files (paper_simd.cpp, octahedral_simd.cpp)
+// share, for every Highway target: included by each after hwy/highway.h, as
+// Highway's -inl.h headers are (the guard below toggles once per target).
+// - Exact repeats in double: unit_direction (LoadUnit) and Defer.
+// - Float filters: DeferF, NormalizeF, Chord2F, ClearlyNearer.
 //
 // The float kernels decide in single precision, 16 lanes on AVX-512, and
 // keep a decision only when its rounding cannot have changed it: every
@@ -8,11 +10,11 @@
 // lies within that bound of a boundary is deferred to the double reference.
 // So the codes are the reference's, on every target, and the float path
 // only decides which lanes need the reference.
-#if defined(NORMPACK_CODECS_FLOAT_FILTER_INL_H_) == defined(HWY_TARGET_TOGGLE)
-#ifdef NORMPACK_CODECS_FLOAT_FILTER_INL_H_
-#undef NORMPACK_CODECS_FLOAT_FILTER_INL_H_
+#if defined(NORMPACK_CODECS_KERNEL_PRIMITIVES_INL_H_) == defined(HWY_TARGET_TOGGLE)
+#ifdef NORMPACK_CODECS_KERNEL_PRIMITIVES_INL_H_
+#undef NORMPACK_CODECS_KERNEL_PRIMITIVES_INL_H_
 #else
-#define NORMPACK_CODECS_FLOAT_FILTER_INL_H_
+#define NORMPACK_CODECS_KERNEL_PRIMITIVES_INL_H_
 #endif
 
 #include <cstddef>
@@ -23,6 +25,47 @@ HWY_BEFORE_NAMESPACE();
 namespace normpack::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
+
+// ---- exact repeats in double ------------------------------------------------------
+
+using D = hn::ScalableTag<double>;
+using V = hn::Vec<D>;
+using M = hn::Mask<D>;
+using DF = hn::Rebind<float, D>;
+
+// Appends the indices (base + lane) of the true lanes of m.
+HWY_INLINE std::size_t Defer(D d, M m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
+  if (hn::AllFalse(d, m)) return k;
+  uint8_t bits[(HWY_MAX_BYTES / 8 + 7) / 8 + 8] = {};
+  hn::StoreMaskBits(d, m, bits);
+  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
+    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
+  return k;
+}
+
+// unit_direction (codec.cpp) of float triples: lanes with no direction are
+// flagged in `bad` and get (1, 0, 0).
+HWY_INLINE void LoadUnit(const float* xyz, V& x, V& y, V& z, M& bad) {
+  const D d;
+  const DF df;
+  hn::Vec<DF> fx, fy, fz;
+  hn::LoadInterleaved3(df, xyz, fx, fy, fz);
+  x = hn::PromoteTo(d, fx), y = hn::PromoteTo(d, fy), z = hn::PromoteTo(d, fz);
+  const V zero = hn::Zero(d), one = hn::Set(d, 1.0);
+  const M finite = hn::And(hn::And(hn::IsFinite(x), hn::IsFinite(y)), hn::IsFinite(z));
+  x = hn::IfThenElseZero(finite, x), y = hn::IfThenElseZero(finite, y), z = hn::IfThenElseZero(finite, z);
+  V m = hn::Max(hn::Max(hn::Abs(x), hn::Abs(y)), hn::Abs(z));
+  bad = hn::Or(hn::Not(finite), hn::Eq(m, zero));
+  x = hn::IfThenElse(bad, one, x);
+  m = hn::IfThenElse(bad, one, m);
+  const V inv = hn::Div(one, m);
+  const V sx = hn::Mul(inv, x), sy = hn::Mul(inv, y), sz = hn::Mul(inv, z);
+  const V len = hn::Sqrt(hn::Add(hn::Add(hn::Mul(sx, sx), hn::Mul(sy, sy)), hn::Mul(sz, sz)));
+  const V k = hn::Div(one, len);
+  x = hn::Mul(k, sx), y = hn::Mul(k, sy), z = hn::Mul(k, sz);
+}
+
+// ---- float filters ---------------------------------------------------------------
 
 using DF32 = hn::ScalableTag<float>;
 using VF = hn::Vec<DF32>;
@@ -77,4 +120,4 @@ HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
 }  // namespace normpack::simd
 HWY_AFTER_NAMESPACE();
 
-#endif  // NORMPACK_CODECS_FLOAT_FILTER_INL_H_
+#endif  // NORMPACK_CODECS_KERNEL_PRIMITIVES_INL_H_
