@@ -82,21 +82,30 @@ class BarycentricKernelData {
     // other face contains, so the order changes no decision; the reference
     // and the double kernel keep the ascending lists, whose first containing
     // face is FaceLocator::find's.
+    // Each list's first face also rides in its word when the offsets and
+    // faces fit (BarycentricTables::first_face_in_word), which spares the
+    // kernel a gather that waits on the word's: on Zen 3 (AVX2) 50 -> 54 M/s
+    // at 16 bits and 45 -> 48 at 24 (a throwaway copy of the kernel run
+    // against the unchanged one, 2 M normals, alternately).
+    const bool first_in_word = lists.items.size() <= (1u << 16) && F <= (1u << 12);
     filter_items_.assign(lists.items.begin(), lists.items.end());
     for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
       const std::uint32_t b = lists.offsets[c], n = lists.offsets[c + 1] - b;
-      lists_fit = lists_fit && n < 16;
-      cell_words_.push_back(b << 4 | n);
-      if (n < 2) continue;
-      const Vec3 centre = locator.grid().shape(static_cast<std::uint32_t>(c)).center;
-      const auto depth = [&](std::uint32_t f) {
-        const FaceLocator::Face& e = locator.locator().face(f);
-        return std::min({dot(e.e0, centre) / norm(e.e0), dot(e.e1, centre) / norm(e.e1),
-                         dot(e.e2, centre) / norm(e.e2)});
-      };
-      std::stable_sort(filter_items_.begin() + b, filter_items_.begin() + b + n,
-                       [&](std::uint32_t f, std::uint32_t g) { return depth(f) > depth(g); });
+      lists_fit = lists_fit && n < 16 && n > 0;
+      if (n > 1) {
+        const Vec3 centre = locator.grid().shape(static_cast<std::uint32_t>(c)).center;
+        const auto depth = [&](std::uint32_t f) {
+          const FaceLocator::Face& e = locator.locator().face(f);
+          return std::min({dot(e.e0, centre) / norm(e.e0), dot(e.e1, centre) / norm(e.e1),
+                           dot(e.e2, centre) / norm(e.e2)});
+        };
+        std::stable_sort(filter_items_.begin() + b, filter_items_.begin() + b + n,
+                         [&](std::uint32_t f, std::uint32_t g) { return depth(f) > depth(g); });
+      }
+      const std::uint32_t first = first_in_word && n > 0 ? filter_items_[b] << 20 : 0;
+      cell_words_.push_back(first | b << 4 | n);
     }
+    tables_.first_face_in_word = first_in_word;
     // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
     // most (vertex, product and two sums, u each per component), and has
     // length at least d times the plane distance; normalizing adds 8u.

@@ -483,6 +483,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.filter_items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
+  const bool in_word = t.first_face_in_word;
   const float* columns[18];
   for (int q = 0; q < 18; ++q) columns[q] = t.columns + std::size_t{t.column_stride} * q;
   // The three weights of face f (canonical slot order).
@@ -499,8 +500,15 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
     NormalizeF(x, y, z);
     const VI word = hn::GatherIndex(di, words, cell);
-    const VI first = hn::ShiftRight<4>(word), n = hn::And(word, hn::Set(di, 15));
-    VI face = hn::GatherIndex(di, items, first);
+    const VI n = hn::And(word, hn::Set(di, 15));
+    VI first, face;
+    if (in_word) {
+      first = hn::And(hn::ShiftRight<4>(word), hn::Set(di, 0xFFFF));
+      face = hn::BitCast(di, hn::ShiftRight<20>(hn::BitCast(hn::RebindToUnsigned<DI32F>(), word)));
+    } else {
+      first = hn::ShiftRight<4>(word);
+      face = hn::GatherIndex(di, items, first);
+    }
     VF w[3];
     weights(face, x, y, z, w);
     const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));

@@ -64,10 +64,13 @@ struct BarycentricTables {
   // (at least 64 entries, zero-padded): the canonical weight vectors
   // (q = 3 s + axis), then the canonical corners (9 + 3 s + axis).
   // cell_words: per grid cell, offset << 4 | count of its face list in
-  // filter_items, the same faces as `items` but likeliest first.
+  // filter_items, the same faces as `items` but likeliest first; when
+  // first_face_in_word (offsets below 2^16, at most 2^12 faces), the list's
+  // first face as well, in bits 20 to 31.
   const float* columns = nullptr;
   std::uint32_t column_stride = 0;
   const std::uint32_t* cell_words = nullptr;
+  bool first_face_in_word = false;
   const std::uint32_t* filter_items = nullptr;
   // The canonical corners rounded to float, as columns like `columns` (the
   // same memory; set even where the filter does not apply): decode reads
