@@ -126,6 +126,13 @@ std::vector<Float3> inputs_for(const Codec& codec, std::size_t n, std::uint64_t 
   in.push_back({3 * denorm, -4 * denorm, denorm});
   in.push_back({3e38f, -3e38f, 3e38f});
   in.push_back({1e-30f, 2e-30f, -1e-30f});
+  // Either side of the float filters' magnitude range, [2^-40, 2^40].
+  for (const float m : {0x1p-41f, 0x1p-40f, 0x1.000002p-40f, 0x1.fffffep39f, 0x1p40f, 0x1p41f})
+    for (int s = 0; s < 20; ++s) {
+      const Vec3 r = random_unit(rng);
+      const double big = std::max({std::abs(r.x), std::abs(r.y), std::abs(r.z)});
+      in.push_back(Float3{float(r.x / big * m), float(r.y / big * m), float(r.z / big * m)});
+    }
   std::shuffle(in.begin(), in.end(), rng);
   return in;
 }
@@ -243,8 +250,9 @@ TEST(OctahedralFilter, KeepsAlmostEveryLaneOnEveryTarget) {
   std::vector<std::uint32_t> out(n), deferred(n);
   for (const std::int64_t target : simd::compiled_targets()) {
     simd::force_target(target);
-    for (const auto& [k, precise, most] : {std::tuple{8u, false, 0.001}, std::tuple{12u, false, 0.01},
-                                           std::tuple{8u, true, 0.01}, std::tuple{12u, true, 0.03}}) {
+    for (const auto& [k, precise, most] :
+         {std::tuple{8u, false, 0.001}, std::tuple{12u, false, 0.01}, std::tuple{16u, false, 0.1},
+          std::tuple{8u, true, 0.01}, std::tuple{12u, true, 0.03}, std::tuple{16u, true, 0.3}}) {
       const std::size_t kept =
           n - simd::octahedral_encode_float(k, precise, xyz.data(), n, out.data(), deferred.data());
       EXPECT_GE(static_cast<double>(kept) / n, 1 - most)
@@ -277,7 +285,7 @@ TEST(OctahedralDouble, EveryTargetGivesTheReferenceCodes) {
       for (std::size_t i = 0; i < in.size(); ++i) {
         if (d < k && deferred[d] == i) {
           ++d;
-          const bool tail = in.size() - i < 16;
+          const bool tail = in.size() - i < 8;  // under one vector of doubles
           EXPECT_TRUE(tail || !unit_direction(to_vec3(in[i]))) << what << " deferred input " << i;
           continue;
         }

@@ -84,13 +84,14 @@ class BarycentricKernelData {
     // face is FaceLocator::find's.
     // Each list's first face also rides in its word when the offsets and
     // faces fit (BarycentricTables::first_face_in_word), which spares the
-    // kernel a gather that waits on the word's: on Zen 3 (AVX2) 50 -> 54 M/s
-    // at 16 bits and 45 -> 48 at 24 (a throwaway copy of the kernel run
-    // against the unchanged one, 2 M normals, alternately).
-    const bool first_in_word = lists.items.size() <= (1u << 16) && F <= (1u << 12);
+    // kernel a gather that waits on the word's (docs/performance.md has the
+    // measurement). Every offset is below the item count, so 16 bits hold it.
+    const bool first_in_word = lists.items.size() < (1u << 16) && F <= (1u << 12);
     filter_items_.assign(lists.items.begin(), lists.items.end());
     for (std::size_t c = 0; c + 1 < lists.offsets.size(); ++c) {
       const std::uint32_t b = lists.offsets[c], n = lists.offsets[c + 1] - b;
+      // Every cell lists a face (the faces cover the sphere); an empty list
+      // would leave the kernel's first face undefined, so it turns the filter off.
       lists_fit = lists_fit && n < 16 && n > 0;
       if (n > 1) {
         const Vec3 centre = locator.grid().shape(static_cast<std::uint32_t>(c)).center;

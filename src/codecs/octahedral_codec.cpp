@@ -24,7 +24,7 @@ namespace {
 
 class OctahedralCodec final : public OctahedralGridCodec {
  public:
-  explicit OctahedralCodec(unsigned bits) : OctahedralGridCodec("octahedral", bits, false) {}
+  explicit OctahedralCodec(unsigned bits) : OctahedralGridCodec("octahedral", bits, Encoder::rounding) {}
 
   std::uint32_t encode_unit(Vec3 n) const override {
     double fx, fy;

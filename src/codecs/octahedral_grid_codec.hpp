@@ -22,9 +22,12 @@ class OctahedralGridCodec : public HullBoundCodec {
   Vec3 direction(std::uint32_t code) const override { return g_.direction(code); }
 
  protected:
-  // `precise`: which encode_unit the derived class implements, for the kernel.
-  OctahedralGridCodec(std::string method, unsigned bits, bool precise)
-      : HullBoundCodec(std::move(method), "", bits, octahedral::Grid(bits).unique()), g_(bits), precise_(precise) {}
+  // Which encoder the derived class's encode_unit is, so that the kernels
+  // repeat that one.
+  enum class Encoder { rounding, precise };
+  OctahedralGridCodec(std::string method, unsigned bits, Encoder encoder)
+      : HullBoundCodec(std::move(method), "", bits, octahedral::Grid(bits).unique()), g_(bits),
+        precise_(encoder == Encoder::precise) {}
 
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {

@@ -22,7 +22,7 @@ namespace {
 
 class OctahedralPreciseCodec final : public OctahedralGridCodec {
  public:
-  explicit OctahedralPreciseCodec(unsigned bits) : OctahedralGridCodec("octahedral-precise", bits, true) {}
+  explicit OctahedralPreciseCodec(unsigned bits) : OctahedralGridCodec("octahedral-precise", bits, Encoder::precise) {}
 
   std::uint32_t encode_unit(Vec3 n) const override {
     double fx, fy;

@@ -38,7 +38,8 @@ namespace hn = hwy::HWY_NAMESPACE;
 //   sqrt 3). The reference's largest dot product picks the smallest chord
 //   (for unit vectors 2 - 2 dot), within its 1e-15, which the margin covers.
 // Lanes with no direction, or magnitudes outside [2^-40, 2^40] (where the
-// squares of NormalizeF could overflow or lose precision), are deferred.
+// L1 sum and its reciprocal, and precise's NormalizeF squares, could
+// overflow or lose precision), are deferred.
 template <bool kPrecise>
 HWY_INLINE std::size_t OctahedralEncodeLoop(unsigned k, const float* xyz, std::size_t count, std::uint32_t* out,
                                             std::uint32_t* deferred) {
@@ -188,7 +189,7 @@ std::size_t OctahedralEncodeDouble(unsigned k, bool precise, const float* xyz, s
 
 // Grid::is_valid and Grid::direction, then to_float3, lane by lane: the
 // fields sign-extended, the fold in integers, and in double the sum of
-// squares (exact: integers below 2^17), sqrt, 1 / it and the three
+// squares (exact: three squares of integers below 2^15), sqrt, 1 / it and the three
 // products, each rounded as the reference rounds it, then to float.
 std::size_t OctahedralDecode(unsigned k, const std::uint32_t* codes, std::size_t count, float* xyz,
                              std::uint32_t* deferred) {
@@ -244,7 +245,7 @@ HWY_EXPORT(OctahedralDecode);
 std::size_t octahedral_encode(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
                               std::uint32_t* deferred) {
   const std::size_t kept = HWY_DYNAMIC_DISPATCH(OctahedralEncode)(k, precise, xyz, count, out, deferred);
-  if (kept < 16) return kept;
+  if (kept < 16) return kept;  // a second pass costs more than a few scalar ones
   // What the float filter leaves (6% of random lanes at 32 bits, 20% for
   // precise) goes through the double kernel before the scalar reference.
   return rerun_deferred(xyz, out, deferred, kept, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {

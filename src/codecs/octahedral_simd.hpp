@@ -5,7 +5,7 @@
 // reference's result (codes and decoded floats bit for bit, on every
 // target), what a kernel cannot decide listed in `deferred` (ascending) for
 // the caller to run through the reference.
-// - Encode: a float filter (kernel_primitives-inl.h). The grid coordinates
+// - Encode: a float filter (its primitives in kernel_primitives-inl.h). The grid coordinates
 //   s * fx, s * fy are computed in float within 6.01 u s of their exact
 //   values; a lane is kept where that cannot move the reference's rounding
 //   (plain) or floor (precise), and, for precise, where the float chords
@@ -25,8 +25,10 @@ namespace normpack::simd {
 // `k`: bits per component, 2 to 16 (octahedral::Grid::k).
 // `precise`: the four-candidate encoder of octahedral-precise, else the
 // rounding of octahedral.
-// The float filter, then the double kernel on what it defers: only inputs
-// with no direction (and the tail shorter than one vector) are left.
+// The float filter, then the double kernel on what it defers (when 16 or
+// more: fewer cost less in the scalar reference than a second pass); left
+// for the caller are inputs with no direction, the double kernel's tails
+// shorter than one vector, and those few.
 std::size_t octahedral_encode(unsigned k, bool precise, const float* xyz, std::size_t count, std::uint32_t* out,
                               std::uint32_t* deferred);
 // Each kernel alone (for tests): the float filter, and the double kernel,

@@ -15,6 +15,7 @@
 // unspecified.
 #pragma once
 
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <cmath>
