@@ -1,8 +1,9 @@
 // What the per-target kernel files (paper_simd.cpp, octahedral_simd.cpp)
 // share, for every Highway target: included by each after hwy/highway.h, as
 // Highway's -inl.h headers are (the guard below toggles once per target).
-// - Exact repeats in double: unit_direction (LoadUnit) and Defer.
-// - Float filters: DeferF, NormalizeF, Chord2F, ClearlyNearer.
+// - Defer, for masks of any lane type.
+// - Exact repeats in double: unit_direction (LoadUnit).
+// - Float filters: NormalizeF, Chord2F, ClearlyNearer.
 //
 // The float kernels decide in single precision, 16 lanes on AVX-512, and
 // keep a decision only when its rounding cannot have changed it: every
@@ -26,22 +27,24 @@ namespace normpack::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Appends the indices (base + lane) of the true lanes of m, a mask of any
+// lane type.
+template <class DT>
+HWY_INLINE std::size_t Defer(DT d, hn::Mask<DT> m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
+  if (hn::AllFalse(d, m)) return k;
+  uint8_t bits[(HWY_MAX_BYTES / sizeof(hn::TFromD<DT>) + 7) / 8 + 8] = {};
+  hn::StoreMaskBits(d, m, bits);
+  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
+    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
+  return k;
+}
+
 // ---- exact repeats in double ------------------------------------------------------
 
 using D = hn::ScalableTag<double>;
 using V = hn::Vec<D>;
 using M = hn::Mask<D>;
 using DF = hn::Rebind<float, D>;
-
-// Appends the indices (base + lane) of the true lanes of m.
-HWY_INLINE std::size_t Defer(D d, M m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
-  if (hn::AllFalse(d, m)) return k;
-  uint8_t bits[(HWY_MAX_BYTES / 8 + 7) / 8 + 8] = {};
-  hn::StoreMaskBits(d, m, bits);
-  for (std::size_t l = 0; l < hn::Lanes(d); ++l)
-    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
-  return k;
-}
 
 // unit_direction (codec.cpp) of float triples: lanes with no direction are
 // flagged in `bad` and get (1, 0, 0).
@@ -74,16 +77,6 @@ using DI32F = hn::RebindToSigned<DF32>;
 using VI = hn::Vec<DI32F>;
 
 constexpr float kUnitRoundoff = 0x1p-24f;  // u: |fl(x) - x| <= u |x|
-
-// Appends the indices (base + lane) of the true lanes of m.
-HWY_INLINE std::size_t DeferF(DF32 df, MF m, std::size_t base, std::uint32_t* deferred, std::size_t k) {
-  if (hn::AllFalse(df, m)) return k;
-  uint8_t bits[(HWY_MAX_BYTES / 4 + 7) / 8 + 8] = {};
-  hn::StoreMaskBits(df, m, bits);
-  for (std::size_t l = 0; l < hn::Lanes(df); ++l)
-    if (bits[l / 8] >> (l % 8) & 1) deferred[k++] = static_cast<std::uint32_t>(base + l);
-  return k;
-}
 
 // Unit vectors in float: each component within 8u of the exact unit vector's
 // (squares and sums 3u, sqrt and division 2.5u, the product u, with room).

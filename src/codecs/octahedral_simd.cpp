@@ -16,6 +16,20 @@ namespace normpack::simd {
 namespace HWY_NAMESPACE {
 namespace hn = hwy::HWY_NAMESPACE;
 
+// Grid::direction's fold of grid points (x, y), exact in any integer-valued
+// lanes (int32 or double): z = s - |x| - |y|, and where z < 0 the outer
+// triangles fold back, x -= sign(x) (-z) with x >= 0 counting as +, and so
+// y. Returns z.
+template <class Vec>
+HWY_INLINE Vec FoldGrid(Vec s, Vec& x, Vec& y) {
+  const Vec zero = hn::Zero(hn::DFromV<Vec>());
+  const Vec z = hn::Sub(hn::Sub(s, hn::Abs(x)), hn::Abs(y));
+  const auto fold = hn::Lt(z, zero);
+  x = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(x, zero), hn::Sub(x, z), hn::Add(x, z)), x);
+  y = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(y, zero), hn::Sub(y, z), hn::Add(y, z)), y);
+  return z;
+}
+
 // The octahedral encoders (octahedral_map.hpp's project, then each method's
 // encode_unit) as a float filter, every decision the reference's or deferred.
 //
@@ -49,8 +63,7 @@ HWY_INLINE std::size_t OctahedralEncodeLoop(unsigned k, const float* xyz, std::s
   const std::int32_t s_int = (std::int32_t{1} << (k - 1)) - 1;
   const VF s = hn::Set(df, static_cast<float>(s_int)), eps = hn::Set(df, 8 * kUnitRoundoff * static_cast<float>(s_int));
   const VF one = hn::Set(df, 1.0f), zero = hn::Zero(df), half = hn::Set(df, 0.5f);
-  const VI mask = hn::Set(di, static_cast<std::int32_t>((std::uint32_t{1} << k) - 1)), si = hn::Set(di, s_int),
-           izero = hn::Zero(di);
+  const VI mask = hn::Set(di, static_cast<std::int32_t>((std::uint32_t{1} << k) - 1)), si = hn::Set(di, s_int);
   const int shift = static_cast<int>(k);
   std::size_t kept = 0, i = 0;
   for (; i + N <= count; i += N) {
@@ -86,11 +99,8 @@ HWY_INLINE std::size_t OctahedralEncodeLoop(unsigned k, const float* xyz, std::s
       cx = x0, cy = y0;
       for (int c = 0; c < 4; ++c) {
         const VI gx = hn::Min(hn::Add(x0, hn::Set(di, c & 1)), si), gy = hn::Min(hn::Add(y0, hn::Set(di, c >> 1)), si);
-        // Grid::direction's fold, in integers.
-        const VI gz = hn::Sub(hn::Sub(si, hn::Abs(gx)), hn::Abs(gy));
-        const auto fold = hn::Lt(gz, izero);
-        const VI ux = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(gx, izero), hn::Sub(gx, gz), hn::Add(gx, gz)), gx);
-        const VI uy = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(gy, izero), hn::Sub(gy, gz), hn::Add(gy, gz)), gy);
+        VI ux = gx, uy = gy;
+        const VI gz = FoldGrid(si, ux, uy);
         VF vx = hn::ConvertTo(df, ux), vy = hn::ConvertTo(df, uy), vz = hn::ConvertTo(df, gz);
         NormalizeF(vx, vy, vz);
         const VF d2 = Chord2F(x, y, z, vx, vy, vz);
@@ -105,7 +115,7 @@ HWY_INLINE std::size_t OctahedralEncodeLoop(unsigned k, const float* xyz, std::s
     // Grid::pack.
     const VI code = hn::Or(hn::And(cx, mask), hn::ShiftLeftSame(hn::And(cy, mask), shift));
     hn::StoreU(hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), code), di, reinterpret_cast<std::int32_t*>(out + i));
-    kept = DeferF(df, defer, i, deferred, kept);
+    kept = Defer(df, defer, i, deferred, kept);
   }
   for (; i < count; ++i) deferred[kept++] = static_cast<std::uint32_t>(i);
   return kept;
@@ -160,11 +170,9 @@ HWY_INLINE std::size_t OctahedralEncodeDoubleLoop(unsigned k, const float* xyz, 
       cx = x0, cy = y0;
       for (int c = 0; c < 4; ++c) {
         const V gx = hn::Min(hn::Add(x0, hn::Set(d, c & 1)), s), gy = hn::Min(hn::Add(y0, hn::Set(d, c >> 1)), s);
-        // Grid::direction: the fold (exact in double), then normalized.
-        const V gz = hn::Sub(hn::Sub(s, hn::Abs(gx)), hn::Abs(gy));
-        const M fold = hn::Lt(gz, zero);
-        const V ux = hn::IfThenElse(fold, hn::IfThenElse(hn::Ge(gx, zero), hn::Add(gx, gz), hn::Sub(gx, gz)), gx);
-        const V uy = hn::IfThenElse(fold, hn::IfThenElse(hn::Ge(gy, zero), hn::Add(gy, gz), hn::Sub(gy, gz)), gy);
+        // Grid::direction: the fold, then normalized.
+        V ux = gx, uy = gy;
+        const V gz = FoldGrid(s, ux, uy);
         const V inv = hn::Div(one, hn::Sqrt(hn::Add(hn::Add(hn::Mul(ux, ux), hn::Mul(uy, uy)), hn::Mul(gz, gz))));
         const V dot = hn::Add(hn::Add(hn::Mul(x, hn::Mul(inv, ux)), hn::Mul(y, hn::Mul(inv, uy))), hn::Mul(z, hn::Mul(inv, gz)));
         const M better = hn::Gt(dot, best);
@@ -193,14 +201,13 @@ std::size_t OctahedralEncodeDouble(unsigned k, bool precise, const float* xyz, s
 // products, each rounded as the reference rounds it, then to float.
 std::size_t OctahedralDecode(unsigned k, const std::uint32_t* codes, std::size_t count, float* xyz,
                              std::uint32_t* deferred) {
-  using D = hn::ScalableTag<double>;
   const D d;
   const hn::Rebind<std::int32_t, D> di;
   const hn::Rebind<std::uint32_t, D> du;
-  const hn::Rebind<float, D> df;
+  const DF df;
   const std::size_t N = hn::Lanes(d);
   const std::int32_t s_int = (std::int32_t{1} << (k - 1)) - 1;
-  const auto si = hn::Set(di, s_int), lo = hn::Set(di, -s_int), izero = hn::Zero(di);
+  const auto si = hn::Set(di, s_int), lo = hn::Set(di, -s_int);
   const auto one = hn::Set(d, 1.0);
   const int up = 32 - static_cast<int>(k), top = 32 - 2 * static_cast<int>(k);
   std::size_t kept = 0, i = 0;
@@ -212,20 +219,12 @@ std::size_t OctahedralDecode(unsigned k, const std::uint32_t* codes, std::size_t
     auto valid = hn::And(hn::Not(hn::Lt(x, lo)), hn::Not(hn::Lt(y, lo)));
     if (top > 0)
       valid = hn::And(valid, hn::RebindMask(di, hn::Eq(hn::ShiftRightSame(raw, 2 * static_cast<int>(k)), hn::Zero(du))));
-    const auto z = hn::Sub(hn::Sub(si, hn::Abs(x)), hn::Abs(y));
-    const auto fold = hn::Lt(z, izero);
-    x = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(x, izero), hn::Sub(x, z), hn::Add(x, z)), x);
-    y = hn::IfThenElse(fold, hn::IfThenElse(hn::Lt(y, izero), hn::Sub(y, z), hn::Add(y, z)), y);
+    const auto z = FoldGrid(si, x, y);
     const auto X = hn::PromoteTo(d, x), Y = hn::PromoteTo(d, y), Z = hn::PromoteTo(d, z);
     const auto inv = hn::Div(one, hn::Sqrt(hn::Add(hn::Add(hn::Mul(X, X), hn::Mul(Y, Y)), hn::Mul(Z, Z))));
     hn::StoreInterleaved3(hn::DemoteTo(df, hn::Mul(inv, X)), hn::DemoteTo(df, hn::Mul(inv, Y)),
                           hn::DemoteTo(df, hn::Mul(inv, Z)), df, xyz + 3 * i);
-    if (HWY_UNLIKELY(!hn::AllTrue(di, valid))) {  // invalid codes: an input error, rare
-      std::uint8_t bits[(HWY_MAX_BYTES / 8 + 7) / 8 + 8] = {};
-      hn::StoreMaskBits(di, hn::Not(valid), bits);
-      for (std::size_t l = 0; l < N; ++l)
-        if (bits[l / 8] >> (l % 8) & 1) deferred[kept++] = static_cast<std::uint32_t>(i + l);
-    }
+    kept = Defer(di, hn::Not(valid), i, deferred, kept);
   }
   for (; i < count; ++i) deferred[kept++] = static_cast<std::uint32_t>(i);
   return kept;

@@ -78,7 +78,7 @@ HWY_INLINE void StoreCodes(V code, std::uint32_t* out) {
 //
 // Decisions in single precision, each kept only where its proven error bound
 // shows the reference decides the same (kernel_primitives-inl.h: the idea and
-// the shared primitives, DeferF, NormalizeF, Chord2F, ClearlyNearer).
+// the shared primitives, NormalizeF, Chord2F, ClearlyNearer).
 
 // Raw float triples, their float unit vectors and the cube-map cell, or
 // `defer` where the float cell might differ from CubeGrid::cell of the
@@ -250,7 +250,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
         }
         defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
         hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
-        k = DeferF(df, defer, i + a, deferred, k);
+        k = Defer(df, defer, i + a, deferred, k);
       }
       i += m;
     }
@@ -294,7 +294,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
       }
       defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
       hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
-      k = DeferF(df, defer, i + a, deferred, k);
+      k = Defer(df, defer, i + a, deferred, k);
     }
     i += m;
   }
@@ -603,7 +603,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     const int cb = static_cast<int>(t.coord_bits);
     const VI code = hn::Or(hn::Or(hn::ShiftLeftSame(owner, 2 * cb), hn::ShiftLeftSame(pick(p0), cb)), pick(p1));
     hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i));
-    k = DeferF(df, defer, i, deferred, k);
+    k = Defer(df, defer, i, deferred, k);
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
@@ -797,7 +797,7 @@ HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::u
       const MF ok = point(i + b, p, len2);
       for (int a = 0; a < 3; ++a) hn::Store(p[a], df, buffer[a] + b);
       hn::Store(len2, df, buffer[3] + b);
-      if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i + b, deferred, k);
+      if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = Defer(df, hn::Not(ok), i + b, deferred, k);
     }
     for (std::size_t b = 0; b < kPass; b += N)
       store(hn::Load(df, buffer[0] + b), hn::Load(df, buffer[1] + b), hn::Load(df, buffer[2] + b),
@@ -807,7 +807,7 @@ HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::u
     VF p[3], len2;
     const MF ok = point(i, p, len2);
     store(p[0], p[1], p[2], len2, xyz + 3 * i);
-    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = DeferF(df, hn::Not(ok), i, deferred, k);
+    if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = Defer(df, hn::Not(ok), i, deferred, k);
   }
   if (stream) hwy::FlushStream();
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
