@@ -187,7 +187,8 @@ void add_bench_command(CLI::App& app) {
                                   "barycentric on covering-34 up to 32)")
       ->check(CLI::Range(8u, 32u))
       ->capture_default_str();
-  cmd->add_option("--threads", threads, "Threads (0: every core)")->capture_default_str();
+  // TBB takes at most 2^16 threads; beyond this no machine here has cores.
+  cmd->add_option("--threads", threads, "Threads (0: every core)")->check(CLI::Range(0u, 4096u))->capture_default_str();
   cmd->add_option("--count", count, "Random unit normals")->check(CLI::Range(std::size_t{1}, std::size_t{1} << 30))
       ->capture_default_str();
   cmd->add_option("--reps", reps, "Timed repetitions, best kept")->check(CLI::Range(1, 100))->capture_default_str();

@@ -181,7 +181,7 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
   } else if (!a.quiet) {
     std::fprintf(stderr, "%s -> %s: %llu normals (%s, certified max error %.6f degrees)%s\n", a.in.c_str(),
                  a.out.c_str(), static_cast<unsigned long long>(c.info.normal_count), codec_name.c_str(),
-                 degrees(c.info.eps_max_rad), c.mesh ? ", with the mesh" : "");
+                 degrees(c.info.eps_max_rad), c.mesh && ext != ".f32" ? ", with the mesh" : "");
   }
 }
 
@@ -219,6 +219,11 @@ void add_codec_commands(CLI::App& app) {
       if (extension_of(a.out) == ".u32") {
         if (a.normals_only || a.zstd || a.angle || cmd->count("--zstd-level"))
           throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");
+        // Raw codes come from raw normals only: a mesh read as floats would
+        // encode its bytes.
+        if (extension_of(a.in) != ".f32")
+          throw usage_error(a.in + ": raw codes (.u32 output) are encoded from raw float32 normals (.f32 input); "
+                            "encode a mesh to .npk");
         encode_raw(a.in, a.out, a.codec, a.json, a.force, a.quiet);
         return;
       }
@@ -248,6 +253,12 @@ void add_codec_commands(CLI::App& app) {
       const auto bytes = read_file(a.in);
       const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));
       if (!container) {
+        // Raw codes decode to raw normals only, and nothing else is read as
+        // codes: a file that is neither is refused, not decoded as bytes.
+        if (extension_of(a.in) != ".u32")
+          throw input_error(a.in + ": not an .npk file (its first bytes are not the .npk signature) nor raw codes (.u32)");
+        if (extension_of(a.out) != ".f32")
+          throw usage_error(a.out + ": raw codes (.u32 input) decode to raw float32 normals: the output must be .f32");
         decode_raw(a.in, a.out, req, a.json, a.force, a.quiet);
         return;
       }

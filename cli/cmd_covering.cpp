@@ -77,6 +77,7 @@ void add_covering_command(CLI::App& app) {
       ->capture_default_str()
       ->group(search);
   cmd->add_option("--threads", options.threads, "Threads for the restarts, 0 for all cores")
+      ->check(CLI::Range(0u, 4096u))  // TBB takes at most 2^16
       ->capture_default_str()
       ->group(search);
   cmd->add_option("-o,--output", output, "Write the points here (x y z lines, a header comment saying how they were "

@@ -100,7 +100,11 @@ nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progres
   NpkContent c;
   std::vector<std::string> problems;
   try {
-    c = read_npk(bytes);
+    // Decoded by the codec that encoded it (a reader would build the same one
+    // from the file's spec; building it twice costs seconds for table codecs).
+    NpkReadOptions read;
+    read.codec = &codec;
+    c = read_npk(bytes, read);
   } catch (const NpkError& e) {
     problems.push_back(std::string("the encoded file does not decode: ") + e.what());
   }

@@ -13,6 +13,9 @@
 namespace normpack::cli {
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw input_error(path + ": not a regular file");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw input_error(path + ": cannot open: " + std::strerror(errno));
   in.seekg(0, std::ios::end);

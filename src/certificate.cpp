@@ -92,28 +92,53 @@ Certificate certify_mesh(const std::vector<Vec3>& vertices, const std::vector<Tr
         return p;
       },
       [](Partial x, const Partial& y) { x.merge(y); return x; });
-  // Convexity: pair each directed edge with its reverse by sorting.
-  struct Edge { std::uint64_t key; std::uint32_t face; std::uint8_t corner; };
-  std::vector<Edge> edges;
-  edges.reserve(faces.size() * 3);
-  for (std::size_t f = 0; f < faces.size(); ++f)
-    for (std::uint8_t k = 0; k < 3; ++k) {
-      const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3];
-      edges.push_back({(std::uint64_t{std::min(a, b)} << 32) | std::max(a, b), static_cast<std::uint32_t>(f), k});
-    }
-  std::sort(edges.begin(), edges.end(), [](const Edge& x, const Edge& y) { return x.key < y.key; });
-  for (std::size_t e = 0; e + 1 < edges.size(); ++e) {
-    if (edges[e].key != edges[e + 1].key) continue;
-    const Triangle& s = faces[edges[e].face];
-    const Triangle& t = faces[edges[e + 1].face];
-    const Vec3 far_t = vertices[t[(edges[e + 1].corner + 2) % 3]];
-    const Vec3 far_s = vertices[s[(edges[e].corner + 2) % 3]];
-    if (!below(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
-        !below(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s)) {
-      total.convex = false;
-      break;
-    }
-    ++e;
+  // Convexity: pair each edge's two directed copies. They are found by
+  // their lower vertex, in about eight passes over ranges of vertices (a
+  // mesh of 2^24 vertices has 10^8 copies), each pass bucketing its copies
+  // by lower vertex (a counting sort) and matching the few in a bucket by
+  // their upper vertex: linear time, and memory a fraction of the mesh's.
+  const std::size_t V = vertices.size();
+  std::vector<std::uint32_t> start(V + 1, 0);
+  for (const Triangle& t : faces)
+    for (int k = 0; k < 3; ++k) ++start[std::min(t[k], t[(k + 1) % 3]) + 1];
+  struct Copy {
+    std::uint32_t upper, face;
+    std::uint8_t corner;
+  };
+  const std::size_t pass = std::max<std::size_t>(std::size_t{1} << 16, 3 * faces.size() / 8);
+  std::vector<Copy> copies;
+  std::vector<std::uint32_t> fill;
+  for (std::size_t lo = 0; lo < V && total.convex;) {
+    // The vertices [lo, hi) and their copies' slots.
+    std::size_t hi = lo, n = 0;
+    while (hi < V && (n == 0 || n + start[hi + 1] <= pass)) n += start[++hi];
+    fill.assign(hi - lo + 1, 0);
+    for (std::size_t v = lo; v < hi; ++v) fill[v - lo + 1] = fill[v - lo] + start[v + 1];
+    copies.resize(n);
+    std::vector<std::uint32_t> at(fill.begin(), fill.end() - 1);
+    for (std::size_t f = 0; f < faces.size(); ++f)
+      for (std::uint8_t k = 0; k < 3; ++k) {
+        const std::uint32_t a = faces[f][k], b = faces[f][(k + 1) % 3], low = std::min(a, b);
+        if (low < lo || low >= hi) continue;
+        copies[at[low - lo]++] = {std::max(a, b), static_cast<std::uint32_t>(f), k};
+      }
+    for (std::size_t v = lo; v < hi && total.convex; ++v)
+      for (std::uint32_t i = fill[v - lo]; i < fill[v - lo + 1] && total.convex; ++i) {
+        // The next copy of the same edge, if any, pairs with this one.
+        if (copies[i].upper == UINT32_MAX) continue;  // already paired
+        std::uint32_t j = i + 1;
+        while (j < fill[v - lo + 1] && copies[j].upper != copies[i].upper) ++j;
+        if (j == fill[v - lo + 1]) continue;
+        const Triangle& s = faces[copies[i].face];
+        const Triangle& t = faces[copies[j].face];
+        const Vec3 far_t = vertices[t[(copies[j].corner + 2) % 3]];
+        const Vec3 far_s = vertices[s[(copies[i].corner + 2) % 3]];
+        if (!below(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
+            !below(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s))
+          total.convex = false;
+        copies[j].upper = UINT32_MAX;  // paired
+      }
+    lo = hi;
   }
   return finish(total);
 }

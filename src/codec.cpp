@@ -114,7 +114,8 @@ Report run_batch(std::size_t count, Body body) {
   if (threads == 0) {
     run();
   } else {
-    tbb::task_arena arena(static_cast<int>(threads));
+    // "At most": TBB itself takes at most 2^16, and no machine has the cores.
+    tbb::task_arena arena(static_cast<int>(std::min(threads, 4096u)));
     arena.execute(run);
   }
   for (std::size_t c = 0; c < chunks; ++c) {

@@ -491,6 +491,7 @@ CoveringResult optimize_covering(std::size_t n, const CoveringOptions& options) 
   auto run_all = [&] {
     tbb::parallel_for(0u, restarts, [&](unsigned r) { run_restart(r); });
   };
+  if (options.threads > kMaxCoveringThreads) throw std::invalid_argument("covering: threads must be at most " + std::to_string(kMaxCoveringThreads));
   if (options.threads > 0) tbb::task_arena(static_cast<int>(options.threads)).execute(run_all);
   else run_all();
 

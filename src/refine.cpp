@@ -7,6 +7,7 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstring>
@@ -37,28 +38,76 @@ SubdivisionMesh subdivide(const Polyhedron& base, int level) {
   SubdivisionMesh mesh;
   mesh.vertices = base.vertices;
   mesh.faces.push_back(base.faces);
+  // Each level's edges, so that a midpoint is found by its edge's number,
+  // not by hashing its endpoints: an edge runs from u to v as first met; a
+  // face's edges are those of its sides ab, bc, ca. A parent edge e's halves
+  // are the child edges 2e (from u) and 2e + 1 (to v); the three inside
+  // parent face f are 2E + 3f + (0: ab-ca, 1: bc-ab, 2: ca-bc).
+  struct Edge {
+    std::uint32_t u, v;
+  };
+  std::vector<Edge> edges;
+  std::vector<std::array<std::uint32_t, 3>> face_edges;
+  {
+    std::unordered_map<std::uint64_t, std::uint32_t> number;
+    for (const Triangle& t : base.faces) {
+      std::array<std::uint32_t, 3> e{};
+      for (int k = 0; k < 3; ++k) {
+        const std::uint32_t a = t[k], b = t[(k + 1) % 3];
+        const auto [it, inserted] = number.try_emplace((std::uint64_t{std::min(a, b)} << 32) | std::max(a, b),
+                                                       static_cast<std::uint32_t>(edges.size()));
+        if (inserted) edges.push_back({a, b});
+        e[k] = it->second;
+      }
+      face_edges.push_back(e);
+    }
+  }
   for (int l = 0; l < level; ++l) {
     const auto& parents = mesh.faces.back();
+    const bool last = l + 1 == level;
     std::vector<Triangle> children;
     children.reserve(parents.size() * 4);
-    std::unordered_map<std::uint64_t, std::uint32_t> midpoint_of;
-    midpoint_of.reserve(parents.size() * 2);
-    auto midpoint = [&](std::uint32_t a, std::uint32_t b) {
-      const std::uint64_t key = (std::uint64_t{std::min(a, b)} << 32) | std::max(a, b);
-      auto [it, inserted] = midpoint_of.try_emplace(key, static_cast<std::uint32_t>(mesh.vertices.size()));
-      if (inserted) mesh.vertices.push_back(subdivision_midpoint(mesh.vertices[a], mesh.vertices[b]));
-      return it->second;
-    };
-    for (const Triangle& t : parents) {
-      const std::uint32_t ab = midpoint(t[0], t[1]);
-      const std::uint32_t bc = midpoint(t[1], t[2]);
-      const std::uint32_t ca = midpoint(t[2], t[0]);
+    // Midpoints numbered in order of first use (faces in order, sides ab,
+    // bc, ca), as docs/codes.md gives the table.
+    std::vector<std::uint32_t> midpoint(edges.size(), UINT32_MAX);
+    std::vector<Edge> next_edges;
+    std::vector<std::array<std::uint32_t, 3>> next_face_edges;
+    if (!last) {
+      next_edges.resize(2 * edges.size() + 3 * parents.size());
+      next_face_edges.reserve(4 * parents.size());
+    }
+    const auto half = [&](std::uint32_t e, std::uint32_t from) { return edges[e].u == from ? 2 * e : 2 * e + 1; };
+    for (std::size_t f = 0; f < parents.size(); ++f) {
+      const Triangle& t = parents[f];
+      const std::array<std::uint32_t, 3>& e = face_edges[f];
+      std::uint32_t m[3];
+      for (int k = 0; k < 3; ++k) {
+        if (midpoint[e[k]] == UINT32_MAX) {
+          midpoint[e[k]] = static_cast<std::uint32_t>(mesh.vertices.size());
+          mesh.vertices.push_back(subdivision_midpoint(mesh.vertices[t[k]], mesh.vertices[t[(k + 1) % 3]]));
+        }
+        m[k] = midpoint[e[k]];
+      }
+      const std::uint32_t ab = m[0], bc = m[1], ca = m[2];
       children.push_back({t[0], ab, ca});
       children.push_back({ab, t[1], bc});
       children.push_back({ca, bc, t[2]});
       children.push_back({ab, bc, ca});
+      if (last) continue;
+      for (int k = 0; k < 3; ++k) {
+        next_edges[2 * e[k]] = {edges[e[k]].u, m[k]};
+        next_edges[2 * e[k] + 1] = {m[k], edges[e[k]].v};
+      }
+      const auto inner = static_cast<std::uint32_t>(2 * edges.size() + 3 * f);
+      next_edges[inner] = {ab, ca}, next_edges[inner + 1] = {bc, ab}, next_edges[inner + 2] = {ca, bc};
+      next_face_edges.push_back({half(e[0], t[0]), inner, half(e[2], t[0])});
+      next_face_edges.push_back({half(e[0], t[1]), half(e[1], t[1]), inner + 1});
+      next_face_edges.push_back({inner + 2, half(e[1], t[2]), half(e[2], t[2])});
+      next_face_edges.push_back({inner + 1, inner + 2, inner});
     }
     mesh.faces.push_back(std::move(children));
+    edges = std::move(next_edges);
+    face_edges = std::move(next_face_edges);
   }
   return mesh;
 }

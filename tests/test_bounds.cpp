@@ -276,6 +276,21 @@ TEST(Bounds, TheTetrahedronRefinementIsNotNearest) {
   EXPECT_TRUE(certify_barycentric(make_polyhedron("icosahedron"), 15).nearest());
 }
 
+// Convexity is checked edge by edge in passes over ranges of vertices: a
+// dent at the first vertex or at the last (in the first pass or the last)
+// is seen.
+TEST(Bounds, ADentAnywhereBreaksConvexity) {
+  const SubdivisionMesh mesh = subdivide(make_polyhedron("icosahedron"), 6);
+  const std::vector<Triangle>& faces = mesh.faces.back();
+  ASSERT_GT(faces.size(), std::size_t{1} << 16);  // several passes
+  EXPECT_TRUE(certify_mesh(mesh.vertices, faces).convex);
+  for (const std::size_t v : {std::size_t{0}, mesh.vertices.size() / 2, mesh.vertices.size() - 1}) {
+    std::vector<Vec3> dented = mesh.vertices;
+    dented[v] = 0.999 * dented[v];
+    EXPECT_FALSE(certify_mesh(dented, faces).convex) << "vertex " << v;
+  }
+}
+
 TEST(Bounds, DegenerateArgumentsAreRejected) {
   const Polyhedron p = make_polyhedron("cube");
   EXPECT_THROW(barycentric_bound(p, 0), std::invalid_argument);

@@ -407,6 +407,47 @@ TEST(CliTool, NanNormalsInAFileComeBackAsTheyWere) {
   EXPECT_NEAR(n[0].z, 1.0f, 1e-3);
 }
 
+// What a review found encoding files that would not decode, or reading
+// files as what they are not: each is refused, naming the file.
+TEST(CliTool, RefusesWhatItCouldNotGiveBack) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string rows = "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n";
+  const std::string faces = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  // Normals of an integer type, and normals missing a component.
+  const fs::path uchar_ply = scratch() / "uchar-normals.ply", partial = scratch() / "partial-normals.ply";
+  spit(uchar_ply, head + "property uchar nx\nproperty uchar ny\nproperty uchar nz\n" + faces + rows + "3 0 1 2\n");
+  spit(partial, head + "property float nx\nproperty float ny\n" + faces +
+                    "0 0 0 0 0\n1 0 0 0 0\n0 1 0 0 0\n3 0 1 2\n");
+  for (const fs::path& in : {uchar_ply, partial}) {
+    const CliRun r = run("encode " + q(in) + " -o " + q(scratch() / "refused.npk") + " " + kCodec);
+    EXPECT_EQ(r.code, 2) << in << ": " << r.err;
+    EXPECT_NE(r.err.find(in.string() + ": vertex normals must be scalar nx, ny and nz"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(scratch() / "refused.npk"));
+  // Raw codes come from raw normals and decode to raw normals only.
+  const fs::path mesh = scratch() / "mesh-as-raw.ply";
+  spit(mesh, head + "property float nx\nproperty float ny\nproperty float nz\n" + faces + rows + "3 0 1 2\n");
+  EXPECT_EQ(run("encode -q " + q(mesh) + " -o " + q(scratch() / "mesh.u32")).code, 1);
+  const fs::path f32 = scratch() / "one.f32", u32 = scratch() / "one.u32";
+  const Float3 up{0, 0, 1};
+  spit(f32, std::string(reinterpret_cast<const char*>(&up), 12));
+  ASSERT_EQ(run("encode -q " + q(f32) + " -o " + q(u32)).code, 0);
+  EXPECT_EQ(run("decode -q " + q(u32) + " -o " + q(scratch() / "codes.ply")).code, 1);
+  const fs::path bytes = scratch() / "zeros.bin";
+  spit(bytes, std::string(16, '\0'));
+  const CliRun not_codes = run("decode -q " + q(bytes) + " -o " + q(scratch() / "zeros.f32"));
+  EXPECT_EQ(not_codes.code, 2);
+  EXPECT_NE(not_codes.err.find("not an .npk file"), std::string::npos) << not_codes.err;
+  // A directory is not a file to decode or inspect.
+  for (const char* cmd : {"decode ", "info "}) {
+    const CliRun r = run(std::string(cmd) + q(scratch()) + (cmd[0] == 'd' ? " -o " + q(scratch() / "d.f32") : ""));
+    EXPECT_EQ(r.code, 2) << cmd << r.err;
+    EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << cmd << r.err;
+  }
+  // Thread counts past what TBB takes are a usage error, not a crash.
+  EXPECT_EQ(run("bench --count 1000 --reps 1 --threads 100000").code, 1);
+}
+
 TEST(CliTool, RawModeKeepsWorkingAndMatchesTheLibrary) {
   std::vector<Float3> normals{{0, 0, 1}, {0.6f, 0, 0.8f}, {0, -1, 0}};
   const fs::path f32 = scratch() / "raw.f32", u32 = scratch() / "raw.u32", back = scratch() / "raw-back.f32";

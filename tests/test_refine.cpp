@@ -194,6 +194,39 @@ TEST(Subdivide, ChildrenFollowTheDocumentedOrder) {
   }
 }
 
+// The table's numbering (docs/codes.md): each level's midpoints in order of
+// first use, faces in order and their sides ab, bc, ca; against an edge map
+// built the plain way (subdivide finds midpoints by edge numbers instead).
+TEST(Subdivide, NumbersMidpointsInOrderOfFirstUse) {
+  std::vector<std::pair<const char*, int>> cases;
+  for (const char* name : kBases) cases.push_back({name, 4});
+  cases.push_back({"covering-17", 6});
+  for (const auto& [name, level] : cases) {
+    SCOPED_TRACE(::testing::Message() << name << " level " << level);
+    const Polyhedron base = make_polyhedron(name);
+    std::vector<Vec3> vertices = base.vertices;
+    std::vector<Triangle> faces = base.faces;
+    const SubdivisionMesh mesh = subdivide(base, level);
+    for (int l = 0; l < level; ++l) {
+      std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t> midpoint;
+      const auto mid = [&](std::uint32_t a, std::uint32_t b) {
+        const auto [it, inserted] = midpoint.try_emplace(std::minmax(a, b), static_cast<std::uint32_t>(vertices.size()));
+        if (inserted) vertices.push_back(subdivision_midpoint(vertices[a], vertices[b]));
+        return it->second;
+      };
+      std::vector<Triangle> children;
+      for (const Triangle& t : faces) {
+        const std::uint32_t ab = mid(t[0], t[1]), bc = mid(t[1], t[2]), ca = mid(t[2], t[0]);
+        children.insert(children.end(), {Triangle{t[0], ab, ca}, Triangle{ab, t[1], bc}, Triangle{ca, bc, t[2]},
+                                         Triangle{ab, bc, ca}});
+      }
+      faces = std::move(children);
+      ASSERT_EQ(mesh.faces[l + 1], faces) << "level " << l + 1;
+    }
+    ASSERT_EQ(mesh.vertices, vertices);
+  }
+}
+
 TEST(Barycentric, MeshHasEq10DistinctVerticesAndIsSound) {
   for (const char* name : kBases) {
     const Polyhedron base = make_polyhedron(name);

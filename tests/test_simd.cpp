@@ -390,6 +390,37 @@ TEST(Subdivision, GridSearchIsNearestAndNeverFartherThanAlgorithm3) {
   }
 }
 
+// Bases whose faces reach more than 90 degrees from a vertex (the
+// tetrahedron's, 125 degrees at a far edge's midpoint), at budgets where the
+// candidate search's caps are small: a face pruned by its vertices' reach
+// alone once left out the nearest vertex, 3x to 258x beyond the bound from
+// 14 to 24 bits. Brute force by dot product over every vertex.
+TEST(Subdivision, GridSearchIsNearestOnBasesWithWideFaces) {
+  for (const Config c : {Config{"subdivision", "tetrahedron", 16}, Config{"subdivision", "triakis-tetrahedron", 16}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    ASSERT_TRUE(codec->encodes_nearest()) << label(c);
+    std::vector<Vec3> dirs;
+    for (std::uint32_t code = 0; codec->is_valid(code); ++code) dirs.push_back(codec->direction(code));
+    std::vector<Vec3> probes{{-0x1.c453d90f057a2p-4, -0x1.fcde5430e6296p-1, 0.0},  // the counterexample
+                             {-0x1.43d136248491p-2, -0x1.e5b9d136c6d98p-1, 0.0}};
+    const Polyhedron base = make_polyhedron(c.base);
+    for (const Triangle& t : base.faces)
+      for (int k = 0; k < 3; ++k) {
+        const Vec3 a = base.vertices[t[k]], b = base.vertices[t[(k + 1) % 3]], o = base.vertices[t[(k + 2) % 3]];
+        for (const double w : {0.3, 0.5, 0.7}) probes.push_back(normalized(normalized(w * a + (1 - w) * b) + 0.05 * o));
+      }
+    std::mt19937_64 rng(17);
+    for (std::size_t s = 0; s < 3000 / normpack_test::scale(); ++s) probes.push_back(random_unit(rng));
+    for (const Vec3& n : probes) {
+      double best = -2;
+      for (const Vec3& v : dirs) best = std::max(best, dot(n, v));
+      const Vec3 u = normalized(n);
+      EXPECT_GE(dot(u, codec->direction(codec->encode_unit(u))), best / norm(n) - 1e-14)
+          << label(c) << " at (" << n.x << ", " << n.y << ", " << n.z << ")";
+    }
+  }
+}
+
 // The grid's FIND_FACE returns the paper's face for every input, including
 // those on edges and corners.
 TEST(FindFace, GridLocatorMatchesTheScan) {

@@ -120,6 +120,12 @@ struct NpkReadOptions {
   // bits (the codec is built to decode, and some codecs hold a table of
   // 2^bits directions): a guard for fuzzing and untrusted servers.
   unsigned max_bits = 32;
+  // When set, and its method, base and bits are the file's, the codes are
+  // decoded by this codec instead of one built for the file: a caller that
+  // holds the codec already (a round trip in memory) is spared building a
+  // second, which for a large table codec costs seconds. Only read; it must
+  // outlive the call.
+  const Codec* codec = nullptr;
 };
 
 // ---- writing ---------------------------------------------------------------
@@ -135,7 +141,9 @@ std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> nor
 // decoding appends them to "vertex" as nx ny nz float32. With `with_mesh`
 // everything else of the mesh is stored too (MESH section), losslessly;
 // without it the file holds only the normals. Throws std::invalid_argument
-// for a count mismatch or bad options. O(mesh size) plus zstd.
+// for a count mismatch, bad options, or a vertex element with nx, ny or nz
+// that are not a float triple (its normals could be neither coded nor
+// restored). O(mesh size) plus zstd.
 std::vector<std::byte> write_npk(const Codec& codec, const Mesh& mesh, std::span<const Float3> computed,
                                  bool with_mesh, const NpkWriteOptions& options = {});
 

@@ -39,13 +39,16 @@ double fejes_toth_bound(std::uint64_t n);
 // covering_radius. O(F n).
 double general_position_margin(const std::vector<Vec3>& points);
 
+// The most threads CoveringOptions::threads may ask for.
+inline constexpr unsigned kMaxCoveringThreads = 4096;
+
 struct CoveringOptions {
   std::uint64_t seed = 1;       // every random choice derives from it
   unsigned restarts = 4;        // independent starts; restart 0 is the spherical Fibonacci set
   unsigned hops = 6;            // perturb-and-reoptimize rounds per restart (basin hopping)
   unsigned iterations = 1500;   // hull evaluations allowed to one local descent
   double seconds = 0;           // wall-clock budget for the whole run, 0 = none (see below)
-  unsigned threads = 0;         // restarts run in parallel on this many threads, 0 = TBB's default
+  unsigned threads = 0;         // restarts run in parallel on this many threads (at most kMaxCoveringThreads), 0 = TBB's default
 };
 
 struct CoveringResult {

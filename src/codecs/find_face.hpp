@@ -149,6 +149,10 @@ class CubeGrid {
   double half_;
 };
 
+// Angular distance from unit p to the great-circle arc from a to b (shorter
+// than a half circle).
+double distance_to_arc(Vec3 p, Vec3 a, Vec3 b);
+
 // Angular distance from unit p to the closed spherical triangle (a, b, c),
 // counter-clockwise seen from outside (triple(a, b, c) > 0); 0 inside.
 double distance_to_triangle(Vec3 p, Vec3 a, Vec3 b, Vec3 c);

@@ -7,6 +7,8 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <utility>
+#include <vector>
 
 #include <tbb/parallel_for.h>
 
@@ -16,6 +18,87 @@ namespace {
 inline double chord2(Vec3 n, Vec3 v) {
   const double dx = n.x - v.x, dy = n.y - v.y, dz = n.z - v.z;
   return (dx * dx + dy * dy) + dz * dz;
+}
+
+// The chord of angle a, rounded up by far more than its rounding: a bound
+// on the chord between directions at most a apart.
+inline double chord_limit(double a) { return 2 * std::sin(0.5 * std::min(a, std::numbers::pi)) * (1 + 1e-9) + 1e-12; }
+
+// A set of vertices bucketed by their projections on the plane through the
+// origin normal to `center`, for queries by chord: within(p, t) appends
+// (in no order) every vertex, by its index into `ids`, whose chord to unit
+// p can be at most t, and others.
+class NearBuckets {
+ public:
+  NearBuckets(Vec3 center, const std::vector<Vec3>& vertices, const std::vector<std::uint32_t>& ids) {
+    // An orthonormal frame of the plane.
+    const Vec3 helper = std::abs(center.x) < 0.6 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+    u_ = normalized(cross(center, helper));
+    v_ = cross(center, u_);
+    std::vector<double> pu(ids.size()), pv(ids.size());
+    double extent = 0;
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      pu[k] = dot(vertices[ids[k]], u_), pv[k] = dot(vertices[ids[k]], v_);
+      extent = std::max({extent, std::abs(pu[k]), std::abs(pv[k])});
+    }
+    // About one vertex in two buckets.
+    side_ = static_cast<int>(std::clamp(std::sqrt(2.0 * static_cast<double>(ids.size())), 1.0, 128.0));
+    lo_ = -extent;
+    scale_ = extent > 0 ? side_ / (2 * extent) : 0;
+    offsets_.assign(static_cast<std::size_t>(side_) * side_ + 1, 0);
+    std::vector<std::uint32_t> bucket(ids.size());
+    for (std::size_t k = 0; k < ids.size(); ++k) ++offsets_[(bucket[k] = index(pu[k], pv[k])) + 1];
+    for (std::size_t b = 1; b < offsets_.size(); ++b) offsets_[b] += offsets_[b - 1];
+    items_.resize(ids.size());
+    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    for (std::size_t k = 0; k < ids.size(); ++k) items_[fill[bucket[k]]++] = static_cast<std::uint32_t>(k);
+  }
+
+  void within(Vec3 p, double t, std::vector<std::uint32_t>& out) const {
+    const double cu = dot(p, u_), cv = dot(p, v_);
+    const auto [i0, i1] = span(cu, t);
+    const auto [j0, j1] = span(cv, t);
+    for (int i = i0; i <= i1; ++i)
+      for (int j = j0; j <= j1; ++j) {
+        const std::size_t b = static_cast<std::size_t>(i) * side_ + j;
+        out.insert(out.end(), items_.begin() + offsets_[b], items_.begin() + offsets_[b + 1]);
+      }
+  }
+
+ private:
+  int coordinate(double x) const {
+    return static_cast<int>(std::clamp(std::floor((x - lo_) * scale_), 0.0, static_cast<double>(side_ - 1)));
+  }
+  std::uint32_t index(double a, double b) const { return static_cast<std::uint32_t>(coordinate(a) * side_ + coordinate(b)); }
+  // The buckets a coordinate range [x - t, x + t] meets: rounding is
+  // monotone, so a coordinate within the range gets a bucket within these
+  // (t carries the margin for the rounding of the projections).
+  std::pair<int, int> span(double x, double t) const {
+    if (!(t < 4)) return {0, side_ - 1};
+    return {coordinate(x - t), coordinate(x + t)};
+  }
+
+  Vec3 u_, v_;
+  int side_;
+  double lo_, scale_;
+  std::vector<std::uint32_t> offsets_, items_;
+};
+
+// Leaves the distinct values of v, ascending. A near query repeats each
+// vertex once per face around it; dropping the repeats by a hash set first
+// leaves a sort of a sixth as many.
+void distinct_ascending(std::vector<std::uint32_t>& v) {
+  std::size_t cap = 16;
+  while (cap < 2 * v.size()) cap *= 2;
+  std::vector<std::uint32_t> set(cap, UINT32_MAX);
+  std::size_t n = 0;
+  for (const std::uint32_t x : v) {
+    std::size_t h = (x * std::uint64_t{0x9E3779B97F4A7C15}) >> 40 & (cap - 1);
+    while (set[h] != UINT32_MAX && set[h] != x) h = (h + 1) & (cap - 1);
+    if (set[h] == UINT32_MAX) set[h] = x, v[n++] = x;
+  }
+  v.resize(n);
+  std::sort(v.begin(), v.end());
 }
 
 // Grid resolution: about four cells per vertex, at most 1024 x 1024 per cube
@@ -54,51 +137,69 @@ CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& ver
     // within the block's radius of the block's.
     std::vector<std::uint32_t> near;
     near_query(block.center, block.radius + covering_radius + 2 * r_max + 2 * CubeGrid::kAngleMargin, near);
-    std::sort(near.begin(), near.end());
-    near.erase(std::unique(near.begin(), near.end()), near.end());
+    distinct_ascending(near);
 
     BlockOut& out = outs[blk];
     out.cells = cells;
+    // The near vertices bucketed by their projection on the block's tangent
+    // plane. Projection shortens every chord, so the vertices within chord t
+    // of a cell's centre are among those whose projections lie within t of
+    // the centre's: each cell measures only the buckets its chords reach,
+    // instead of every near vertex, and gets the same minimum and the same
+    // candidates (each measured as before; kept in ascending order).
+    const NearBuckets buckets(block.center, vertices, near);
     std::vector<double> dist(near.size());
-    std::vector<std::uint32_t> cand, prune;
+    std::vector<std::uint32_t> cand, prune, visit;
+    std::vector<double> corner_dots;
     for (std::size_t c = 0; c < cells.size(); ++c) {
       const CubeGrid::Shape& s = shapes[c];
       // Squared chords order the vertices as their angles do; one angle
       // per cell (the nearest) and one chord threshold replace an asin per
-      // vertex. The threshold is rounded up by far more than its rounding.
+      // vertex. The thresholds are rounded up by far more than their
+      // rounding. The nearest vertex lies within the covering radius.
+      visit.clear();
+      buckets.within(s.center, chord_limit(covering_radius), visit);
       double c0 = std::numeric_limits<double>::infinity();
-      for (std::size_t k = 0; k < near.size(); ++k) {
-        dist[k] = chord2(s.center, vertices[near[k]]);
-        c0 = std::min(c0, dist[k]);
-      }
+      for (const std::uint32_t k : visit) c0 = std::min(c0, chord2(s.center, vertices[near[k]]));
       const double d0 = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(c0)));
       const double reach = d0 + 2 * s.radius + CubeGrid::kAngleMargin;
       const double chord = 2 * std::sin(0.5 * std::min(reach, std::numbers::pi));
       const double threshold = reach >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
+      visit.clear();
+      buckets.within(s.center, reach >= std::numbers::pi ? HUGE_VAL : chord_limit(reach), visit);
       cand.clear();
-      for (std::size_t k = 0; k < near.size(); ++k)
-        if (dist[k] <= threshold) cand.push_back(static_cast<std::uint32_t>(k));
+      for (const std::uint32_t k : visit) {
+        dist[k] = chord2(s.center, vertices[near[k]]);
+        if (dist[k] <= threshold) cand.push_back(k);
+      }
+      std::sort(cand.begin(), cand.end());
       // The four candidates nearest the centre prune the others.
-      prune = cand;
+      // (Positions in cand: it is ascending, so they sort as the vertices did.)
+      prune.resize(cand.size());
+      for (std::size_t a = 0; a < cand.size(); ++a) prune[a] = static_cast<std::uint32_t>(a);
       const std::size_t np = std::min<std::size_t>(4, prune.size());
       std::partial_sort(prune.begin(), prune.begin() + np, prune.end(),
-                        [&](std::uint32_t a, std::uint32_t b) { return dist[a] < dist[b]; });
+                        [&](std::uint32_t a, std::uint32_t b) { return dist[cand[a]] < dist[cand[b]]; });
       prune.resize(np);
+      // Each candidate's dot products with the cell's corners, once.
+      corner_dots.resize(4 * cand.size());
+      for (std::size_t a = 0; a < cand.size(); ++a)
+        for (int q = 0; q < 4; ++q) corner_dots[4 * a + q] = dot(s.corner[q], vertices[near[cand[a]]]);
       std::uint32_t kept = 0;
-      for (const std::uint32_t k : cand) {
-        const Vec3 v = vertices[near[k]];
+      for (std::size_t a = 0; a < cand.size(); ++a) {
+        const double* v = &corner_dots[4 * a];
         bool beaten = false;
         for (const std::uint32_t p : prune) {
-          if (p == k) continue;
-          const Vec3 w = vertices[near[p]];
+          if (p == a) continue;
+          const double* w = &corner_dots[4 * p];
           bool all = true;
-          for (const Vec3& q : s.corner) all = all && dot(q, w) - dot(q, v) > 1e-12;
+          for (int q = 0; q < 4; ++q) all = all && w[q] - v[q] > 1e-12;
           if (all) {
             beaten = true;
             break;
           }
         }
-        if (!beaten) out.items.push_back(near[k]), ++kept;
+        if (!beaten) out.items.push_back(near[cand[a]]), ++kept;
       }
       out.counts.push_back(kept);
     }

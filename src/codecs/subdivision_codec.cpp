@@ -16,6 +16,7 @@
 #include <cmath>
 #include <memory>
 #include <mutex>
+#include <numbers>
 #include <stdexcept>
 #include <utility>
 #include <vector>
@@ -39,12 +40,20 @@ inline double chord2(Vec3 n, Vec3 v) {
   return (dx * dx + dy * dy) + dz * dz;
 }
 
-inline double chord_angle(Vec3 a, Vec3 b) { return 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(chord2(a, b)))); }
 
 // The vertices near a cap, through the hierarchy: per level, a radius about
 // each face's first vertex that holds the face, so that a face farther than
 // the query plus that radius holds no vertex within the query, nor do its
-// children.
+// children (they tile it).
+//
+// The radius is the farthest any point of the face lies from its first
+// vertex a. When the other two vertices are within 90 degrees of a, that is
+// the farther of them (the directions within an angle under 90 degrees of a
+// make a convex cone, which then holds the face); otherwise it can be a point
+// inside the far edge: a tetrahedron's face reaches 125.3 degrees from a at
+// the far edge's midpoint, with 109.5-degree edges. Taking the farther
+// vertex there pruned faces that held the nearest vertex, so that 14- to
+// 24-bit subdivision on the tetrahedron encoded far beyond its bound.
 struct HierarchyQuery {
   const SubdivisionMesh* mesh;
   std::shared_ptr<std::vector<double>> level_radius;
@@ -53,17 +62,21 @@ struct HierarchyQuery {
       : mesh(&m), level_radius(std::make_shared<std::vector<double>>(m.level() + 1)) {
     for (int l = 0; l <= m.level(); ++l) {
       const auto& faces = m.faces[l];
-      double r = tbb::parallel_reduce(
+      const double r = tbb::parallel_reduce(
           tbb::blocked_range<std::size_t>(0, faces.size(), 4096), 0.0,
           [&](const tbb::blocked_range<std::size_t>& range, double most) {
             for (std::size_t f = range.begin(); f != range.end(); ++f) {
-              const Vec3 a = m.vertices[faces[f][0]];
-              most = std::max({most, chord2(a, m.vertices[faces[f][1]]), chord2(a, m.vertices[faces[f][2]])});
+              const Vec3 a = m.vertices[faces[f][0]], b = m.vertices[faces[f][1]], c = m.vertices[faces[f][2]];
+              const double c2 = std::max(chord2(a, b), chord2(a, c));
+              double reach = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(c2)));
+              if (!(c2 < 2))  // a vertex at 90 degrees or more: the far edge's farthest point
+                reach = std::max(reach, std::numbers::pi - distance_to_arc(-a, b, c));
+              most = std::max(most, reach);
             }
             return most;
           },
           [](double x, double y) { return std::max(x, y); });
-      (*level_radius)[l] = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(r))) + CubeGrid::kAngleMargin;
+      (*level_radius)[l] = r + CubeGrid::kAngleMargin;
     }
   }
 
@@ -72,13 +85,22 @@ struct HierarchyQuery {
 
   void operator()(Vec3 center, double radius, std::vector<std::uint32_t>& out) const {
     const int levels = mesh->level();
+    // Per level, the squared chord beyond which a face's first vertex puts
+    // the face out of reach (angle > radius + the level's radius), rounded
+    // up by far more than its rounding: one product per face, not an asin.
+    std::vector<double> beyond(levels + 1);
+    for (int l = 0; l <= levels; ++l) {
+      const double a = radius + (*level_radius)[l];
+      const double chord = 2 * std::sin(0.5 * a);
+      beyond[l] = a >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
+    }
     std::vector<std::pair<int, std::uint32_t>> stack;
     for (std::uint32_t f = 0; f < mesh->faces[0].size(); ++f) stack.push_back({0, f});
     while (!stack.empty()) {
       const auto [l, f] = stack.back();
       stack.pop_back();
       const Triangle& t = mesh->faces[l][f];
-      if (chord_angle(center, mesh->vertices[t[0]]) > radius + (*level_radius)[l]) continue;
+      if (chord2(center, mesh->vertices[t[0]]) > beyond[l]) continue;
       if (l == levels) out.insert(out.end(), t.begin(), t.end());
       else
         for (std::uint32_t k = 0; k < 4; ++k) stack.push_back({l + 1, 4 * f + k});

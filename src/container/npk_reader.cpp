@@ -227,11 +227,16 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
     throw NpkError(9, std::to_string(info.spec.bits) + " bits is over this reader's limit of " +
                           std::to_string(options.max_bits));
   // The codec, and the base it is built on.
-  std::unique_ptr<Codec> codec;
-  try {
-    codec = make_codec(info.spec);
-  } catch (const std::invalid_argument& e) {
-    throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
+  std::unique_ptr<Codec> built;
+  const Codec* codec = options.codec;
+  if (!codec || codec->method() != info.spec.method || codec->base() != info.spec.base ||
+      codec->bits() != info.spec.bits) {
+    try {
+      built = make_codec(info.spec);
+    } catch (const std::invalid_argument& e) {
+      throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
+    }
+    codec = built.get();
   }
   if (!info.spec.base.empty()) {
     const std::uint64_t fp = base_fingerprint(info.spec.base);

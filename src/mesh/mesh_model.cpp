@@ -158,10 +158,12 @@ std::vector<Vec3> Mesh::positions() const {
 
 namespace {
 
+// Normals are three scalar float32 or float64 properties: the .npk format
+// stores them so (docs/format.md), and codes decode to floats.
 bool holds_normals(const MeshElement& e) {
   for (const char* n : {"nx", "ny", "nz"}) {
     const MeshProperty* p = e.find(n);
-    if (!p || p->is_list) return false;
+    if (!p || p->is_list || is_integer(p->type)) return false;
   }
   return true;
 }
