@@ -231,6 +231,20 @@ TEST(MeshObj, Errors) {
   EXPECT_EQ(expect_bad("v 0 0 0\nvn 0 0 1\nvn inf 0 0\n", "inf.obj", "'vn': non-finite value 'inf'").line(), 3u);
   EXPECT_EQ(expect_bad("v 0 0 0\nvn nan 0 0\n", "nann.obj", "'vn': non-finite value 'nan'").line(), 2u);
   EXPECT_EQ(expect_bad("v 0 0\n", "s.obj", "'v' needs at least 3 values").line(), 1u);
+  // Face indices tinyobjloader would read by atoi (wrapping, or stopping at
+  // a letter), and faces it would drop.
+  const std::string tri = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvt 0 0\n";
+  EXPECT_EQ(expect_bad(tri + "f 1 2 4294967299\n", "w.obj", "an index beyond 32 bits in the corner").line(), 6u);
+  EXPECT_EQ(expect_bad(tri + "f 1 2 -4294967293\n", "wn.obj", "an index beyond 32 bits").line(), 6u);
+  EXPECT_EQ(expect_bad(tri + "f 1 2 3abc\n", "a.obj", "not an integer index in the corner '3abc'").line(), 6u);
+  expect_bad(tri + "f 1/1e5 2/1 3/1\n", "e.obj", "not an integer index in the corner '1/1e5'");
+  expect_bad(tri + "f 1//1 2//1 99999999999999999999//1\n", "b.obj", "an index beyond 32 bits");
+  expect_bad(tri + "f 1/1/1/1 2 3\n", "four.obj", "more than three indices");
+  expect_bad(tri + "f 1/ 2/ 3/\n", "empty.obj", "an empty index");
+  EXPECT_EQ(expect_bad(tri + "f 1//1 2//1\n", "two.obj", "'f' needs at least 3 corners, has 2").line(), 6u);
+  // What stays good: every corner form, negative (relative) indices.
+  const Mesh ok = read_mesh_from_memory(tri + "f 1/1/1 2//1 -1\nf 1/1 2/1 3/1\nf 1 2 3\n", "ok.obj");
+  EXPECT_EQ(ok.find("face")->count, 3u);
 }
 
 TEST(MeshFormatChoice, ByMagicThenExtension) {

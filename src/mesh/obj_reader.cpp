@@ -85,6 +85,49 @@ void check_numbers(std::string_view l, std::string_view name, std::size_t line) 
   }
 }
 
+// tinyobjloader reads an index by atoi, so "3abc" is 3 and 4294967299
+// wraps to 3: check each 'f' corner first (v, v/vt, v//vn or v/vt/vn, each
+// a non-zero integer of 32 bits; the ranges are checked after parsing), and
+// that a face has three corners (tinyobjloader drops shorter ones).
+void check_face(std::string_view l, std::string_view name, std::size_t line) {
+  if (l.size() < 2 || l[0] != 'f' || (l[1] != ' ' && l[1] != '\t')) return;
+  std::size_t corners = 0;
+  std::size_t i = 1;
+  while (i < l.size()) {
+    while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
+    std::size_t j = i;
+    while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
+    if (j == i) break;
+    const std::string_view corner = l.substr(i, j - i);
+    const auto fail = [&](std::string_view why) {
+      std::string message = "'f': ";
+      message.append(why).append(" '").append(corner.substr(0, 40)).append(corner.size() > 40 ? "...'" : "'");
+      fail_at_line(name, line, message);
+    };
+    std::size_t part = 0, from = 0;
+    for (std::size_t k = 0; k <= corner.size(); ++k) {
+      if (k < corner.size() && corner[k] != '/') continue;
+      const std::string_view index = corner.substr(from, k - from);
+      if (++part > 3) fail("more than three indices in the corner");
+      // The vertex index is required, the texture one may be empty only
+      // before a normal index (v//vn), the normal one may not be empty.
+      if (index.empty()) {
+        if (part != 2 || k == corner.size()) fail("an empty index in the corner");
+      } else {
+        std::int32_t v = 0;
+        const auto r = std::from_chars(index.data(), index.data() + index.size(), v);
+        if (r.ec == std::errc::result_out_of_range) fail("an index beyond 32 bits in the corner");
+        if (r.ec != std::errc() || r.ptr != index.data() + index.size()) fail("not an integer index in the corner");
+        if (v == 0) fail("index 0 (OBJ counts from 1) in the corner");
+      }
+      from = k + 1;
+    }
+    ++corners;
+    i = j;
+  }
+  if (corners < 3) fail_at_line(name, line, "'f' needs at least 3 corners, has " + std::to_string(corners));
+}
+
 }  // namespace
 
 Mesh read_obj(std::string_view bytes, std::string_view name) {
@@ -109,6 +152,7 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
       l.remove_prefix(i);
       if (l.size() >= 2 && l[0] == 'f' && (l[1] == ' ' || l[1] == '\t')) face_lines.push_back(number);
       check_numbers(l, name, number);
+      check_face(l, name, number);
       if (!l.empty() && l[0] == '#') {
         m.comments.push_back({"comment", std::string(l.substr(1)), 0, 0});
       }
