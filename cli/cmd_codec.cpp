@@ -29,6 +29,7 @@ std::unique_ptr<Codec> raw_codec(const CodecRequest& r, bool quiet) {
     if (!quiet) std::fprintf(stderr, "picked %s (%s)\n", c.codec->name().c_str(), c.how.c_str());
     return std::move(c.codec);
   }
+  check_base_request(r);
   return build_spec({r.method.value_or("subdivision"), r.base.value_or("covering-17"), r.bits.value_or(16)});
 }
 

@@ -59,7 +59,15 @@ std::string fmt(const char* f, double v) {
 
 }  // namespace
 
+void check_base_request(const CodecRequest& r) {
+  if (!r.base || !r.method) return;
+  for (const auto& m : codec_methods())
+    if (m.name == *r.method && !m.takes_base)
+      throw usage_error("--base " + *r.base + ": method '" + *r.method + "' takes no base polyhedron");
+}
+
 ChosenCodec choose_codec(const CodecRequest& r) {
+  check_base_request(r);
   if (r.max_error_deg && !(*r.max_error_deg > 0 && *r.max_error_deg < 180 && std::isfinite(*r.max_error_deg)))
     throw usage_error("--max-error must be a number of degrees in (0, 180)");
   if (r.base && !r.method) throw usage_error("--base needs --method");

@@ -40,12 +40,15 @@ struct ChosenCodec {
 
 // Adds --bits, --max-error, --method, --base, --table-free.
 void add_codec_request_options(CLI::App* cmd, CodecRequest& r);
-// Throws usage_error for an impossible request, unreachable_error when no
-// codec meets --max-error.
+// Throws usage_error when --base is given for a method that takes none
+// (rather than dropping it without a word).
+void check_base_request(const CodecRequest& r);
+// Throws usage_error for an impossible request (check_base_request's
+// included), unreachable_error when no codec meets --max-error.
 ChosenCodec choose_codec(const CodecRequest& r);
 
-// The codec of `spec` exactly (a base given to a method without one is
-// dropped); what make_codec refuses becomes a usage_error.
+// The codec of `spec` exactly (a default base given to a method without one
+// is dropped); what make_codec refuses becomes a usage_error.
 std::unique_ptr<Codec> build_spec(CodecSpec spec);
 
 nlohmann::json codec_json(const Codec& c);

@@ -444,6 +444,12 @@ TEST(CliTool, RefusesWhatItCouldNotGiveBack) {
     EXPECT_EQ(r.code, 2) << cmd << r.err;
     EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << cmd << r.err;
   }
+  // A base for a method that takes none is a usage error, not dropped.
+  const CliRun baseless = run("encode -q " + q(mesh) + " -o " + q(scratch() / "oct.npk") +
+                              " --method octahedron --base covering-17");
+  EXPECT_EQ(baseless.code, 1);
+  EXPECT_NE(baseless.err.find("takes no base polyhedron"), std::string::npos) << baseless.err;
+  EXPECT_EQ(run("encode -q " + q(mesh) + " -o " + q(scratch() / "oct.npk") + " --method octahedron").code, 0);
   // Thread counts past what TBB takes are a usage error, not a crash.
   EXPECT_EQ(run("bench --count 1000 --reps 1 --threads 100000").code, 1);
 }
