@@ -77,7 +77,9 @@ void add_table2_command(CLI::App& app) {
   static std::size_t synthetic = 14'027'872;
   cmd->add_option("meshes", meshes, "Mesh files (PLY, OFF, OBJ)");
   cmd->add_flag("--json", json, "One JSON object per mesh");
+  // 12 bytes in, 4 out and the decoded 12 a normal: 2^28 is 7.5 GB already.
   cmd->add_option("--synthetic", synthetic, "Size of the synthetic random row (the paper's Lucy)")
+      ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 28))
       ->capture_default_str();
   cmd->add_flag("--no-synthetic", no_synthetic, "Leave out the synthetic row");
   cmd->callback([] {
