@@ -276,18 +276,35 @@ TEST(Bounds, TheTetrahedronRefinementIsNotNearest) {
   EXPECT_TRUE(certify_barycentric(make_polyhedron("icosahedron"), 15).nearest());
 }
 
-// Convexity is checked edge by edge in passes over ranges of vertices: a
-// dent at the first vertex or at the last (in the first pass or the last)
-// is seen.
+// Convexity is checked edge by edge in passes over ranges of vertices (by
+// each edge's lower vertex): a dent is seen whichever pass holds its edges.
+// The dented vertex and its ring are numbered first, then last, so that its
+// edges fall in the first pass, then in the last.
 TEST(Bounds, ADentAnywhereBreaksConvexity) {
   const SubdivisionMesh mesh = subdivide(make_polyhedron("icosahedron"), 6);
   const std::vector<Triangle>& faces = mesh.faces.back();
   ASSERT_GT(faces.size(), std::size_t{1} << 16);  // several passes
   EXPECT_TRUE(certify_mesh(mesh.vertices, faces).convex);
-  for (const std::size_t v : {std::size_t{0}, mesh.vertices.size() / 2, mesh.vertices.size() - 1}) {
-    std::vector<Vec3> dented = mesh.vertices;
-    dented[v] = 0.999 * dented[v];
-    EXPECT_FALSE(certify_mesh(dented, faces).convex) << "vertex " << v;
+  const std::uint32_t dent = static_cast<std::uint32_t>(mesh.vertices.size() / 2);
+  std::vector<bool> ring(mesh.vertices.size(), false);
+  for (const Triangle& t : faces)
+    if (t[0] == dent || t[1] == dent || t[2] == dent)
+      for (const std::uint32_t v : t) ring[v] = true;
+  for (const bool ring_first : {true, false}) {
+    // New numbers: the ring (the dent among it) first or last, the rest in order.
+    std::vector<std::uint32_t> order;
+    for (int pass = 0; pass < 2; ++pass)
+      for (std::uint32_t v = 0; v < mesh.vertices.size(); ++v)
+        if (ring[v] == ((pass == 0) == ring_first)) order.push_back(v);
+    std::vector<std::uint32_t> renumber(mesh.vertices.size());
+    std::vector<Vec3> vertices(mesh.vertices.size());
+    for (std::uint32_t k = 0; k < order.size(); ++k) renumber[order[k]] = k, vertices[k] = mesh.vertices[order[k]];
+    std::vector<Triangle> renumbered = faces;
+    for (Triangle& t : renumbered)
+      for (std::uint32_t& v : t) v = renumber[v];
+    ASSERT_TRUE(certify_mesh(vertices, renumbered).convex);
+    vertices[renumber[dent]] = 0.999 * vertices[renumber[dent]];
+    EXPECT_FALSE(certify_mesh(vertices, renumbered).convex) << (ring_first ? "ring first" : "ring last");
   }
 }
 

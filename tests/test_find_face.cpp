@@ -93,7 +93,8 @@ TEST_P(FaceLists, ListTheFaceHoldingEveryDirection) {
 INSTANTIATE_TEST_SUITE_P(Bases, FaceLists,
                          ::testing::Values(GridCase{"icosahedron", 64}, GridCase{"covering-34", 64},
                                            GridCase{"covering-130", 32}, GridCase{"lattice-115", 24},
-                                           GridCase{"octahedron", 7}),
+                                           GridCase{"octahedron", 7}, GridCase{"tetrahedron", 32},
+                                           GridCase{"triakis-tetrahedron", 16}),
                          [](const auto& info) {
                            std::string s = std::string(info.param.base) + "_" + std::to_string(info.param.resolution);
                            for (char& ch : s)

@@ -40,7 +40,8 @@ double certified_radius(double computed);
 // certified_radius of the angle whose sin^2 is s2.
 double certified_angle_from_sin2(double s2);
 
-// Certifies an explicit triangulated closed surface. O(F log F); parallel.
+// Certifies an explicit triangulated closed surface. O(F + V + sum of squared
+// vertex degrees) time, O(F / 8 + V) extra memory; the face pass is parallel.
 Certificate certify_mesh(const std::vector<Vec3>& vertices, const std::vector<Triangle>& faces);
 
 // Certifies the barycentric refinement of frequency d without building it:

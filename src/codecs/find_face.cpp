@@ -29,7 +29,7 @@ CellLists build_face_lists(const CubeGrid& grid, const Polyhedron& p) {
   // then farther than the cell's radius, and one dot product rejects it, so
   // only the few faces near a cell reach distance_to_triangle (the lists are
   // the exhaustive test's: the rejection's margin, 1e-12 on a cosine, is far
-  // above its rounding and far below kAngleMargin).
+  // above its rounding, and only makes it more cautious).
   struct Cap {
     Vec3 center;
     double cos_r, sin_r;  // of its radius; cos_r = -2 where it is 90 degrees or more (never rejected)
