@@ -164,6 +164,13 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
       std::ostringstream s;
       write_obj(*c.mesh, s);
       data = std::move(s).str();
+      // OBJ has no place for some of what a PLY holds: say what is left out.
+      if (const std::vector<std::string> lost = obj_omissions(*c.mesh); !lost.empty() && !a.quiet) {
+        std::string list;
+        for (const std::string& l : lost) list += (list.empty() ? "" : ", ") + l;
+        std::fprintf(stderr, "warning: %s has no place in OBJ for %s (decode to .ply to keep them)\n", a.out.c_str(),
+                     list.c_str());
+      }
     }
   }
   write_file_atomic(a.out, data.data(), data.size(), a.in, a.force);

@@ -444,6 +444,16 @@ TEST(CliTool, RefusesWhatItCouldNotGiveBack) {
     EXPECT_EQ(r.code, 2) << cmd << r.err;
     EXPECT_NE(r.err.find("not a regular file"), std::string::npos) << cmd << r.err;
   }
+  // Decoding to OBJ says what OBJ has no place for.
+  const fs::path alpha = scratch() / "alpha.ply", alpha_npk = scratch() / "alpha.npk";
+  spit(alpha, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+              "property uchar alpha\n" + faces + "0 0 0 7\n1 0 0 7\n0 1 0 7\n3 0 1 2\n");
+  ASSERT_EQ(run("encode -q " + q(alpha) + " -o " + q(alpha_npk) + " " + kCodec).code, 0);
+  const CliRun to_obj = run("decode " + q(alpha_npk) + " -o " + q(scratch() / "alpha.obj"));
+  EXPECT_EQ(to_obj.code, 0);
+  EXPECT_NE(to_obj.err.find("has no place in OBJ for vertex.alpha"), std::string::npos) << to_obj.err;
+  EXPECT_EQ(run("decode " + q(alpha_npk) + " -o " + q(scratch() / "alpha-back.ply")).err.find("no place"),
+            std::string::npos);
   // A base for a method that takes none is a usage error, not dropped.
   const CliRun baseless = run("encode -q " + q(mesh) + " -o " + q(scratch() / "oct.npk") +
                               " --method octahedron --base covering-17");

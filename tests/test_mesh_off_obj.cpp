@@ -247,6 +247,21 @@ TEST(MeshObj, Errors) {
   EXPECT_EQ(ok.find("face")->count, 3u);
 }
 
+// What an OBJ cannot hold is named, so that a caller can warn; what it
+// holds is not.
+TEST(MeshObj, OmissionsNameWhatOBJCannotHold) {
+  const std::string obj = "v 0 0 0 1 0 0\nv 1 0 0 0 1 0\nv 0 1 0 0 0 1\nvn 0 0 1\nvt 0 0\nf 1/1/1 2/1/1 3/1/1\n";
+  EXPECT_TRUE(obj_omissions(read_mesh_from_memory(obj, "t.obj")).empty());
+  const std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nproperty uchar red\nproperty uchar green\n"
+      "property uchar blue\nproperty uchar alpha\nelement face 1\nproperty list uchar int vertex_indices\n"
+      "property uchar red\nelement edge 1\nproperty int vertex1\nproperty int vertex2\nend_header\n"
+      "0 0 0 0 0 1 1 2 3 4\n1 0 0 0 0 1 1 2 3 4\n0 1 0 0 0 1 1 2 3 4\n3 0 1 2 9\n0 1\n";
+  EXPECT_EQ(obj_omissions(read_mesh_from_memory(ply, "t.ply")),
+            (std::vector<std::string>{"vertex.alpha", "face.red", "edge"}));
+}
+
 TEST(MeshFormatChoice, ByMagicThenExtension) {
   const std::string ply = slurp(fixture("cube_ascii.ply"));
   EXPECT_EQ(read_mesh_from_memory(ply, "cube.dat").source_format, MeshFormat::ply);

@@ -214,6 +214,11 @@ std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding);
 // when vertex x, y or z is missing or a list (an OBJ vertex is one point).
 void write_obj(const Mesh& mesh, std::ostream& out);
 
+// What write_obj leaves out of `mesh`, as "element" or "element.property"
+// names, in the mesh's order: empty when the OBJ holds every element and
+// property. So that a caller can say what an OBJ loses. O(properties).
+std::vector<std::string> obj_omissions(const Mesh& mesh);
+
 // Writes by extension: .ply (in `encoding`, default the mesh's own
 // ply_encoding) or .obj. Throws std::invalid_argument for another extension,
 // std::runtime_error when the file cannot be written.

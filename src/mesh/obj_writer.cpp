@@ -1,4 +1,5 @@
 // OBJ writer: v [r g b], vt, vn, f with v/vt/vn corners (1-based).
+#include <algorithm>
 #include <initializer_list>
 #include <ostream>
 
@@ -130,6 +131,40 @@ void write_obj(const Mesh& mesh, std::ostream& os) {
     }
   }
   os.write(out.data(), static_cast<std::streamsize>(out.size()));
+}
+
+std::vector<std::string> obj_omissions(const Mesh& mesh) {
+  std::vector<std::string> out;
+  const MeshElement* n = mesh.normal_element();
+  const MeshElement* t = mesh.find("texcoord");
+  const MeshProperty* tu = t ? t->find("u") : nullptr;
+  const MeshProperty* tv = t ? t->find("v") : nullptr;
+  const bool has_tex = tu && tv && !tu->is_list && !tv->is_list;
+  for (const MeshElement& e : mesh.elements) {
+    // The properties write_obj reads from each element it writes.
+    std::vector<std::string> kept;
+    if (e.name == "vertex") {
+      kept = {"x", "y", "z"};
+      const MeshProperty* r = e.find("red");
+      const MeshProperty* g = e.find("green");
+      const MeshProperty* b = e.find("blue");
+      if (r && g && b && !r->is_list && !g->is_list && !b->is_list) kept.insert(kept.end(), {"red", "green", "blue"});
+    } else if (e.name == "texcoord") {
+      if (has_tex) kept = {"u", "v"};
+    } else if (e.name == "face") {
+      kept = {e.find("vertex_indices") ? "vertex_indices" : "vertex_index", "normal_indices"};
+      if (has_tex) kept.push_back("texcoord_indices");
+    } else if (e.name == "tristrips") {
+      kept = {"vertex_indices"};
+    } else if (&e != n) {
+      out.push_back(e.name);
+      continue;
+    }
+    if (&e == n) kept.insert(kept.end(), {"nx", "ny", "nz"});
+    for (const MeshProperty& p : e.properties)
+      if (std::find(kept.begin(), kept.end(), p.name) == kept.end()) out.push_back(e.name + "." + p.name);
+  }
+  return out;
 }
 
 }  // namespace normpack
