@@ -19,6 +19,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <vector>
 
 #include "huge_page_allocator.hpp"
@@ -148,6 +149,16 @@ class CubeGrid {
   int r_;
   double half_;
 };
+
+// A bound on the squared chord between directions at most `angle` apart:
+// (2 sin(angle / 2))^2 rounded up by far more than its rounding, HUGE_VAL
+// from a half circle on. The list builders compare squared chords with it
+// instead of taking an arcsine per candidate.
+inline double chord2_bound(double angle) {
+  if (angle >= std::numbers::pi) return HUGE_VAL;
+  const double chord = 2 * std::sin(0.5 * angle);
+  return chord * chord * (1 + 1e-12);
+}
 
 // Angular distance from unit p to the great-circle arc from a to b (shorter
 // than a half circle).

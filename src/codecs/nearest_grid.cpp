@@ -163,8 +163,7 @@ CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& ver
       for (const std::uint32_t k : visit) c0 = std::min(c0, chord2(s.center, vertices[near[k]]));
       const double d0 = 2 * std::asin(std::min(1.0, 0.5 * std::sqrt(c0)));
       const double reach = d0 + 2 * s.radius + CubeGrid::kAngleMargin;
-      const double chord = 2 * std::sin(0.5 * std::min(reach, std::numbers::pi));
-      const double threshold = reach >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
+      const double threshold = chord2_bound(reach);
       visit.clear();
       buckets.within(s.center, reach >= std::numbers::pi ? HUGE_VAL : chord_limit(reach), visit);
       cand.clear();

@@ -89,11 +89,7 @@ struct HierarchyQuery {
     // the face out of reach (angle > radius + the level's radius), rounded
     // up by far more than its rounding: one product per face, not an asin.
     std::vector<double> beyond(levels + 1);
-    for (int l = 0; l <= levels; ++l) {
-      const double a = radius + (*level_radius)[l];
-      const double chord = 2 * std::sin(0.5 * a);
-      beyond[l] = a >= std::numbers::pi ? HUGE_VAL : chord * chord * (1 + 1e-12);
-    }
+    for (int l = 0; l <= levels; ++l) beyond[l] = chord2_bound(radius + (*level_radius)[l]);
     std::vector<std::pair<int, std::uint32_t>> stack;
     for (std::uint32_t f = 0; f < mesh->faces[0].size(); ++f) stack.push_back({0, f});
     while (!stack.empty()) {

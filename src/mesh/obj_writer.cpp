@@ -26,6 +26,23 @@ void append_row(std::string& out, const char* key, const MeshElement& e, std::si
   out += '\n';
 }
 
+// Whether "vertex" has the colours OBJ takes (scalar red green blue).
+bool obj_colours(const MeshElement& v) {
+  const MeshProperty* r = v.find("red");
+  const MeshProperty* g = v.find("green");
+  const MeshProperty* b = v.find("blue");
+  return r && g && b && !r->is_list && !g->is_list && !b->is_list;
+}
+
+// Whether "texcoord" holds scalar u v, the texture coordinates OBJ takes
+// (list-typed ones it has no place for, like any other property).
+bool obj_texcoords(const Mesh& mesh) {
+  const MeshElement* t = mesh.find("texcoord");
+  const MeshProperty* u = t ? t->find("u") : nullptr;
+  const MeshProperty* v = t ? t->find("v") : nullptr;
+  return u && v && !u->is_list && !v->is_list;
+}
+
 }  // namespace
 
 void write_obj(const Mesh& mesh, std::ostream& os) {
@@ -48,26 +65,19 @@ void write_obj(const Mesh& mesh, std::ostream& os) {
     for (const MeshProperty* p : {x, y, z}) {
       if (p->is_list) throw std::invalid_argument(what + "vertex property '" + p->name + "' is a list, not a number");
     }
-    const MeshProperty* r = v->find("red");
-    const MeshProperty* g = v->find("green");
-    const MeshProperty* b = v->find("blue");
-    const bool colour = r && g && b && !r->is_list && !g->is_list && !b->is_list;
+    const bool colour = obj_colours(*v);
     for (std::size_t i = 0; i < nv; ++i) {
       if (colour) {
-        append_row(out, "v", *v, i, {x, y, z, r, g, b});
+        append_row(out, "v", *v, i, {x, y, z, v->find("red"), v->find("green"), v->find("blue")});
       } else {
         append_row(out, "v", *v, i, {x, y, z});
       }
     }
   }
   const MeshElement* t = mesh.find("texcoord");
-  const MeshProperty* tu = t ? t->find("u") : nullptr;
-  const MeshProperty* tv = t ? t->find("v") : nullptr;
-  // List-typed u v are not texture coordinates OBJ can hold; like any other
-  // property OBJ has no place for, they are left out.
-  const bool has_tex = tu && tv && !tu->is_list && !tv->is_list;
+  const bool has_tex = obj_texcoords(mesh);
   if (has_tex) {
-    for (std::size_t i = 0; i < t->count; ++i) append_row(out, "vt", *t, i, {tu, tv});
+    for (std::size_t i = 0; i < t->count; ++i) append_row(out, "vt", *t, i, {t->find("u"), t->find("v")});
   }
   const MeshElement* n = mesh.normal_element();
   const bool per_vertex = n && n->name == "vertex";
@@ -136,19 +146,13 @@ void write_obj(const Mesh& mesh, std::ostream& os) {
 std::vector<std::string> obj_omissions(const Mesh& mesh) {
   std::vector<std::string> out;
   const MeshElement* n = mesh.normal_element();
-  const MeshElement* t = mesh.find("texcoord");
-  const MeshProperty* tu = t ? t->find("u") : nullptr;
-  const MeshProperty* tv = t ? t->find("v") : nullptr;
-  const bool has_tex = tu && tv && !tu->is_list && !tv->is_list;
+  const bool has_tex = obj_texcoords(mesh);
   for (const MeshElement& e : mesh.elements) {
     // The properties write_obj reads from each element it writes.
     std::vector<std::string> kept;
     if (e.name == "vertex") {
       kept = {"x", "y", "z"};
-      const MeshProperty* r = e.find("red");
-      const MeshProperty* g = e.find("green");
-      const MeshProperty* b = e.find("blue");
-      if (r && g && b && !r->is_list && !g->is_list && !b->is_list) kept.insert(kept.end(), {"red", "green", "blue"});
+      if (obj_colours(e)) kept.insert(kept.end(), {"red", "green", "blue"});
     } else if (e.name == "texcoord") {
       if (has_tex) kept = {"u", "v"};
     } else if (e.name == "face") {
