@@ -125,6 +125,7 @@ void encode_npk(const EncodeArgs& a) {
     print_json(j);
   } else if (!a.quiet) {
     std::fprintf(stderr, "%s\n", describe_input(in, weighting).c_str());
+    if (const std::string lost = describe_not_kept(in); !lost.empty()) std::fprintf(stderr, "%s\n", lost.c_str());
     std::fprintf(stderr, "codec %s (%s): certified max error %.6f degrees\n", codec.name().c_str(),
                  chosen.how.c_str(), degrees(codec.error_bound()));
     std::fprintf(stderr, "wrote %s%s\n%s", a.out.c_str(),
@@ -216,7 +217,7 @@ void add_codec_commands(CLI::App& app) {
                   "For a mesh without normals: weight face normals by corner angle (default: by area)")
         ->group("Contents");
     cmd->add_flag("--zstd", a.zstd, "Add a lossless zstd stage over each section (where it helps)")->group("Contents");
-    cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22")
+    cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22 (implies --zstd)")
         ->check(CLI::Range(1, 22))
         ->capture_default_str()
         ->group("Contents");
@@ -224,6 +225,7 @@ void add_codec_commands(CLI::App& app) {
     cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
     cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
     cmd->callback([cmd] {
+      if (cmd->count("--zstd-level")) a.zstd = true;
       if (extension_of(a.out) == ".u32") {
         if (a.normals_only || a.zstd || a.angle || cmd->count("--zstd-level"))
           throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");

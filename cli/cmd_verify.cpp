@@ -175,13 +175,14 @@ void add_verify_command(CLI::App& app) {
   cmd->add_flag("--angle-weighted", a.angle, "For a mesh without normals: angle-weighted normals (default: area)")
       ->group("Contents");
   cmd->add_flag("--zstd", a.zstd, "Add the lossless zstd stage")->group("Contents");
-  cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22")
+  cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22 (implies --zstd)")
       ->check(CLI::Range(1, 22))
       ->capture_default_str()
       ->group("Contents");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "One JSON object per input (an array) on stdout")->group("Output");
-  cmd->callback([] {
+  cmd->callback([cmd] {
+    if (cmd->count("--zstd-level")) a.zstd = true;
     nlohmann::json all = nlohmann::json::array();
     std::optional<ChosenCodec> chosen;
     bool ok = true;
@@ -213,6 +214,8 @@ void add_verify_command(CLI::App& app) {
                   100.0 * j["bytes_after"].get<double>() / std::max(1.0, j["bytes_before"].get<double>()),
                   j["mesh_identical"].get<bool>() ? ", mesh identical" : "");
       for (const auto& p : j["problems"]) std::printf("  problem: %s\n", p.get<std::string>().c_str());
+      if (j.contains("input") && j["input"].contains("not_kept"))
+        for (const auto& n : j["input"]["not_kept"]) std::printf("  not kept: %s\n", n.get<std::string>().c_str());
     }
     if (a.json) print_json(all);
     if (!ok) throw unreachable_error("verification failed");

@@ -296,6 +296,7 @@ nlohmann::json input_json(const LoadedInput& in, NormalWeighting weighting) {
   if (!in.raw) {
     j["vertices"] = in.mesh->vertex_count();
     j["faces"] = face_count(*in.mesh);
+    j["not_kept"] = in.mesh->not_kept;
     j["normals_computed"] = in.computed;
     if (in.computed) {
       j["weighting"] = weighting == NormalWeighting::angle ? "angle" : "area";
@@ -304,6 +305,13 @@ nlohmann::json input_json(const LoadedInput& in, NormalWeighting weighting) {
     }
   }
   return j;
+}
+
+std::string describe_not_kept(const LoadedInput& in) {
+  if (!in.mesh || in.mesh->not_kept.empty()) return {};
+  std::string s = "warning: " + in.path + ": read past, not kept in the output: ";
+  for (std::size_t i = 0; i < in.mesh->not_kept.size(); ++i) s += (i ? "; " : "") + in.mesh->not_kept[i];
+  return s;
 }
 
 nlohmann::json sizes_json(const NpkInfo& info, std::size_t input_bytes) {

@@ -96,6 +96,9 @@ LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progr
 // computed ..."), and the same as JSON.
 std::string describe_input(const LoadedInput& in, NormalWeighting weighting);
 nlohmann::json input_json(const LoadedInput& in, NormalWeighting weighting);
+// What reading the input left out (Mesh::not_kept, OBJ input), as one
+// "warning: ..." line for stderr; empty when nothing was.
+std::string describe_not_kept(const LoadedInput& in);
 
 // The file's sections and sizes, as JSON and as lines for stderr.
 nlohmann::json sizes_json(const NpkInfo& info, std::size_t input_bytes);

@@ -464,6 +464,49 @@ TEST(CliTool, RefusesWhatItCouldNotGiveBack) {
   EXPECT_EQ(run("bench --count 1000 --reps 1 --threads 100000").code, 1);
 }
 
+// What the OBJ reader reads past is said at encode and verify, and listed
+// in the JSON; --zstd-level asks for zstd, it is not ignored without --zstd.
+TEST(CliTool, SaysWhatTheInputLostAndTakesZstdLevelAsZstd) {
+  const fs::path obj = scratch() / "grouped.obj", npk = scratch() / "grouped.npk";
+  spit(obj, "g side\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nusemtl red\nf 1//1 2//1 3//1\ng other\n");
+  const CliRun e = run("encode " + q(obj) + " -o " + q(npk) + " " + kCodec + " --force");
+  ASSERT_EQ(e.code, 0) << e.err;
+  EXPECT_NE(e.err.find("warning: " + obj.string() + ": read past, not kept in the output: 'g' lines (2 lines, the "
+                       "first on line 1); 'usemtl' lines (1 line, the first on line 6)"),
+            std::string::npos)
+      << e.err;
+  const CliRun quiet = run("encode -q " + q(obj) + " -o " + q(npk) + " " + kCodec + " --force");
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+  const CliRun v = run("verify " + q(obj) + " " + kCodec);
+  ASSERT_EQ(v.code, 0) << v.err;
+  EXPECT_NE(v.out.find("  not kept: 'usemtl' lines (1 line, the first on line 6)"), std::string::npos) << v.out;
+  const CliRun j = run("encode --json " + q(obj) + " -o " + q(npk) + " " + kCodec + " --force");
+  ASSERT_EQ(j.code, 0) << j.err;
+  EXPECT_EQ(nlohmann::json::parse(j.out)["input"]["not_kept"].size(), 2u);
+  // A PLY loses nothing: the list is there, and empty. (Faces enough for
+  // zstd to shrink them.)
+  const fs::path ply = scratch() / "plain.ply";
+  std::string faces;
+  for (int f = 0; f < 200; ++f) faces += "3 0 1 2\n";
+  spit(ply, "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 200\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n" + faces);
+  const CliRun p = run("encode --json " + q(ply) + " -o " + q(npk) + " " + kCodec + " --force");
+  ASSERT_EQ(p.code, 0) << p.err;
+  const auto pj = nlohmann::json::parse(p.out);
+  EXPECT_TRUE(pj["input"]["not_kept"].empty());
+  const auto zstd_sections = [&](const std::string& flags) {
+    const CliRun r = run("encode --json " + q(ply) + " -o " + q(npk) + " " + kCodec + " --force " + flags);
+    EXPECT_EQ(r.code, 0) << r.err;
+    int n = 0;
+    const auto sizes = nlohmann::json::parse(r.out)["sizes"];
+    for (const auto& sec : sizes["sections"]) n += sec["zstd"].get<bool>();
+    return n;
+  };
+  EXPECT_EQ(zstd_sections(""), 0);
+  EXPECT_GT(zstd_sections("--zstd-level 3"), 0);
+  EXPECT_EQ(zstd_sections("--zstd-level 3"), zstd_sections("--zstd --zstd-level 3"));
+}
+
 TEST(CliTool, RawModeKeepsWorkingAndMatchesTheLibrary) {
   std::vector<Float3> normals{{0, 0, 1}, {0.6f, 0, 0.8f}, {0, -1, 0}};
   const fs::path f32 = scratch() / "raw.f32", u32 = scratch() / "raw.u32", back = scratch() / "raw-back.f32";

@@ -273,4 +273,61 @@ TEST(MeshFormatChoice, ByMagicThenExtension) {
   EXPECT_EQ(read_mesh_from_memory(slurp(fixture("cube.obj")), "x.ply", MeshFormat::obj).vertex_count(), 8u);
 }
 
+
+// What tinyobjloader reads past is named, by kind, with its count of lines
+// and the first: statements without an element, a w other than its
+// default, values past the kept ones, colours not every vertex has.
+TEST(MeshObj, NotKeptNamesWhatTheReaderLeavesOut) {
+  const std::string obj =
+      "mtllib a.mtl\no cube\nv 0 0 0 0.5\nv 1 0 0 1\nv 0 1 0 1 0 0\nvt 0 0 0.5\nvt 1 0 0\nvn 0 0 1 7\n"
+      "g side\nusemtl red\ns 1\nf 1/1/1 2/1/1 3/1/1\nl 1 2\ng other\nv 0 0 1 2 3\n";
+  const Mesh m = read_mesh_from_memory(obj, "n.obj");
+  const std::vector<std::string> expected = {
+      "'mtllib' lines (1 line, the first on line 1)",
+      "'o' lines (1 line, the first on line 2)",
+      "the w of 'v' lines (1 line, the first on line 3)",  // line 4's w is 1, the default
+      "the w of 'vt' lines (1 line, the first on line 6)",  // line 7's is 0, the default
+      "'vn' values past nx ny nz (1 line, the first on line 8)",
+      "'g' lines (2 lines, the first on line 9)",
+      "'usemtl' lines (1 line, the first on line 10)",
+      "'s' lines (1 line, the first on line 11)",
+      "'l' lines (1 line, the first on line 13)",
+      "'v' values past x y z (neither x y z w nor x y z r g b) (1 line, the first on line 15)",
+  };
+  EXPECT_EQ(m.not_kept, expected);
+  // One vertex's colour is kept, the others' are white (not a loss).
+  const MeshElement& v = *m.find("vertex");
+  ASSERT_NE(v.find("green"), nullptr);
+  EXPECT_EQ(v.find("green")->value(2), 0.0);
+  EXPECT_EQ(v.find("green")->value(0), 1.0);
+  // A plain OBJ, and PLY and OFF input, lose nothing.
+  EXPECT_TRUE(read_mesh(fixture("cube.obj")).not_kept.empty());
+  EXPECT_TRUE(read_mesh_from_memory("v 0 0 0 1 0.5 0\nv 1 0 0 0 0 1\n# note\n", "c.obj").not_kept.empty());
+  EXPECT_TRUE(read_mesh(fixture("house.off")).not_kept.empty());
+  EXPECT_TRUE(read_mesh(fixture("cube_ascii.ply")).not_kept.empty());
+}
+
+// Decimal text nearer zero than float64's least subnormal reads as zero of
+// its sign; beyond its largest value it is an error that says so, and a
+// runaway token is cut in the message.
+TEST(MeshOffObj, NumbersAtTheEndsOfDouble) {
+  const Mesh off = read_mesh_from_memory("OFF\n1 0 0\n1e-400 -1e-400 4.9e-324\n", "u.off");
+  EXPECT_EQ(off.positions()[0].x, 0.0);
+  EXPECT_TRUE(std::signbit(off.positions()[0].y));
+  EXPECT_EQ(off.positions()[0].z, 4.9e-324);
+  EXPECT_EQ(expect_bad("OFF\n2 0 0\n0 0 0\n0 1e400 0\n", "o.off", "vertex 1: value out of range for double: '1e400'")
+                .line(),
+            4u);
+  expect_bad("OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2 1 -1e999 1\n", "c.off",
+             "face 0: colour '-1e999' out of range for double");
+  const std::string runaway(3000, 'z');
+  const MeshError e = expect_bad("OFF\n1 0 0\n0 0 " + runaway + "\n", "l.off",
+                                 "vertex 0: not a number: '" + runaway.substr(0, 40) + "...' (3000 characters)");
+  EXPECT_LT(std::string(e.what()).size(), 200u);
+  const Mesh obj = read_mesh_from_memory("v 1e-400 -1e-400 0\n", "u.obj");
+  EXPECT_EQ(obj.positions()[0].x, 0.0);
+  EXPECT_EQ(expect_bad("v 0 0 0\nv 1e400 0 0\n", "o.obj", "'v': value out of range for double: '1e400'").line(), 2u);
+  expect_bad("v 0 0 0\nvn " + runaway + " 0 0\n", "l.obj", "'vn': not a number: '" + runaway.substr(0, 40) + "...'");
+}
+
 }  // namespace

@@ -1,6 +1,7 @@
 // PLY reading and writing: the model, byte-exact round trips, every error path.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
 #include <random>
 #include <sstream>
@@ -381,6 +382,89 @@ TEST(MeshPlyErrors, BadValues) {
   const std::string nan_bytes("\x00\x00\xc0\x7f", 4);
   expect_bad(bn + std::string(4, '\0') + nan_bytes + std::string(4, '\0'), "n.ply", "non-finite coordinate");
   EXPECT_EQ(expect_bad(bn + std::string(13, '\0'), "n.ply", "1 unexpected bytes after the last element").byte_offset(), bn.size() + 12);
+}
+
+// Ascii PLY has one row per line: a short row is named at its own line
+// (not at the next, whose first value it would take), and so is a line
+// with more values than its row.
+TEST(MeshPlyErrors, OneRowPerLine) {
+  const std::string vh = "element vertex 2\nproperty float x\nproperty float y\nproperty float z\nproperty uchar c\n";
+  const std::string fh = "element face 1\nproperty list uchar int vertex_indices\n";
+  struct Case {
+    std::string body, data, needle;
+    std::size_t line;
+  } cases[] = {
+      {vh, "0 0 0 1\n0 0 0\n1\n", "element 'vertex' row 1 ends before its property 'c' (ascii PLY has one row per line)",
+       10},
+      {vh, "0 0 0\n1 0 0 0 1\n", "element 'vertex' row 0 ends before its property 'c'", 9},
+      {vh, "0 0 0 1 0 0 0 1\n", "element 'vertex' row 0 has more values than its 4 properties: '0'", 9},
+      {vh, "0 0 0 1 \n0 0 0 1 5\n", "element 'vertex' row 1 has more values than its 4 properties: '5'", 10},
+      {vh, "0 0 0 1\n0 0 0 1 \t x\r\n", "row 1 has more values than its 4 properties: 'x'", 10},
+      {vh + fh, "0 0 0 1\n0 0 0 1\n3 0 1\n1\n",
+       "element 'face' row 0 ends after 2 of the 3 items of its list 'vertex_indices'", 13},
+      {vh + fh, "0 0 0 1\n0 0 0 1\n3\n0 1 1\n", "element 'face' row 0 ends after 0 of the 3 items", 13},
+      {vh + fh, "0 0 0 1\n0 0 0 1\n2 0 1 1\n", "element 'face' row 0 has more values than its 1 property: '1'", 13},
+  };
+  for (const auto& c : cases) {
+    const MeshError e = expect_bad(header("ascii", c.body) + c.data, "r.ply", c.needle);
+    EXPECT_EQ(e.line(), c.line) << c.needle;
+  }
+  // Blanks at a row's end are no values; the last row may end the file.
+  const Mesh m = read_mesh_from_memory(header("ascii", vh) + "0 0 0 1 \t \n0 1 0 2", "ok.ply");
+  EXPECT_EQ(m.positions()[1].y, 1.0);
+}
+
+TEST(MeshPlyErrors, VersionOtherThanOne) {
+  const std::string body = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\nend_header\n0 0 0\n";
+  for (const char* v : {"2.0", "1.1", "0", "one", "nan"}) {
+    const MeshError e =
+        expect_bad("ply\nformat ascii " + std::string(v) + "\n" + body, "v.ply",
+                   "unsupported PLY version '" + std::string(v) + "' (1.0 is the only one)");
+    EXPECT_EQ(e.line(), 2u) << v;
+  }
+  // Another spelling of 1.0 reads, and is written back as it was.
+  const std::string one = "ply\nformat ascii 1\n" + body;
+  const Mesh m = read_mesh_from_memory(one, "one.ply");
+  EXPECT_EQ(m.ply_version, "1");
+  EXPECT_EQ(write_ply_to_string(m, PlyEncoding::ascii), one);
+}
+
+// Decimal text nearer zero than a type's least subnormal reads as zero of
+// its sign (the conversion's rounding); beyond its largest value it is an
+// error, and a long token is cut in the message.
+TEST(MeshPlyErrors, NumbersAtTheEndsOfTheirTypes) {
+  const std::string vh = "element vertex 1\nproperty float x\nproperty double y\nproperty float nx\nproperty double ny\n";
+  const Mesh m = read_mesh_from_memory(header("ascii", vh) + "1e-50 -1e-400 -0.0000001e-40 1e-310\n", "u.ply");
+  const MeshElement& v = *m.find("vertex");
+  EXPECT_EQ(v.find("x")->value(0), 0.0);
+  EXPECT_FALSE(std::signbit(v.find("x")->value(0)));
+  EXPECT_EQ(v.find("y")->value(0), 0.0);
+  EXPECT_TRUE(std::signbit(v.find("y")->value(0)));
+  EXPECT_TRUE(std::signbit(v.find("nx")->value(0)));
+  EXPECT_EQ(v.find("ny")->value(0), 1e-310);  // a subnormal double is itself
+  expect_bad(header("ascii", vh) + "0 1e400 0 0\n", "o.ply", "property 'y': value out of range for double: '1e400'");
+  expect_bad(header("ascii", vh) + "0 0 -4e38 0\n", "o.ply", "property 'nx': value out of range for float: '-4e38'");
+  expect_bad(header("ascii", vh) + "0 0 0 1e99999999999999999999999\n", "o.ply", "value out of range for double");
+  expect_bad(header("ascii", vh) + "0 0 0 1e-99999999999999999999999 0\n", "o.ply", "has more values than");
+  const std::string runaway(5000, '7');
+  const MeshError e = expect_bad(header("ascii", vh) + "0 0 0 x" + runaway + "\n", "l.ply",
+                                 "expected a number, found 'x" + runaway.substr(0, 39) + "...' (5001 characters)");
+  EXPECT_LT(std::string(e.what()).size(), 200u);
+}
+
+// Ascii keeps a NaN's sign ("-nan" reads back as negative); binary keeps
+// its every bit.
+TEST(MeshPly, AsciiKeepsTheSignOfNaN) {
+  const std::string vh = "element vertex 1\nproperty float x\nproperty float y\nproperty float z\n"
+                         "property float nx\nproperty double ny\nproperty float nz\n";
+  const Mesh m = read_mesh_from_memory(header("ascii", vh) + "0 0 0 -nan -nan nan\n", "n.ply");
+  const std::string text = write_ply_to_string(m, PlyEncoding::ascii);
+  EXPECT_NE(text.find("\n0 0 0 -nan -nan nan\n"), std::string::npos) << text;
+  const Mesh back = read_mesh_from_memory(text, "n.ply");
+  const MeshElement& v = *back.find("vertex");
+  EXPECT_TRUE(std::isnan(v.find("nx")->value(0)) && std::signbit(v.find("nx")->value(0)));
+  EXPECT_TRUE(std::isnan(v.find("ny")->value(0)) && std::signbit(v.find("ny")->value(0)));
+  EXPECT_TRUE(std::isnan(v.find("nz")->value(0)) && !std::signbit(v.find("nz")->value(0)));
 }
 
 TEST(MeshPlyErrors, RandomCorruptionNeverCrashes) {

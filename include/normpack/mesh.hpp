@@ -145,6 +145,13 @@ struct Mesh {
   std::string line_ending = "\n";  // of a PLY header and ascii data: "\n" or "\r\n"
   std::vector<MeshComment> comments;
   std::vector<MeshElement> elements;
+  // What the reader read past: OBJ statements the mesh has no element for
+  // (groups, objects, materials, smoothing groups, l, p, ...), a v or vt w
+  // other than its default, values past the ones kept. One entry per kind,
+  // in file order, naming its count of lines and the first, e.g. "'g'
+  // lines (3 lines, the first on line 2)". Empty for PLY and OFF input, whose every value is kept.
+  // Not written by the writers, nor stored in .npk.
+  std::vector<std::string> not_kept;
 
   MeshElement* find(std::string_view element);
   const MeshElement* find(std::string_view element) const;

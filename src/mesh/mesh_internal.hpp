@@ -28,6 +28,18 @@ void append_integer(std::string& out, long long v);
 // Appends scalar `value` of `type` (stored in host order at `p`) as text.
 void append_scalar_text(std::string& out, ScalarType type, const std::byte* p);
 
+// How a number's text reads (parse_real).
+enum class RealText : std::uint8_t { ok, not_a_number, out_of_range };
+// Reads the whole of `text` (one optional '+', then what std::from_chars
+// reads: decimal, "inf", "nan") as T. Text nearer zero than T's least
+// subnormal reads as zero of its sign, as IEEE conversion rounds it; text
+// beyond T's largest finite value is out_of_range (v unchanged).
+template <class T>
+RealText parse_real(std::string_view text, T& v);
+// `text` in single quotes for a message, cut after 40 characters (and then
+// its length said), so that a runaway token does not flood the message.
+std::string quote_token(std::string_view text);
+
 // Value of a scalar of `type` stored in host order at p, as double (exact).
 double load_scalar(ScalarType type, const std::byte* p);
 // Stores v converted to `type` at p, host order.

@@ -352,7 +352,9 @@ template <class T>
 void append_float_typed(std::string& out, T v) {
   char buf[64];
   if (!std::isfinite(v)) {
-    out += std::isnan(v) ? "nan" : (v < 0 ? "-inf" : "inf");
+    // The sign of a NaN reads back ("-nan"); its payload has no portable text.
+    out += std::signbit(v) ? "-" : "";
+    out += std::isnan(v) ? "nan" : "inf";
     return;
   }
   // Shortest round-trip digits, then "%.Pg" with P = max(digits, 6): the

@@ -49,41 +49,106 @@ void add_columns(MeshElement& e, std::initializer_list<const char*> names, const
   }
 }
 
-// tinyobjloader reads a malformed number as 0: check v, vn and vt first.
-void check_numbers(std::string_view l, std::string_view name, std::size_t line) {
+// The statement keyword of a line (leading blanks removed): "v", "f", "g", ...
+std::string_view keyword(std::string_view l) {
   std::size_t key = 0;
-  while (key < l.size() && l[key] != ' ' && l[key] != '\t') ++key;
-  const std::string_view k = l.substr(0, key);
-  if (k != "v" && k != "vn" && k != "vt") return;
+  while (key < l.size() && l[key] != ' ' && l[key] != '\t' && l[key] != '\r') ++key;
+  return l.substr(0, key);
+}
+
+// How many numbers a v, vn or vt line has, and the first four.
+struct LineNumbers {
   std::size_t count = 0;
+  double first[4] = {};
+};
+
+// tinyobjloader reads a malformed number as 0: check v, vn and vt first.
+// Returns their numbers (none for other statements).
+LineNumbers check_numbers(std::string_view l, std::string_view name, std::size_t line) {
+  const std::string_view k = keyword(l);
+  LineNumbers values;
+  if (k != "v" && k != "vn" && k != "vt") return values;
+  const std::size_t key = k.size();
   std::size_t i = key;
   while (i < l.size()) {
     while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
     std::size_t j = i;
     while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
     if (j == i) break;
-    std::string_view t = l.substr(i, j - i);
-    if (t.size() > 1 && t[0] == '+') t.remove_prefix(1);
+    const std::string_view t = l.substr(i, j - i);
     double v = 0;
-    auto r = std::from_chars(t.data(), t.data() + t.size(), v);
+    const RealText read = parse_real(t, v);
     // Built by appending: GCC 12 warns (-Wrestrict, a false positive) on
     // the operator+ chain.
     const auto fail = [&](std::string_view what) {
       std::string message = "'";
-      message.append(k).append("': ").append(what).append(" '").append(l.substr(i, j - i)).append("'");
+      message.append(k).append("': ").append(what).append(" ").append(quote_token(t));
       fail_at_line(name, line, message);
     };
-    if ((r.ec != std::errc() && r.ec != std::errc::result_out_of_range) || r.ptr != t.data() + t.size())
-      fail("not a number:");
-    if (r.ec == std::errc::result_out_of_range || !std::isfinite(v)) fail("non-finite value");
-    ++count;
+    if (read == RealText::not_a_number) fail("not a number:");
+    if (read == RealText::out_of_range) fail("value out of range for double:");
+    if (!std::isfinite(v)) fail("non-finite value");
+    if (values.count < 4) values.first[values.count] = v;
+    ++values.count;
     i = j;
   }
   const std::size_t need = k == "vt" ? 1 : 3;
-  if (count < need) {
+  if (values.count < need) {
     fail_at_line(name, line, "'" + std::string(k) + "' needs at least " + std::to_string(need) + " values");
   }
+  return values;
 }
+
+// What tinyobjloader reads past, or the mesh has no column for, gathered by
+// kind (Mesh::not_kept): each kind with its number of lines and first line.
+class NotKept {
+ public:
+  void add(std::string what, std::size_t line) {
+    for (Kind& k : kinds_) {
+      if (k.what == what) {
+        ++k.lines;
+        return;
+      }
+    }
+    kinds_.push_back({std::move(what), 1, line});
+  }
+  // What one statement leaves out: a whole statement of a kind the mesh
+  // has no element for, or values past the ones kept. A w that is its
+  // default (1 for v, 0 for vt) loses nothing, and neither does a vertex
+  // without a colour among coloured ones (tinyobjloader gives it 1 1 1).
+  void statement(std::string_view k, const LineNumbers& values, std::size_t line) {
+    if (k.empty() || k[0] == '#' || k == "f") return;
+    const std::size_t n = values.count;
+    if (k == "v") {
+      if (n == 4 && values.first[3] != 1.0) add("the w of 'v' lines", line);
+      if (n == 5 || n > 6) add("'v' values past x y z (neither x y z w nor x y z r g b)", line);
+    } else if (k == "vn") {
+      if (n > 3) add("'vn' values past nx ny nz", line);
+    } else if (k == "vt") {
+      if (n == 3 && values.first[2] != 0.0) add("the w of 'vt' lines", line);
+      if (n > 3) add("'vt' values past u v w", line);
+    } else {
+      std::string what = "'";  // appended: GCC 12's -Wrestrict false positive on operator+
+      what.append(k.substr(0, 40)).append("' lines");
+      add(std::move(what), line);
+    }
+  }
+  std::vector<std::string> finish() const {
+    std::vector<std::string> out;
+    for (const Kind& k : kinds_) {
+      out.push_back(k.what + " (" + std::to_string(k.lines) + (k.lines == 1 ? " line" : " lines") + ", the first on line " +
+                    std::to_string(k.first) + ")");
+    }
+    return out;
+  }
+
+ private:
+  struct Kind {
+    std::string what;
+    std::size_t lines, first;
+  };
+  std::vector<Kind> kinds_;
+};
 
 // tinyobjloader reads an index by atoi, so "3abc" is 3 and 4294967299
 // wraps to 3: check each 'f' corner first (v, v/vt, v//vn or v/vt/vn, each
@@ -101,7 +166,7 @@ void check_face(std::string_view l, std::string_view name, std::size_t line) {
     const std::string_view corner = l.substr(i, j - i);
     const auto fail = [&](std::string_view why) {
       std::string message = "'f': ";
-      message.append(why).append(" '").append(corner.substr(0, 40)).append(corner.size() > 40 ? "...'" : "'");
+      message.append(why).append(" ").append(quote_token(corner));
       fail_at_line(name, line, message);
     };
     std::size_t part = 0, from = 0;
@@ -136,6 +201,7 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
   m.source_name = std::string(name);
   m.source_format = MeshFormat::obj;
   std::vector<std::size_t> face_lines;
+  NotKept not_kept;
   {
     std::size_t at = 0, number = 0;
     while (at < bytes.size()) {
@@ -151,7 +217,7 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
       while (i < l.size() && (l[i] == ' ' || l[i] == '\t')) ++i;
       l.remove_prefix(i);
       if (l.size() >= 2 && l[0] == 'f' && (l[1] == ' ' || l[1] == '\t')) face_lines.push_back(number);
-      check_numbers(l, name, number);
+      not_kept.statement(keyword(l), check_numbers(l, name, number), number);
       check_face(l, name, number);
       if (!l.empty() && l[0] == '#') {
         m.comments.push_back({"comment", std::string(l.substr(1)), 0, 0});
@@ -261,6 +327,7 @@ Mesh read_obj(std::string_view bytes, std::string_view name) {
   if (any_normal) fe.properties.push_back(std::move(ni));
   if (any_tex) fe.properties.push_back(std::move(ti));
   m.elements.push_back(std::move(fe));
+  m.not_kept = not_kept.finish();
   return m;
 }
 

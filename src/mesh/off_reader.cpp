@@ -61,12 +61,6 @@ class Lines {
   std::size_t number_ = 0;
 };
 
-bool parse_double(std::string_view s, double& v) {
-  if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
-  auto r = std::from_chars(s.data(), s.data() + s.size(), v);
-  return r.ec == std::errc() && r.ptr == s.data() + s.size();
-}
-
 bool parse_u64(std::string_view s, std::uint64_t& v) {
   if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
   auto r = std::from_chars(s.data(), s.data() + s.size(), v);
@@ -106,8 +100,8 @@ Mesh read_off(std::string_view bytes, std::string_view name) {
   if (k.starts_with("ST")) st = true, k.remove_prefix(2);
   if (k.starts_with("C")) colour = true, k.remove_prefix(1);
   if (k.starts_with("N")) normal = true, k.remove_prefix(1);
-  if (k.starts_with("4") || k.starts_with("n")) bad(l.number, "unsupported OFF variant '" + std::string(key) + "' (only [ST][C][N]OFF)");
-  if (k != "OFF") bad(l.number, "not an OFF file (first word '" + std::string(key) + "')");
+  if (k.starts_with("4") || k.starts_with("n")) bad(l.number, "unsupported OFF variant " + quote_token(key) + " (only [ST][C][N]OFF)");
+  if (k != "OFF") bad(l.number, "not an OFF file (first word " + quote_token(key) + ")");
   std::vector<std::string_view> counts(l.words.begin() + 1, l.words.end());
   std::size_t counts_line = l.number;
   if (!counts.empty() && counts[0] == "BINARY") bad(l.number, "binary OFF is not supported");
@@ -151,8 +145,11 @@ Mesh read_off(std::string_view bytes, std::string_view name) {
     }
     std::size_t w = 0;
     auto number = [&](bool finite) {
-      double v;
-      if (!parse_double(l.words[w], v)) bad(l.number, "vertex " + std::to_string(i) + ": not a number: '" + std::string(l.words[w]) + "'");
+      double v = 0;
+      const RealText read = parse_real(l.words[w], v);
+      if (read == RealText::out_of_range)
+        bad(l.number, "vertex " + std::to_string(i) + ": value out of range for double: " + quote_token(l.words[w]));
+      if (read != RealText::ok) bad(l.number, "vertex " + std::to_string(i) + ": not a number: " + quote_token(l.words[w]));
       if (finite && !std::isfinite(v)) bad(l.number, "vertex " + std::to_string(i) + ": non-finite coordinate");
       ++w;
       return v;
@@ -176,7 +173,7 @@ Mesh read_off(std::string_view bytes, std::string_view name) {
   for (std::uint64_t f = 0; f < nf; ++f) {
     if (!lines.next(l)) bad(lines.line(), "truncated: face " + std::to_string(f) + " of " + std::to_string(nf) + " missing");
     std::uint64_t n = 0;
-    if (!parse_u64(l.words[0], n)) bad(l.number, "face " + std::to_string(f) + ": corner count '" + std::string(l.words[0]) + "' is not a non-negative integer");
+    if (!parse_u64(l.words[0], n)) bad(l.number, "face " + std::to_string(f) + ": corner count " + quote_token(l.words[0]) + " is not a non-negative integer");
     if (n > l.words.size() - 1) {
       bad(l.number, "face " + std::to_string(f) + ": " + std::to_string(n) + " corners announced, " +
                         std::to_string(l.words.size() - 1) + " values on the line");
@@ -193,7 +190,7 @@ Mesh read_off(std::string_view bytes, std::string_view name) {
     for (std::size_t k = 0; k < n; ++k) {
       std::uint64_t v;
       const std::string_view t = l.words[1 + k];
-      if (!parse_u64(t, v)) bad(l.number, "face " + std::to_string(f) + ": index '" + std::string(t) + "' is not a non-negative integer");
+      if (!parse_u64(t, v)) bad(l.number, "face " + std::to_string(f) + ": index " + quote_token(t) + " is not a non-negative integer");
       if (v >= nv) bad(l.number, "face " + std::to_string(f) + ": vertex index " + std::to_string(v) + " out of range (" + std::to_string(nv) + " vertices)");
       const std::size_t old = indices.data.size();
       indices.data.resize(old + 4);
@@ -201,8 +198,12 @@ Mesh read_off(std::string_view bytes, std::string_view name) {
     }
     indices.offsets.push_back(indices.offsets.back() + n);
     for (std::size_t c = 0; c < face_colours; ++c) {
-      double v;
-      if (!parse_double(l.words[1 + n + c], v)) bad(l.number, "face " + std::to_string(f) + ": colour '" + std::string(l.words[1 + n + c]) + "' is not a number");
+      double v = 0;
+      const RealText read = parse_real(l.words[1 + n + c], v);
+      if (read == RealText::out_of_range)
+        bad(l.number, "face " + std::to_string(f) + ": colour " + quote_token(l.words[1 + n + c]) + " out of range for double");
+      if (read != RealText::ok)
+        bad(l.number, "face " + std::to_string(f) + ": colour " + quote_token(l.words[1 + n + c]) + " is not a number");
       face_rgba[c].push_back(v);
     }
   }

@@ -35,12 +35,6 @@ bool parse_u64(std::string_view s, std::uint64_t& v) {
   return r.ec == std::errc() && r.ptr == s.data() + s.size();
 }
 
-std::string quote_name(std::string_view s) {
-  std::string out(s.size() + 2, '\'');
-  s.copy(out.data() + 1, s.size());
-  return out;
-}
-
 // A control character in a name would not survive being written and read
 // back (a '\r' before the line end is taken as part of the line ending), and
 // no other tool would read it as a name: a header line other than a comment
@@ -78,7 +72,7 @@ struct Reader {
   [[noreturn]] void bad_line(std::size_t at, const std::string& what) const { fail_at_line(name, at, what); }
 
   std::string where(const MeshElement& e, std::size_t row, const MeshProperty& p) const {
-    return "element " + quote_name(e.name) + " row " + std::to_string(row) + " property " + quote_name(p.name);
+    return "element " + quote_token(e.name) + " row " + std::to_string(row) + " property " + quote_token(p.name);
   }
 
   // Checks one value; `report` throws with the right position.
@@ -152,18 +146,22 @@ void Reader::parse_header() {
       } else if (w[1] == "binary_big_endian") {
         encoding = PlyEncoding::binary_big_endian;
       } else {
-        bad_line(lineno, "unknown PLY encoding " + quote_name(w[1]));
+        bad_line(lineno, "unknown PLY encoding " + quote_token(w[1]));
       }
+      // 1.0 is the only PLY version there is: what another would mean is
+      // not known. Its spelling ("1", "1.0") is kept.
+      if (double version = 0; parse_real(w[2], version) != RealText::ok || version != 1.0)
+        bad_line(lineno, "unsupported PLY version " + quote_token(w[2]) + " (1.0 is the only one)");
       mesh.ply_version = std::string(w[2]);
       have_format = true;
     } else if (key == "element") {
       if (!have_format) bad_line(lineno, "element before the format line");
       std::uint64_t count = 0;
       if (w.size() != 3) bad_line(lineno, "malformed element line (want 'element NAME COUNT')");
-      if (!parse_u64(w[2], count)) bad_line(lineno, "element count " + quote_name(w[2]) + " is not a non-negative integer");
+      if (!parse_u64(w[2], count)) bad_line(lineno, "element count " + quote_token(w[2]) + " is not a non-negative integer");
       if (count > std::numeric_limits<std::size_t>::max() / 16) bad_line(lineno, "element count " + std::string(w[2]) + " is too large");
       for (const auto& e : mesh.elements) {
-        if (e.name == w[1]) bad_line(lineno, "duplicate element " + quote_name(w[1]));
+        if (e.name == w[1]) bad_line(lineno, "duplicate element " + quote_token(w[1]));
       }
       MeshElement e;
       e.name = std::string(w[1]);
@@ -178,27 +176,27 @@ void Reader::parse_header() {
         if (w.size() != 5) bad_line(lineno, "malformed list property (want 'property list COUNTTYPE TYPE NAME')");
         const auto ct = parse_scalar_type(w[2]);
         const auto it = parse_scalar_type(w[3]);
-        if (!ct) bad_line(lineno, "unknown type " + quote_name(w[2]));
-        if (!it) bad_line(lineno, "unknown type " + quote_name(w[3]));
-        if (!is_integer(*ct)) bad_line(lineno, "list count type " + quote_name(w[2]) + " is not an integer type");
+        if (!ct) bad_line(lineno, "unknown type " + quote_token(w[2]));
+        if (!it) bad_line(lineno, "unknown type " + quote_token(w[3]));
+        if (!is_integer(*ct)) bad_line(lineno, "list count type " + quote_token(w[2]) + " is not an integer type");
         p = make_list(std::string(w[4]), *ct, *it);
         p.count_spelling = std::string(w[2]);
         p.type_spelling = std::string(w[3]);
       } else {
         if (w.size() != 3) bad_line(lineno, "malformed property line (want 'property TYPE NAME')");
         const auto t = parse_scalar_type(w[1]);
-        if (!t) bad_line(lineno, "unknown type " + quote_name(w[1]));
+        if (!t) bad_line(lineno, "unknown type " + quote_token(w[1]));
         p = make_scalar(std::string(w[2]), *t);
         p.type_spelling = std::string(w[1]);
       }
-      if (e.find(p.name)) bad_line(lineno, "duplicate property " + quote_name(p.name) + " in element " + quote_name(e.name));
+      if (e.find(p.name)) bad_line(lineno, "duplicate property " + quote_token(p.name) + " in element " + quote_token(e.name));
       Check c = Check::none;
       if (e.name == "vertex" && !p.is_list && (p.name == "x" || p.name == "y" || p.name == "z")) {
         c = Check::finite_coordinate;
       }
       if (is_face_index_list(e.name, p.name)) {
-        if (!p.is_list) bad_line(lineno, "face property " + quote_name(p.name) + " must be a list");
-        if (!is_integer(p.type)) bad_line(lineno, "face indices must have an integer type, not " + quote_name(w[3]));
+        if (!p.is_list) bad_line(lineno, "face property " + quote_token(p.name) + " must be a list");
+        if (!is_integer(p.type)) bad_line(lineno, "face indices must have an integer type, not " + quote_token(w[3]));
         c = Check::face_index;
       }
       e.properties.push_back(std::move(p));
@@ -208,7 +206,7 @@ void Reader::parse_header() {
       if (!have_format) bad_line(lineno, "no format line");
       break;
     } else {
-      bad_line(lineno, "unknown header keyword " + quote_name(key));
+      bad_line(lineno, "unknown header keyword " + quote_token(key));
     }
   }
   pos = at;
@@ -220,7 +218,7 @@ void Reader::parse_header() {
 void Reader::start_element(MeshElement& e, std::size_t fit, const std::string& row) {
   const std::size_t n = bytes.size();
   if (e.count > fit) {
-    const std::string what = "element " + quote_name(e.name) + " declares " + std::to_string(e.count) + " rows of " +
+    const std::string what = "element " + quote_token(e.name) + " declares " + std::to_string(e.count) + " rows of " +
                              row + ", but only " + std::to_string(n - pos) + " bytes remain (file is " +
                              std::to_string(n) + " bytes)";
     if (encoding == PlyEncoding::ascii) bad_line(line, what);
@@ -333,30 +331,29 @@ void Reader::read_ascii() {
   // Parses `t` as `type` into dst; returns the value as double.
   auto parse = [&](Token t, ScalarType type, std::byte* dst, const MeshElement& e, std::size_t r,
                    const MeshProperty& p) -> double {
+    auto bad = [&](const char* what) {
+      bad_line(t.line, where(e, r, p) + ": " + what + " " + quote_token(t.text));
+    };
+    const auto real = [&](auto& v) {
+      const RealText read = parse_real(t.text, v);
+      if (read == RealText::out_of_range) bad(type == ScalarType::float32 ? "value out of range for float:"
+                                                                           : "value out of range for double:");
+      if (read != RealText::ok) bad("expected a number, found");
+      std::memcpy(dst, &v, sizeof v);
+      return static_cast<double>(v);
+    };
+    if (type == ScalarType::float32) {
+      float f = 0;
+      return real(f);
+    }
+    if (type == ScalarType::float64) {
+      double d = 0;
+      return real(d);
+    }
     std::string_view s = t.text;
     if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
     const char* b = s.data();
     const char* end = b + s.size();
-    auto bad = [&](const char* what) {
-      bad_line(t.line, where(e, r, p) + ": " + what + " " + quote_name(t.text));
-    };
-    if (type == ScalarType::float32 || type == ScalarType::float64) {
-      double v;
-      if (type == ScalarType::float32) {
-        float f;
-        auto res = std::from_chars(b, end, f);
-        if (res.ec == std::errc::result_out_of_range) bad("value out of range for float:");
-        if (res.ec != std::errc() || res.ptr != end) bad("expected a number, found");
-        std::memcpy(dst, &f, 4);
-        v = f;
-      } else {
-        auto res = std::from_chars(b, end, v);
-        if (res.ec == std::errc::result_out_of_range) bad("value out of range for double:");
-        if (res.ec != std::errc() || res.ptr != end) bad("expected a number, found");
-        std::memcpy(dst, &v, 8);
-      }
-      return v;
-    }
     long long v;
     auto res = std::from_chars(b, end, v);
     if (res.ec != std::errc() || res.ptr != end) bad("expected an integer, found");
@@ -371,7 +368,7 @@ void Reader::read_ascii() {
       default: break;
     }
     if (static_cast<double>(v) < lo || static_cast<double>(v) > hi) {
-      bad_line(t.line, where(e, r, p) + ": " + quote_name(t.text) + " out of range for " + std::string(type_name(type)));
+      bad_line(t.line, where(e, r, p) + ": " + quote_token(t.text) + " out of range for " + std::string(type_name(type)));
     }
     store_scalar(type, dst, static_cast<double>(v));
     return static_cast<double>(v);
@@ -385,19 +382,34 @@ void Reader::read_ascii() {
     // value of the file may lack its separator, hence the + 1).
     start_element(e, (n - pos + 1) / (2 * values), std::to_string(values) + " values");
     for (std::size_t r = 0; r < e.count; ++r) {
+      // Ascii PLY has one row per line: a row short of values (which would
+      // take the next line's first) or a line with more values than its row
+      // is named at its own line, not where the misalignment would surface.
+      std::size_t row_line = 0;
+      const auto on_row_line = [&](const Token& t, const auto& before) {
+        if (row_line == 0) {
+          row_line = t.line;
+        } else if (t.line != row_line) {
+          bad_line(row_line, "element " + quote_token(e.name) + " row " + std::to_string(r) + " ends " + before() +
+                                 " (ascii PLY has one row per line)");
+        }
+      };
       for (std::size_t pi = 0; pi < values; ++pi) {
         MeshProperty& p = e.properties[pi];
         const Check c = checks[ei][pi];
+        const auto before_property = [&] { return "before its property " + quote_token(p.name); };
         if (!p.is_list) {
           const Token t = next(e, r, p);
+          on_row_line(t, before_property);
           const double v = parse(t, p.type, p.data.data() + r * size_of(p.type), e, r, p);
           if (c != Check::none) check_value(c, e, r, p, v, [&](const std::string& w) { bad_line(t.line, w); });
           continue;
         }
         const Token ct = next(e, r, p);
+        on_row_line(ct, before_property);
         std::byte cb[8];
         const double count = parse(ct, p.count_type, cb, e, r, p);
-        if (count < 0) bad_line(ct.line, where(e, r, p) + ": negative list count " + quote_name(ct.text));
+        if (count < 0) bad_line(ct.line, where(e, r, p) + ": negative list count " + quote_token(ct.text));
         const std::size_t items = static_cast<std::size_t>(count);
         if (items > (n - pos) / 2) {
           bad_line(ct.line, "truncated data: " + where(e, r, p) + " lists " + std::to_string(items) +
@@ -406,6 +418,10 @@ void Reader::read_ascii() {
         const std::size_t s = size_of(p.type);
         for (std::size_t k = 0; k < items; ++k) {
           const Token t = next(e, r, p);
+          on_row_line(t, [&] {
+            return "after " + std::to_string(k) + " of the " + std::to_string(items) + " items of its list " +
+                   quote_token(p.name);
+          });
           const std::size_t old = p.data.size();
           p.data.resize(old + s);
           const double v = parse(t, p.type, p.data.data() + old, e, r, p);
@@ -414,6 +430,14 @@ void Reader::read_ascii() {
         p.offsets.push_back(p.offsets.back() + items);
       }
       if (r == 0) e.ascii_trailing_space = pos < n && (bytes[pos] == ' ' || bytes[pos] == '\t');
+      while (pos < n && (bytes[pos] == ' ' || bytes[pos] == '\t' || bytes[pos] == '\r')) ++pos;
+      if (pos < n && bytes[pos] != '\n') {
+        std::size_t end = pos;
+        while (end < n && bytes[end] != ' ' && bytes[end] != '\t' && bytes[end] != '\r' && bytes[end] != '\n') ++end;
+        bad_line(row_line, "element " + quote_token(e.name) + " row " + std::to_string(r) + " has more values than its " +
+                               std::to_string(values) + (values == 1 ? " property: " : " properties: ") +
+                               quote_token(bytes.substr(pos, end - pos)) + " (ascii PLY has one row per line)");
+      }
     }
   }
   skip_space();
