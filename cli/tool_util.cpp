@@ -226,19 +226,8 @@ LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progr
   if (in.mesh->has_normals()) {
     in.normals = in.mesh->normals();
   } else {
-    // Normal-like properties that are not a float triple can be neither
-    // coded nor kept beside computed normals: say so rather than write a
-    // file that would not decode.
-    if (const MeshElement* v = in.mesh->find("vertex")) {
-      std::string found;
-      for (const MeshProperty& p : v->properties)
-        if (p.name == "nx" || p.name == "ny" || p.name == "nz")
-          found += (found.empty() ? "" : ", ") + p.name + " " + (p.is_list ? "list of " : "") +
-                   std::string(type_name(p.type));
-      if (!found.empty())
-        throw input_error(path + ": vertex normals must be scalar nx, ny and nz of type float or double; this file has " +
-                          found);
-    }
+    // Say so rather than write a file that would not decode.
+    if (const std::string why = in.mesh->unusable_normals(); !why.empty()) throw input_error(path + ": " + why);
     if (!in.mesh->find("vertex") || in.mesh->vertex_count() == 0)
       throw input_error(path + ": the mesh has no vertices");
     progress.stage("computing vertex normals");

@@ -213,6 +213,40 @@ TEST(Container, ComputedNormalsAreAppendedOnDecode) {
   EXPECT_EQ(n.normals.size(), 4u);
 }
 
+// nx, ny, nz that are not a float triple are neither normals nor a column
+// that could stay beside computed ones: write_npk refuses, saying why.
+TEST(Container, NormalNamedPropertiesThatHoldNoNormalsAreRefused) {
+  const std::string head = "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n";
+  const std::string tail = "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  const Mesh bytes = read_mesh_from_memory(
+      head + "property uchar nx\nproperty uchar ny\nproperty uchar nz\n" + tail + "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n",
+      "u.ply");
+  const Mesh partial = read_mesh_from_memory(
+      head + "property float nx\nproperty list uchar float ny\n" + tail + "0 0 0 0 1 0\n1 0 0 0 1 0\n0 1 0 0 1 0\n3 0 1 2\n",
+      "p.ply");
+  EXPECT_EQ(bytes.unusable_normals(),
+            "vertex normals must be scalar nx, ny and nz of type float or double; this mesh has nx uchar, ny uchar, nz uchar");
+  EXPECT_EQ(partial.unusable_normals(),
+            "vertex normals must be scalar nx, ny and nz of type float or double; this mesh has nx float, ny list of float");
+  for (const Mesh* m : {&bytes, &partial}) {
+    ASSERT_FALSE(m->has_normals());
+    const VertexNormals vn = compute_vertex_normals(*m);
+    try {
+      (void)write_npk(*sub16(), *m, vn.normals, true);
+      ADD_FAILURE() << m->source_name << ": written";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_EQ(std::string(e.what()), "write_npk: " + m->unusable_normals());
+    }
+  }
+  // A mesh with float normals, or with none, has nothing to say.
+  EXPECT_EQ(read_mesh_from_memory(head + "property float nx\nproperty float ny\nproperty double nz\n" + tail +
+                                      "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n3 0 1 2\n",
+                                  "f.ply")
+                .unusable_normals(),
+            "");
+  EXPECT_EQ(read_mesh_from_memory(head + tail + "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "n.ply").unusable_normals(), "");
+}
+
 TEST(Container, ObjNormalElementRoundTrips) {
   const std::string obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 0 0 1\nvn 0 0.6 0.8\nf 1//1 2//2 3//1\n";
   const Mesh m = read_mesh_from_memory(obj, "t.obj", MeshFormat::obj);

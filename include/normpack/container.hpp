@@ -143,7 +143,7 @@ std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> nor
 // without it the file holds only the normals. Throws std::invalid_argument
 // for a count mismatch, bad options, or a vertex element with nx, ny or nz
 // that are not a float triple (its normals could be neither coded nor
-// restored). O(mesh size) plus zstd.
+// restored; the message is Mesh::unusable_normals). O(mesh size) plus zstd.
 std::vector<std::byte> write_npk(const Codec& codec, const Mesh& mesh, std::span<const Float3> computed,
                                  bool with_mesh, const NpkWriteOptions& options = {});
 

@@ -167,6 +167,12 @@ struct Mesh {
   bool has_normals() const;
   // The element holding them, or nullptr.
   const MeshElement* normal_element() const;
+  // Why "vertex" properties named nx, ny or nz hold no normals when
+  // has_normals() is false: "vertex normals must be scalar nx, ny and nz of
+  // type float or double; this mesh has nx uchar, ny uchar, nz uchar". Such
+  // properties can be neither coded nor kept beside computed normals. Empty
+  // when the mesh has normals or no such property. O(properties).
+  std::string unusable_normals() const;
   // The normals, rounded to float. O(count). Empty when there are none.
   std::vector<Float3> normals() const;
   // Replaces the normals: `normals.size()` must equal the normal element's

@@ -129,11 +129,7 @@ std::vector<std::byte> write_npk(const Codec& codec, const Mesh& mesh, std::span
       cols.spelling[k] = it->type_spelling;
     }
   } else {
-    if (const MeshElement* v = mesh.find("vertex"))
-      for (const MeshProperty& p : v->properties)
-        if (p.name == "nx" || p.name == "ny" || p.name == "nz")
-          throw std::invalid_argument("write_npk: the vertex element has " + p.name +
-                                      ", but not scalar float32 or float64 nx, ny and nz (the normals it could hold)");
+    if (const std::string why = mesh.unusable_normals(); !why.empty()) throw std::invalid_argument("write_npk: " + why);
     if (computed.size() != mesh.vertex_count())
       throw std::invalid_argument("write_npk: the mesh has no normals and " + std::to_string(computed.size()) +
                                   " computed normals were given for " + std::to_string(mesh.vertex_count()) +

@@ -170,6 +170,19 @@ bool holds_normals(const MeshElement& e) {
 
 }  // namespace
 
+std::string Mesh::unusable_normals() const {
+  const MeshElement* v = find("vertex");
+  if (!v || has_normals()) return {};
+  std::string found;
+  for (const MeshProperty& p : v->properties) {
+    if (p.name != "nx" && p.name != "ny" && p.name != "nz") continue;
+    found.append(found.empty() ? "" : ", ").append(p.name).append(" ");
+    found.append(p.is_list ? "list of " : "").append(type_name(p.type));
+  }
+  if (found.empty()) return {};
+  return "vertex normals must be scalar nx, ny and nz of type float or double; this mesh has " + found;
+}
+
 const MeshElement* Mesh::normal_element() const {
   if (const MeshElement* v = find("vertex"); v && holds_normals(*v)) return v;
   if (const MeshElement* n = find("normal"); n && holds_normals(*n)) return n;
