@@ -62,8 +62,22 @@ struct Args {
   int zstd_level = 19;
 };
 
-nlohmann::json verify_npk(const std::string& path, const std::vector<std::uint8_t>& bytes) {
-  const NpkContent c = read_npk_file(path, bytes);
+// An input that cannot be read (missing, not a mesh, a corrupt .npk): said,
+// and the other inputs still verified; the command then exits 2.
+struct UnreadableInput : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+nlohmann::json verify_npk(const std::string& path) {
+  NpkContent c;
+  try {
+    c = read_npk_file(path, read_file(path));
+  } catch (const Failure& e) {
+    if (e.code != Exit::input) throw;
+    throw UnreadableInput(e.what());
+  } catch (const std::invalid_argument& e) {  // NpkError
+    throw UnreadableInput(e.what());
+  }
   return {{"input", path},
           {"kind", "npk"},
           {"ok", true},
@@ -82,7 +96,14 @@ nlohmann::json verify_npk(const std::string& path, const std::vector<std::uint8_
 nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progress& progress,
                                  std::optional<ChosenCodec>& chosen_once) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
-  const LoadedInput in = load_input(path, weighting, progress);
+  LoadedInput in;
+  try {
+    in = load_input(path, weighting, progress);
+  } catch (const Failure& e) {
+    if (e.code != Exit::input) throw;
+    progress.done();
+    throw UnreadableInput(e.what());
+  }
   if (!chosen_once) {
     progress.stage("building the codec");
     chosen_once = choose_codec(a.codec);
@@ -167,7 +188,9 @@ void add_verify_command(CLI::App& app) {
       "decodes it, and checks every normal is within the certified bound, normals without a direction come back "
       "as they were, and the rest of the mesh is identical; prints the certified bound, the measured max and mean "
       "error, and the bytes before and after. For an .npk input: decodes it fully.\n"
-      "Exit codes: 0 all good, 1 usage, 2 bad input, 3 a round trip failed its check.");
+      "An input that cannot be read is said (JSON: kind \"unreadable\", with its error) and the others are still "
+      "verified.\n"
+      "Exit codes: 0 all good, 1 usage, 2 an input could not be read, 3 a round trip failed its check.");
   static Args a;
   cmd->add_option("inputs", a.inputs, "Meshes (.ply .off .obj), raw normals (.f32) or .npk files")->required();
   add_codec_request_options(cmd, a.codec);
@@ -186,13 +209,21 @@ void add_verify_command(CLI::App& app) {
     nlohmann::json all = nlohmann::json::array();
     std::optional<ChosenCodec> chosen;
     bool ok = true;
+    std::size_t unreadable = 0;
     for (const std::string& path : a.inputs) {
       nlohmann::json j;
-      if (extension_of(path) == ".npk") {
-        j = verify_npk(path, read_file(path));
-      } else {
-        Progress progress(a.quiet);
-        j = verify_round_trip(a, path, progress, chosen);
+      try {
+        if (extension_of(path) == ".npk") {
+          j = verify_npk(path);
+        } else {
+          Progress progress(a.quiet);
+          j = verify_round_trip(a, path, progress, chosen);
+        }
+      } catch (const UnreadableInput& e) {
+        ++unreadable;
+        if (a.json) all.push_back({{"input", path}, {"kind", "unreadable"}, {"ok", false}, {"error", e.what()}});
+        else std::fprintf(stderr, "Error: %s\n", e.what());
+        continue;
       }
       ok = ok && j["ok"].get<bool>();
       if (a.json) {
@@ -218,6 +249,10 @@ void add_verify_command(CLI::App& app) {
         for (const auto& n : j["input"]["not_kept"]) std::printf("  not kept: %s\n", n.get<std::string>().c_str());
     }
     if (a.json) print_json(all);
+    if (unreadable)
+      throw input_error(std::to_string(unreadable) + " of " + std::to_string(a.inputs.size()) +
+                        (a.inputs.size() == 1 ? " input" : " inputs") + " could not be read" +
+                        (ok ? "" : "; and a round trip failed its check"));
     if (!ok) throw unreachable_error("verification failed");
   });
 }

@@ -7,7 +7,11 @@
 
 namespace normpack::cli {
 
-void print_json(const nlohmann::json& j) { std::cout << j.dump(2) << '\n'; }
+// Bytes that are not UTF-8 (a file name, text quoted from a file) become
+// U+FFFD rather than an exception after the work is done.
+void print_json(const nlohmann::json& j) {
+  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
+}
 
 }  // namespace normpack::cli
 

@@ -507,6 +507,32 @@ TEST(CliTool, SaysWhatTheInputLostAndTakesZstdLevelAsZstd) {
   EXPECT_EQ(zstd_sections("--zstd-level 3"), zstd_sections("--zstd --zstd-level 3"));
 }
 
+// verify goes on past an input it cannot read, says which and why, and
+// exits 2; its JSON holds whatever bytes a file quoted.
+TEST(CliTool, VerifySaysEveryInputItCannotReadAndGoesOn) {
+  const fs::path good = scratch() / "good.obj", missing = scratch() / "missing.ply", cut = scratch() / "cut.npk";
+  spit(good, "\xffg a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  spit(cut, "\x89NPK\r\n\x1a\n");
+  const CliRun t = run("verify " + q(good) + " " + q(missing) + " " + q(cut) + " " + q(good) + " " + kCodec);
+  EXPECT_EQ(t.code, 2) << t.err;
+  EXPECT_EQ(std::count(t.out.begin(), t.out.end(), '\n'), 4) << t.out;  // two OK lines, each with its not-kept line
+  EXPECT_NE(t.out.find(good.string() + ": OK"), std::string::npos) << t.out;
+  EXPECT_NE(t.err.find("Error: cannot read " + missing.string() + ": no such file\n"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("Error: " + cut.string() + ": byte "), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("Error: 2 of 4 inputs could not be read"), std::string::npos) << t.err;
+  const CliRun j = run("verify --json " + q(missing) + " " + q(good) + " " + kCodec);
+  EXPECT_EQ(j.code, 2) << j.err;
+  const auto all = nlohmann::json::parse(j.out);
+  ASSERT_EQ(all.size(), 2u);
+  EXPECT_EQ(all[0]["kind"], "unreadable");
+  EXPECT_FALSE(all[0]["ok"].get<bool>());
+  EXPECT_EQ(all[0]["error"], "cannot read " + missing.string() + ": no such file");
+  EXPECT_TRUE(all[1]["ok"].get<bool>());
+  EXPECT_EQ(all[1]["input"]["not_kept"][0], "'\\xffg' lines (1 line, the first on line 1)");
+  // A bad codec request is still a usage error for the whole command.
+  EXPECT_EQ(run("verify " + q(good) + " --method nosuch --bits 16").code, 1);
+}
+
 TEST(CliTool, RawModeKeepsWorkingAndMatchesTheLibrary) {
   std::vector<Float3> normals{{0, 0, 1}, {0.6f, 0, 0.8f}, {0, -1, 0}};
   const fs::path f32 = scratch() / "raw.f32", u32 = scratch() / "raw.u32", back = scratch() / "raw-back.f32";

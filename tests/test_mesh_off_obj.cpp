@@ -295,6 +295,22 @@ TEST(MeshObj, NotKeptNamesWhatTheReaderLeavesOut) {
       "'v' values past x y z (neither x y z w nor x y z r g b) (1 line, the first on line 15)",
   };
   EXPECT_EQ(m.not_kept, expected);
+  // RGBA: the colour is kept, the fourth value is not.
+  EXPECT_EQ(read_mesh_from_memory("v 0 0 0 1 0.5 0 0.25\n", "a.obj").not_kept,
+            std::vector<std::string>{"'v' values past x y z r g b (1 line, the first on line 1)"});
+  // Keywords quoted byte-safe; past 20 kinds, the rest in one entry.
+  std::string many = "v 0 0 0\n\xffg a\n";
+  for (int k = 0; k < 24; ++k) many += "k" + std::to_string(k) + " x\nk" + std::to_string(k) + " y\n";
+  const Mesh lots = read_mesh_from_memory(many, "k.obj");
+  ASSERT_EQ(lots.not_kept.size(), 21u);
+  EXPECT_EQ(lots.not_kept[0], "'\\xffg' lines (1 line, the first on line 2)");
+  EXPECT_EQ(lots.not_kept[1], "'k0' lines (2 lines, the first on line 3)");
+  EXPECT_EQ(lots.not_kept[20], "5 other kinds of statement (10 lines, the first on line 41)");
+  // A byte order mark is no keyword: the first vertex stays.
+  const Mesh bom = read_mesh_from_memory("\xef\xbb\xbfv 5 5 5\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "bom.obj");
+  EXPECT_TRUE(bom.not_kept.empty());
+  ASSERT_EQ(bom.vertex_count(), 3u);
+  EXPECT_EQ(bom.positions()[0].x, 5.0);
   // One vertex's colour is kept, the others' are white (not a loss).
   const MeshElement& v = *m.find("vertex");
   ASSERT_NE(v.find("green"), nullptr);
@@ -328,6 +344,10 @@ TEST(MeshOffObj, NumbersAtTheEndsOfDouble) {
   EXPECT_EQ(obj.positions()[0].x, 0.0);
   EXPECT_EQ(expect_bad("v 0 0 0\nv 1e400 0 0\n", "o.obj", "'v': value out of range for double: '1e400'").line(), 2u);
   expect_bad("v 0 0 0\nvn " + runaway + " 0 0\n", "l.obj", "'vn': not a number: '" + runaway.substr(0, 40) + "...'");
+  // One '+' may lead a number, not a sign after it (tinyobjloader would read 0).
+  EXPECT_EQ(expect_bad("v +-1 0 0\n", "s.obj", "'v': not a number: '+-1'").line(), 1u);
+  expect_bad("OFF\n1 0 0\n0 +-1 0\n", "s.off", "vertex 0: not a number: '+-1'");
+  EXPECT_EQ(read_mesh_from_memory("OFF\n1 0 0\n0 +1 0\n", "p.off").positions()[0].y, 1.0);
 }
 
 }  // namespace

@@ -404,6 +404,10 @@ TEST(MeshPlyErrors, OneRowPerLine) {
        "element 'face' row 0 ends after 2 of the 3 items of its list 'vertex_indices'", 13},
       {vh + fh, "0 0 0 1\n0 0 0 1\n3\n0 1 1\n", "element 'face' row 0 ends after 0 of the 3 items", 13},
       {vh + fh, "0 0 0 1\n0 0 0 1\n2 0 1 1\n", "element 'face' row 0 has more values than its 1 property: '1'", 13},
+      {vh, "0 0 0 1\r0 0 0 1\n",
+       "row 0 has more values than its 4 properties: '0' (ascii PLY has one row per line; a carriage return without a "
+       "line feed ends none)",
+       9},
   };
   for (const auto& c : cases) {
     const MeshError e = expect_bad(header("ascii", c.body) + c.data, "r.ply", c.needle);
@@ -445,7 +449,22 @@ TEST(MeshPlyErrors, NumbersAtTheEndsOfTheirTypes) {
   expect_bad(header("ascii", vh) + "0 1e400 0 0\n", "o.ply", "property 'y': value out of range for double: '1e400'");
   expect_bad(header("ascii", vh) + "0 0 -4e38 0\n", "o.ply", "property 'nx': value out of range for float: '-4e38'");
   expect_bad(header("ascii", vh) + "0 0 0 1e99999999999999999999999\n", "o.ply", "value out of range for double");
-  expect_bad(header("ascii", vh) + "0 0 0 1e-99999999999999999999999 0\n", "o.ply", "has more values than");
+  expect_bad(header("ascii", vh) + "0 100000e9223372036854775807 0 0\n", "o.ply", "value out of range for double");
+  const Mesh far = read_mesh_from_memory(
+      header("ascii", vh) + "0 -0.001e-9223372036854775807 1e-99999999999999999999999 0\n", "far.ply");
+  EXPECT_TRUE(std::signbit(far.find("vertex")->find("y")->value(0)));
+  EXPECT_EQ(far.find("vertex")->find("nx")->value(0), 0.0);
+  // One '+' may lead a number, not a sign after it.
+  expect_bad(header("ascii", vh) + "0 +-1 0 0\n", "s.ply", "property 'y': expected a number, found '+-1'");
+  expect_bad(header("ascii", "element vertex 1\nproperty int i\n") + "+-1\n", "s.ply", "expected an integer, found '+-1'");
+  EXPECT_EQ(read_mesh_from_memory(header("ascii", "element vertex 1\nproperty int i\nproperty float f\n") + "+1 +2.5\n",
+                                  "p.ply")
+                .find("vertex")
+                ->find("f")
+                ->value(0),
+            2.5);
+  // Bytes outside printable ASCII are quoted as \xHH.
+  expect_bad(header("ascii", vh) + "0 0 0 \x1b[31m\xff\n", "e.ply", "found '\\x1b[31m\\xff'");
   const std::string runaway(5000, '7');
   const MeshError e = expect_bad(header("ascii", vh) + "0 0 0 x" + runaway + "\n", "l.ply",
                                  "expected a number, found 'x" + runaway.substr(0, 39) + "...' (5001 characters)");

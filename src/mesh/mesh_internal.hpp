@@ -37,7 +37,9 @@ enum class RealText : std::uint8_t { ok, not_a_number, out_of_range };
 template <class T>
 RealText parse_real(std::string_view text, T& v);
 // `text` in single quotes for a message, cut after 40 characters (and then
-// its length said), so that a runaway token does not flood the message.
+// its length said), so that a runaway token does not flood the message;
+// bytes outside printable ASCII as \xHH, so that the message is text a
+// terminal shows as it is and JSON holds.
 std::string quote_token(std::string_view text);
 
 // Value of a scalar of `type` stored in host order at p, as double (exact).

@@ -59,7 +59,11 @@ Mesh read_mesh_from_memory(std::string_view bytes, std::string_view name, MeshFo
 
 Mesh read_mesh(const std::filesystem::path& path, MeshFormat format) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
+  const auto status = std::filesystem::status(path, ec);
+  if (status.type() == std::filesystem::file_type::not_found)
+    throw std::runtime_error("cannot read " + path.string() + ": no such file");
+  if (ec) throw std::runtime_error("cannot read " + path.string() + ": " + ec.message());
+  if (!std::filesystem::is_regular_file(status)) {
     throw std::runtime_error("cannot read " + path.string() + ": not a regular file");
   }
   std::ifstream in(path, std::ios::binary);

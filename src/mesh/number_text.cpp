@@ -14,6 +14,7 @@ namespace {
 // of range, so the value is far from one and the position of its leading
 // digit against its exponent decides.
 bool magnitude_below_one(std::string_view s) {
+  constexpr long long kFar = 1'000'000'000'000'000;
   if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
   std::size_t e = s.find_first_of("eE");
   const std::string_view mantissa = s.substr(0, e);
@@ -23,8 +24,9 @@ bool magnitude_below_one(std::string_view s) {
     const bool negative = !x.empty() && x[0] == '-';
     if (!x.empty() && (x[0] == '-' || x[0] == '+')) x.remove_prefix(1);
     const auto r = std::from_chars(x.data(), x.data() + x.size(), exponent);
-    // An exponent beyond 64 bits decides by its sign alone.
-    if (r.ec == std::errc::result_out_of_range) return negative;
+    // An exponent beyond 64 bits decides by its sign alone; one beyond
+    // 10^15 as well, so that adding the lead cannot overflow.
+    if (r.ec == std::errc::result_out_of_range || exponent > kFar) return negative;
     if (negative) exponent = -exponent;
   }
   // Decimal position of the leading non-zero digit: 0 for "1.5", -3 for "0.0012".
@@ -49,6 +51,7 @@ bool magnitude_below_one(std::string_view s) {
     }
   }
   if (integer_digits > 0) lead = integer_digits - 1;
+  if (lead > kFar) return false;  // more digits than memory holds; for form's sake
   return lead + exponent < 0;
 }
 
@@ -58,6 +61,7 @@ template <class T>
 RealText parse_real(std::string_view text, T& v) {
   std::string_view s = text;
   if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
+  if (s.size() != text.size() && (s[0] == '-' || s[0] == '+')) return RealText::not_a_number;  // "+-1"
   const char* end = s.data() + s.size();
   const auto r = std::from_chars(s.data(), end, v);
   if (r.ptr != end || (r.ec != std::errc() && r.ec != std::errc::result_out_of_range)) return RealText::not_a_number;
@@ -75,7 +79,15 @@ template RealText parse_real<double>(std::string_view, double&);
 std::string quote_token(std::string_view text) {
   constexpr std::size_t kShown = 40;
   std::string out = "'";
-  out.append(text.substr(0, kShown));
+  for (const char ch : text.substr(0, kShown)) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c >= 0x20 && c < 0x7f) {
+      out += ch;
+    } else {
+      constexpr char kHex[] = "0123456789abcdef";
+      out.append("\\x").append(1, kHex[c >> 4]).append(1, kHex[c & 15]);
+    }
+  }
   if (text.size() > kShown) return out + "...' (" + std::to_string(text.size()) + " characters)";
   return out + "'";
 }

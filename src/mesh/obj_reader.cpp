@@ -7,8 +7,10 @@
 // float32, so that writing it gives back the text; otherwise float64.
 #include <tiny_obj_loader.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 #include <vector>
 
 #include "mesh/mesh_internal.hpp"
@@ -104,13 +106,9 @@ LineNumbers check_numbers(std::string_view l, std::string_view name, std::size_t
 class NotKept {
  public:
   void add(std::string what, std::size_t line) {
-    for (Kind& k : kinds_) {
-      if (k.what == what) {
-        ++k.lines;
-        return;
-      }
-    }
-    kinds_.push_back({std::move(what), 1, line});
+    const auto [it, fresh] = index_.try_emplace(what, kinds_.size());
+    if (fresh) kinds_.push_back({std::move(what), 0, line});
+    ++kinds_[it->second].lines;
   }
   // What one statement leaves out: a whole statement of a kind the mesh
   // has no element for, or values past the ones kept. A w that is its
@@ -121,24 +119,36 @@ class NotKept {
     const std::size_t n = values.count;
     if (k == "v") {
       if (n == 4 && values.first[3] != 1.0) add("the w of 'v' lines", line);
-      if (n == 5 || n > 6) add("'v' values past x y z (neither x y z w nor x y z r g b)", line);
+      if (n == 5) add("'v' values past x y z (neither x y z w nor x y z r g b)", line);
+      if (n > 6) add("'v' values past x y z r g b", line);
     } else if (k == "vn") {
       if (n > 3) add("'vn' values past nx ny nz", line);
     } else if (k == "vt") {
       if (n == 3 && values.first[2] != 0.0) add("the w of 'vt' lines", line);
       if (n > 3) add("'vt' values past u v w", line);
     } else {
-      std::string what = "'";  // appended: GCC 12's -Wrestrict false positive on operator+
-      what.append(k.substr(0, 40)).append("' lines");
-      add(std::move(what), line);
+      add(quote_token(k) + " lines", line);
     }
   }
+  // The first kShown kinds, then the rest in one entry (a text file that
+  // is not OBJ would otherwise give one per line).
   std::vector<std::string> finish() const {
+    constexpr std::size_t kShown = 20;
+    const auto lines = [](std::size_t count, std::size_t first) {
+      return " (" + std::to_string(count) + (count == 1 ? " line" : " lines") + ", the first on line " +
+             std::to_string(first) + ")";
+    };
     std::vector<std::string> out;
-    for (const Kind& k : kinds_) {
-      out.push_back(k.what + " (" + std::to_string(k.lines) + (k.lines == 1 ? " line" : " lines") + ", the first on line " +
-                    std::to_string(k.first) + ")");
+    std::size_t rest = 0, rest_first = 0;
+    for (std::size_t i = 0; i < kinds_.size(); ++i) {
+      if (i < kShown) {
+        out.push_back(kinds_[i].what + lines(kinds_[i].lines, kinds_[i].first));
+      } else {
+        rest += kinds_[i].lines;
+        rest_first = rest_first ? std::min(rest_first, kinds_[i].first) : kinds_[i].first;
+      }
     }
+    if (rest) out.push_back(std::to_string(kinds_.size() - kShown) + " other kinds of statement" + lines(rest, rest_first));
     return out;
   }
 
@@ -148,6 +158,7 @@ class NotKept {
     std::size_t lines, first;
   };
   std::vector<Kind> kinds_;
+  std::unordered_map<std::string, std::size_t> index_;
 };
 
 // tinyobjloader reads an index by atoi, so "3abc" is 3 and 4294967299
@@ -196,6 +207,10 @@ void check_face(std::string_view l, std::string_view name, std::size_t line) {
 }  // namespace
 
 Mesh read_obj(std::string_view bytes, std::string_view name) {
+  // A UTF-8 byte order mark (as Windows tools write) marks the encoding, it
+  // is no text: tinyobjloader would take it into the first keyword and lose
+  // that statement (a vertex, shifting every index after it).
+  if (bytes.starts_with("\xef\xbb\xbf")) bytes.remove_prefix(3);
   // Lines of the 'f' statements (to name the line of a bad face) and comments.
   Mesh m;
   m.source_name = std::string(name);

@@ -351,7 +351,7 @@ void Reader::read_ascii() {
       return real(d);
     }
     std::string_view s = t.text;
-    if (s.size() > 1 && s[0] == '+') s.remove_prefix(1);
+    if (s.size() > 1 && s[0] == '+' && s[1] != '-') s.remove_prefix(1);  // "+-1" stays not an integer
     const char* b = s.data();
     const char* end = b + s.size();
     long long v;
@@ -430,13 +430,15 @@ void Reader::read_ascii() {
         p.offsets.push_back(p.offsets.back() + items);
       }
       if (r == 0) e.ascii_trailing_space = pos < n && (bytes[pos] == ' ' || bytes[pos] == '\t');
-      while (pos < n && (bytes[pos] == ' ' || bytes[pos] == '\t' || bytes[pos] == '\r')) ++pos;
+      bool lone_cr = false;  // before anything but a line feed
+      while (pos < n && (bytes[pos] == ' ' || bytes[pos] == '\t' || bytes[pos] == '\r')) lone_cr |= bytes[pos++] == '\r';
       if (pos < n && bytes[pos] != '\n') {
         std::size_t end = pos;
         while (end < n && bytes[end] != ' ' && bytes[end] != '\t' && bytes[end] != '\r' && bytes[end] != '\n') ++end;
         bad_line(row_line, "element " + quote_token(e.name) + " row " + std::to_string(r) + " has more values than its " +
                                std::to_string(values) + (values == 1 ? " property: " : " properties: ") +
-                               quote_token(bytes.substr(pos, end - pos)) + " (ascii PLY has one row per line)");
+                               quote_token(bytes.substr(pos, end - pos)) + " (ascii PLY has one row per line" +
+                               (lone_cr ? "; a carriage return without a line feed ends none" : "") + ")");
       }
     }
   }
