@@ -90,11 +90,11 @@ nlohmann::json verify_npk(const std::string& path) {
           {"sizes", sizes_json(c.info, 0)}};
 }
 
-// `chosen` is built at the first input and kept for the others: the request
-// does not depend on the input, and building (and certifying) a codec can
-// take longer than a round trip.
+// `chosen` is built once for every input: the request does not depend on
+// the input, and building (and certifying) a codec can take longer than a
+// round trip.
 nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progress& progress,
-                                 std::optional<ChosenCodec>& chosen_once) {
+                                 const ChosenCodec& chosen) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
   LoadedInput in;
   try {
@@ -104,11 +104,6 @@ nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progres
     progress.done();
     throw UnreadableInput(e.what());
   }
-  if (!chosen_once) {
-    progress.stage("building the codec");
-    chosen_once = choose_codec(a.codec);
-  }
-  const ChosenCodec& chosen = *chosen_once;
   const Codec& codec = *chosen.codec;
   const double bound = codec.error_bound();
   NpkWriteOptions opt;
@@ -188,9 +183,10 @@ void add_verify_command(CLI::App& app) {
       "decodes it, and checks every normal is within the certified bound, normals without a direction come back "
       "as they were, and the rest of the mesh is identical; prints the certified bound, the measured max and mean "
       "error, and the bytes before and after. For an .npk input: decodes it fully.\n"
-      "An input that cannot be read is said (JSON: kind \"unreadable\", with its error) and the others are still "
-      "verified.\n"
-      "Exit codes: 0 all good, 1 usage, 2 an input could not be read, 3 a round trip failed its check.");
+      "An input that cannot be read or is refused is said (JSON: kind \"unreadable\", with its error) and the "
+      "others are still verified.\n"
+      "Exit codes: 0 all good, 1 usage, 2 an input could not be verified, 3 a round trip failed its check (or "
+      "the codec asked for cannot be had), whatever else happened.");
   static Args a;
   cmd->add_option("inputs", a.inputs, "Meshes (.ply .off .obj), raw normals (.f32) or .npk files")->required();
   add_codec_request_options(cmd, a.codec);
@@ -207,7 +203,15 @@ void add_verify_command(CLI::App& app) {
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
     nlohmann::json all = nlohmann::json::array();
+    // The codec first, when an input needs one: a request it cannot meet is
+    // the whole command's error (usage, or exit 3), whatever the inputs.
     std::optional<ChosenCodec> chosen;
+    if (std::any_of(a.inputs.begin(), a.inputs.end(), [](const std::string& p) { return extension_of(p) != ".npk"; })) {
+      Progress progress(a.quiet);
+      progress.stage("building the codec");
+      chosen = choose_codec(a.codec);
+      progress.done();
+    }
     bool ok = true;
     std::size_t unreadable = 0;
     for (const std::string& path : a.inputs) {
@@ -217,9 +221,10 @@ void add_verify_command(CLI::App& app) {
           j = verify_npk(path);
         } else {
           Progress progress(a.quiet);
-          j = verify_round_trip(a, path, progress, chosen);
+          j = verify_round_trip(a, path, progress, *chosen);
         }
       } catch (const UnreadableInput& e) {
+        if (a.inputs.size() == 1 && !a.json) throw input_error(e.what());  // said once, by main
         ++unreadable;
         if (a.json) all.push_back({{"input", path}, {"kind", "unreadable"}, {"ok", false}, {"error", e.what()}});
         else std::fprintf(stderr, "Error: %s\n", e.what());
@@ -249,11 +254,12 @@ void add_verify_command(CLI::App& app) {
         for (const auto& n : j["input"]["not_kept"]) std::printf("  not kept: %s\n", n.get<std::string>().c_str());
     }
     if (a.json) print_json(all);
-    if (unreadable)
-      throw input_error(std::to_string(unreadable) + " of " + std::to_string(a.inputs.size()) +
-                        (a.inputs.size() == 1 ? " input" : " inputs") + " could not be read" +
-                        (ok ? "" : "; and a round trip failed its check"));
-    if (!ok) throw unreachable_error("verification failed");
+    // A failed round trip is what verify is for: it sets the exit code
+    // (3) even beside inputs that could not be verified (2).
+    const std::string refused = std::to_string(unreadable) + " of " + std::to_string(a.inputs.size()) +
+                                (a.inputs.size() == 1 ? " input" : " inputs") + " could not be verified (the errors above)";
+    if (!ok) throw unreachable_error(unreadable ? "verification failed; and " + refused : "verification failed");
+    if (unreadable) throw input_error(refused);
   });
 }
 

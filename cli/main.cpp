@@ -1,5 +1,7 @@
 // normpack: unit-vector compression with a certified maximum angular error.
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 
 #include "command.hpp"
@@ -38,6 +40,12 @@ int main(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::fprintf(stderr, "Error: %s\n", e.what());
     return static_cast<int>(Exit::input);
+  }
+  // What was printed is the output of most commands: a full disk or a closed
+  // pipe is a failed output, not success.
+  if (std::fflush(stdout) != 0 || std::ferror(stdout)) {
+    std::fprintf(stderr, "Error: writing to standard output failed: %s\n", std::strerror(errno));
+    return static_cast<int>(Exit::output);
   }
   return 0;
 }

@@ -242,6 +242,12 @@ TEST(CliTool, BadInputExitsTwoWithTheReason) {
 }
 
 TEST(CliTool, OutputFailuresExitFourAndInputIsNeverOverwritten) {
+  // Standard output that cannot be written is a failed output too.
+  if (fs::exists("/dev/full")) {
+    const CliRun full = run("methods --json >/dev/full");
+    EXPECT_EQ(full.code, 4) << full.err;
+    EXPECT_NE(full.err.find("Error: writing to standard output failed"), std::string::npos) << full.err;
+  }
   const fs::path mesh = normpack_test::source_dir() + "/examples/bun_zipper_res4.ply";
   CliRun r = run("encode " + q(mesh) + " -o " + q(scratch() / "no-such-dir" / "x.npk") + " " + kCodec);
   EXPECT_EQ(r.code, 4) << r.err;
@@ -519,7 +525,11 @@ TEST(CliTool, VerifySaysEveryInputItCannotReadAndGoesOn) {
   EXPECT_NE(t.out.find(good.string() + ": OK"), std::string::npos) << t.out;
   EXPECT_NE(t.err.find("Error: cannot read " + missing.string() + ": no such file\n"), std::string::npos) << t.err;
   EXPECT_NE(t.err.find("Error: " + cut.string() + ": byte "), std::string::npos) << t.err;
-  EXPECT_NE(t.err.find("Error: 2 of 4 inputs could not be read"), std::string::npos) << t.err;
+  EXPECT_NE(t.err.find("Error: 2 of 4 inputs could not be verified (the errors above)"), std::string::npos) << t.err;
+  // One input: its error, once.
+  const CliRun one = run("verify " + q(missing) + " " + kCodec);
+  EXPECT_EQ(one.code, 2);
+  EXPECT_EQ(one.err, "Error: cannot read " + missing.string() + ": no such file\n");
   const CliRun j = run("verify --json " + q(missing) + " " + q(good) + " " + kCodec);
   EXPECT_EQ(j.code, 2) << j.err;
   const auto all = nlohmann::json::parse(j.out);

@@ -306,6 +306,15 @@ TEST(MeshObj, NotKeptNamesWhatTheReaderLeavesOut) {
   EXPECT_EQ(lots.not_kept[0], "'\\xffg' lines (1 line, the first on line 2)");
   EXPECT_EQ(lots.not_kept[1], "'k0' lines (2 lines, the first on line 3)");
   EXPECT_EQ(lots.not_kept[20], "5 other kinds of statement (10 lines, the first on line 41)");
+  // Lost values are always listed; past 1000 kinds of statement, lines are only counted.
+  std::string flood = "v 0 0 0\n";
+  for (int k = 0; k < 1500; ++k) flood += "s" + std::to_string(k) + "\n";
+  flood += "v 0 0 1 2\nvn 0 0 1 5\n";
+  const Mesh flooded = read_mesh_from_memory(flood, "f.obj");
+  ASSERT_EQ(flooded.not_kept.size(), 23u);
+  EXPECT_EQ(flooded.not_kept[20], "the w of 'v' lines (1 line, the first on line 1502)");
+  EXPECT_EQ(flooded.not_kept[21], "'vn' values past nx ny nz (1 line, the first on line 1503)");
+  EXPECT_EQ(flooded.not_kept[22], "over 980 other kinds of statement (1480 lines, the first on line 22)");
   // A byte order mark is no keyword: the first vertex stays.
   const Mesh bom = read_mesh_from_memory("\xef\xbb\xbfv 5 5 5\nv 1 0 0\nv 0 1 0\nf 1 2 3\n", "bom.obj");
   EXPECT_TRUE(bom.not_kept.empty());
@@ -338,7 +347,7 @@ TEST(MeshOffObj, NumbersAtTheEndsOfDouble) {
              "face 0: colour '-1e999' out of range for double");
   const std::string runaway(3000, 'z');
   const MeshError e = expect_bad("OFF\n1 0 0\n0 0 " + runaway + "\n", "l.off",
-                                 "vertex 0: not a number: '" + runaway.substr(0, 40) + "...' (3000 characters)");
+                                 "vertex 0: not a number: '" + runaway.substr(0, 40) + "...' (3000 bytes)");
   EXPECT_LT(std::string(e.what()).size(), 200u);
   const Mesh obj = read_mesh_from_memory("v 1e-400 -1e-400 0\n", "u.obj");
   EXPECT_EQ(obj.positions()[0].x, 0.0);

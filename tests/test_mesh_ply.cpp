@@ -412,6 +412,10 @@ TEST(MeshPlyErrors, OneRowPerLine) {
   for (const auto& c : cases) {
     const MeshError e = expect_bad(header("ascii", c.body) + c.data, "r.ply", c.needle);
     EXPECT_EQ(e.line(), c.line) << c.needle;
+    // The carriage-return hint only where one without a line feed is there.
+    bool lone_cr = false;
+    for (std::size_t i = 0; i < c.data.size(); ++i) lone_cr |= c.data[i] == '\r' && c.data[i + 1] != '\n';
+    EXPECT_EQ(std::string(e.what()).find("carriage return") != std::string::npos, lone_cr) << e.what();
   }
   // Blanks at a row's end are no values; the last row may end the file.
   const Mesh m = read_mesh_from_memory(header("ascii", vh) + "0 0 0 1 \t \n0 1 0 2", "ok.ply");
@@ -465,9 +469,10 @@ TEST(MeshPlyErrors, NumbersAtTheEndsOfTheirTypes) {
             2.5);
   // Bytes outside printable ASCII are quoted as \xHH.
   expect_bad(header("ascii", vh) + "0 0 0 \x1b[31m\xff\n", "e.ply", "found '\\x1b[31m\\xff'");
+  expect_bad(header("ascii", vh) + "0 0 0 \\x1b\n", "b.ply", "found '\\\\x1b'");  // the text, not the byte
   const std::string runaway(5000, '7');
   const MeshError e = expect_bad(header("ascii", vh) + "0 0 0 x" + runaway + "\n", "l.ply",
-                                 "expected a number, found 'x" + runaway.substr(0, 39) + "...' (5001 characters)");
+                                 "expected a number, found 'x" + runaway.substr(0, 39) + "...' (5001 bytes)");
   EXPECT_LT(std::string(e.what()).size(), 200u);
 }
 

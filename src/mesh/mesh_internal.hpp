@@ -36,10 +36,10 @@ enum class RealText : std::uint8_t { ok, not_a_number, out_of_range };
 // beyond T's largest finite value is out_of_range (v unchanged).
 template <class T>
 RealText parse_real(std::string_view text, T& v);
-// `text` in single quotes for a message, cut after 40 characters (and then
-// its length said), so that a runaway token does not flood the message;
-// bytes outside printable ASCII as \xHH, so that the message is text a
-// terminal shows as it is and JSON holds.
+// `text` in single quotes for a message, cut after 40 bytes (and then its
+// length said), so that a runaway token does not flood the message; bytes
+// outside printable ASCII as \xHH (and a backslash doubled), so that the
+// message is text a terminal shows as it is and JSON holds.
 std::string quote_token(std::string_view text);
 
 // Value of a scalar of `type` stored in host order at p, as double (exact).

@@ -105,11 +105,6 @@ LineNumbers check_numbers(std::string_view l, std::string_view name, std::size_t
 // kind (Mesh::not_kept): each kind with its number of lines and first line.
 class NotKept {
  public:
-  void add(std::string what, std::size_t line) {
-    const auto [it, fresh] = index_.try_emplace(what, kinds_.size());
-    if (fresh) kinds_.push_back({std::move(what), 0, line});
-    ++kinds_[it->second].lines;
-  }
   // What one statement leaves out: a whole statement of a kind the mesh
   // has no element for, or values past the ones kept. A w that is its
   // default (1 for v, 0 for vt) loses nothing, and neither does a vertex
@@ -118,47 +113,74 @@ class NotKept {
     if (k.empty() || k[0] == '#' || k == "f") return;
     const std::size_t n = values.count;
     if (k == "v") {
-      if (n == 4 && values.first[3] != 1.0) add("the w of 'v' lines", line);
-      if (n == 5) add("'v' values past x y z (neither x y z w nor x y z r g b)", line);
-      if (n > 6) add("'v' values past x y z r g b", line);
+      if (n == 4 && values.first[3] != 1.0) add("the w of 'v' lines", line, false);
+      if (n == 5) add("'v' values past x y z (neither x y z w nor x y z r g b)", line, false);
+      if (n > 6) add("'v' values past x y z r g b", line, false);
     } else if (k == "vn") {
-      if (n > 3) add("'vn' values past nx ny nz", line);
+      if (n > 3) add("'vn' values past nx ny nz", line, false);
     } else if (k == "vt") {
-      if (n == 3 && values.first[2] != 0.0) add("the w of 'vt' lines", line);
-      if (n > 3) add("'vt' values past u v w", line);
+      if (n == 3 && values.first[2] != 0.0) add("the w of 'vt' lines", line, false);
+      if (n > 3) add("'vt' values past u v w", line, false);
     } else {
-      add(quote_token(k) + " lines", line);
+      add(quote_token(k) + " lines", line, true);
     }
   }
-  // The first kShown kinds, then the rest in one entry (a text file that
-  // is not OBJ would otherwise give one per line).
+
+  // Every kind of lost value, the first kShown kinds of statement, then the
+  // other statements in one entry.
   std::vector<std::string> finish() const {
-    constexpr std::size_t kShown = 20;
     const auto lines = [](std::size_t count, std::size_t first) {
       return " (" + std::to_string(count) + (count == 1 ? " line" : " lines") + ", the first on line " +
              std::to_string(first) + ")";
     };
     std::vector<std::string> out;
-    std::size_t rest = 0, rest_first = 0;
-    for (std::size_t i = 0; i < kinds_.size(); ++i) {
-      if (i < kShown) {
-        out.push_back(kinds_[i].what + lines(kinds_[i].lines, kinds_[i].first));
-      } else {
-        rest += kinds_[i].lines;
-        rest_first = rest_first ? std::min(rest_first, kinds_[i].first) : kinds_[i].first;
+    std::size_t shown = 0, other_kinds = 0, other_lines = untracked_lines_, other_first = untracked_first_;
+    for (const Kind& k : kinds_) {
+      if (!k.statement || shown < kShown) {
+        out.push_back(k.what + lines(k.lines, k.first));
+        shown += k.statement;
+        continue;
       }
+      ++other_kinds;
+      other_lines += k.lines;
+      other_first = other_first ? std::min(other_first, k.first) : k.first;
     }
-    if (rest) out.push_back(std::to_string(kinds_.size() - kShown) + " other kinds of statement" + lines(rest, rest_first));
+    if (other_lines) {
+      out.push_back((untracked_lines_ ? "over " : "") + std::to_string(other_kinds) + " other kinds of statement" +
+                    lines(other_lines, other_first));
+    }
     return out;
   }
 
  private:
+  // Kinds of statement are told apart up to kTracked, so that a text file
+  // that is not OBJ (every line a new keyword) costs no memory per line;
+  // the lines of kinds past those are counted together.
+  static constexpr std::size_t kShown = 20, kTracked = 1000;
   struct Kind {
     std::string what;
     std::size_t lines, first;
+    bool statement;
   };
+
+  void add(std::string what, std::size_t line, bool statement) {
+    auto it = index_.find(what);
+    if (it == index_.end()) {
+      if (statement && statements_ == kTracked) {
+        ++untracked_lines_;
+        if (!untracked_first_) untracked_first_ = line;
+        return;
+      }
+      it = index_.emplace(what, kinds_.size()).first;
+      kinds_.push_back({std::move(what), 0, line, statement});
+      statements_ += statement;
+    }
+    ++kinds_[it->second].lines;
+  }
+
   std::vector<Kind> kinds_;
   std::unordered_map<std::string, std::size_t> index_;
+  std::size_t statements_ = 0, untracked_lines_ = 0, untracked_first_ = 0;
 };
 
 // tinyobjloader reads an index by atoi, so "3abc" is 3 and 4294967299
