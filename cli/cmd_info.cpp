@@ -24,7 +24,7 @@ void add_info_command(CLI::App& app) {
       try {
         info = inspect_npk(std::as_bytes(std::span(bytes)));
       } catch (const NpkError& e) {
-        throw input_error(f + ": " + e.what());
+        throw input_error(npk_error_message(f, e));
       }
       const std::string codec = info.spec.method + ":" + (info.spec.base.empty() ? "" : info.spec.base + ":") +
                                 std::to_string(info.spec.bits);

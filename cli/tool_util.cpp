@@ -354,11 +354,19 @@ std::vector<std::byte> encode_input(const LoadedInput& in, const Codec& codec, b
   return write_npk(codec, *in.mesh, {}, !normals_only, options);
 }
 
+std::string npk_error_message(const std::string& path, const NpkError& e) {
+  std::string m = path + ": " + e.what();
+  const std::string ext = extension_of(path);
+  if (e.byte_offset() == 0 && (ext == ".ply" || ext == ".off" || ext == ".obj" || ext == ".f32"))
+    m += " (a mesh or raw normals: `normpack encode` makes an .npk of it, `normpack verify` round-trips it)";
+  return m;
+}
+
 NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
   try {
     return read_npk(std::as_bytes(std::span(bytes)));
   } catch (const NpkError& e) {
-    throw input_error(path + ": " + e.what());
+    throw input_error(npk_error_message(path, e));
   }
 }
 

@@ -110,5 +110,8 @@ std::vector<std::byte> encode_input(const LoadedInput& in, const Codec& codec, b
 
 // Reads an .npk, turning NpkError into input_error naming the file.
 NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes);
+// "PATH: byte N: WHAT", and a hint when PATH is a mesh or raw normals given
+// where an .npk belongs.
+std::string npk_error_message(const std::string& path, const NpkError& e);
 
 }  // namespace normpack::cli

@@ -444,6 +444,12 @@ TEST(CliTool, RefusesWhatItCouldNotGiveBack) {
   const CliRun not_codes = run("decode -q " + q(bytes) + " -o " + q(scratch() / "zeros.f32"));
   EXPECT_EQ(not_codes.code, 2);
   EXPECT_NE(not_codes.err.find("not an .npk file"), std::string::npos) << not_codes.err;
+  // A mesh given to info is named as one, with what to run instead.
+  const CliRun info_mesh = run("info " + q(mesh));
+  EXPECT_EQ(info_mesh.code, 2);
+  EXPECT_NE(info_mesh.err.find("wrong magic"), std::string::npos) << info_mesh.err;
+  EXPECT_NE(info_mesh.err.find("`normpack encode` makes an .npk of it"), std::string::npos) << info_mesh.err;
+  EXPECT_EQ(run("info " + q(scratch() / "zeros.bin")).err.find("normpack encode"), std::string::npos);
   // A directory is not a file to decode or inspect.
   for (const char* cmd : {"decode ", "info "}) {
     const CliRun r = run(std::string(cmd) + q(scratch()) + (cmd[0] == 'd' ? " -o " + q(scratch() / "d.f32") : ""));
