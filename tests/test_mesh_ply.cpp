@@ -335,7 +335,7 @@ TEST(MeshPlyErrors, TruncatedAsciiAtEveryOffset) {
     EXPECT_THROW((void)read_mesh_from_memory(bytes.substr(0, cut), "cube_ascii.ply"), MeshError) << cut;
   }
   const MeshError e = expect_bad(bytes.substr(0, last_line), "t.ply", "truncated data: end of file where element 'face' row 5 property 'vertex_indices'");
-  EXPECT_EQ(e.line(), 33u);  // the end of the file
+  EXPECT_EQ(e.line(), 32u);  // the file's last line (it ends in a line feed)
 }
 
 TEST(MeshPlyErrors, BadValues) {

@@ -323,7 +323,10 @@ void Reader::read_ascii() {
   };
   auto next = [&](const MeshElement& e, std::size_t r, const MeshProperty& p) -> Token {
     skip_space();
-    if (pos >= n) bad_line(line, "truncated data: end of file where " + where(e, r, p) + " was expected");
+    // Named at the file's last line: past a final line feed there is none.
+    if (pos >= n)
+      bad_line(n > 0 && bytes[n - 1] == '\n' ? line - 1 : line,
+               "truncated data: end of file where " + where(e, r, p) + " was expected");
     const std::size_t b = pos;
     while (pos < n && bytes[pos] != ' ' && bytes[pos] != '\t' && bytes[pos] != '\r' && bytes[pos] != '\n') ++pos;
     return {bytes.substr(b, pos - b), line};
