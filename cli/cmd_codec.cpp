@@ -227,7 +227,7 @@ void add_codec_commands(CLI::App& app) {
     cmd->callback([cmd] {
       if (cmd->count("--zstd-level")) a.zstd = true;
       if (extension_of(a.out) == ".u32") {
-        if (a.normals_only || a.zstd || a.angle || cmd->count("--zstd-level"))
+        if (a.normals_only || a.zstd || a.angle)  // a.zstd: --zstd-level sets it too
           throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");
         // Raw codes come from raw normals only: a mesh read as floats would
         // encode its bytes.

@@ -68,16 +68,23 @@ struct UnreadableInput : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-nlohmann::json verify_npk(const std::string& path) {
-  NpkContent c;
+// read(), its bad-input failures (and the std::invalid_argument of a file
+// whose codec cannot be built) turned into UnreadableInput; other failures
+// (usage, output) stay the command's.
+template <class Read>
+auto read_input(const Read& read) {
   try {
-    c = read_npk_file(path, read_file(path));
+    return read();
   } catch (const Failure& e) {
     if (e.code != Exit::input) throw;
     throw UnreadableInput(e.what());
-  } catch (const std::invalid_argument& e) {  // NpkError
+  } catch (const std::invalid_argument& e) {
     throw UnreadableInput(e.what());
   }
+}
+
+nlohmann::json verify_npk(const std::string& path) {
+  const NpkContent c = read_input([&] { return read_npk_file(path, read_file(path)); });
   return {{"input", path},
           {"kind", "npk"},
           {"ok", true},
@@ -96,14 +103,7 @@ nlohmann::json verify_npk(const std::string& path) {
 nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progress& progress,
                                  const ChosenCodec& chosen) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
-  LoadedInput in;
-  try {
-    in = load_input(path, weighting, progress);
-  } catch (const Failure& e) {
-    if (e.code != Exit::input) throw;
-    progress.done();
-    throw UnreadableInput(e.what());
-  }
+  const LoadedInput in = read_input([&] { return load_input(path, weighting, progress); });
   const Codec& codec = *chosen.codec;
   const double bound = codec.error_bound();
   NpkWriteOptions opt;

@@ -51,11 +51,20 @@ void add_columns(MeshElement& e, std::initializer_list<const char*> names, const
   }
 }
 
+// The next blank-separated word of line `l` from `at` (moved past it);
+// empty at the line's end.
+std::string_view next_word(std::string_view l, std::size_t& at) {
+  const auto blank = [](char c) { return c == ' ' || c == '\t' || c == '\r'; };
+  while (at < l.size() && blank(l[at])) ++at;
+  const std::size_t from = at;
+  while (at < l.size() && !blank(l[at])) ++at;
+  return l.substr(from, at - from);
+}
+
 // The statement keyword of a line (leading blanks removed): "v", "f", "g", ...
 std::string_view keyword(std::string_view l) {
-  std::size_t key = 0;
-  while (key < l.size() && l[key] != ' ' && l[key] != '\t' && l[key] != '\r') ++key;
-  return l.substr(0, key);
+  std::size_t at = 0;
+  return next_word(l, at);
 }
 
 // How many numbers a v, vn or vt line has, and the first four.
@@ -70,14 +79,8 @@ LineNumbers check_numbers(std::string_view l, std::string_view name, std::size_t
   const std::string_view k = keyword(l);
   LineNumbers values;
   if (k != "v" && k != "vn" && k != "vt") return values;
-  const std::size_t key = k.size();
-  std::size_t i = key;
-  while (i < l.size()) {
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
-    if (j == i) break;
-    const std::string_view t = l.substr(i, j - i);
+  std::size_t at = k.size();
+  for (std::string_view t = next_word(l, at); !t.empty(); t = next_word(l, at)) {
     double v = 0;
     const RealText read = parse_real(t, v);
     // Built by appending: GCC 12 warns (-Wrestrict, a false positive) on
@@ -92,7 +95,6 @@ LineNumbers check_numbers(std::string_view l, std::string_view name, std::size_t
     if (!std::isfinite(v)) fail("non-finite value");
     if (values.count < 4) values.first[values.count] = v;
     ++values.count;
-    i = j;
   }
   const std::size_t need = k == "vt" ? 1 : 3;
   if (values.count < need) {
@@ -190,13 +192,8 @@ class NotKept {
 void check_face(std::string_view l, std::string_view name, std::size_t line) {
   if (l.size() < 2 || l[0] != 'f' || (l[1] != ' ' && l[1] != '\t')) return;
   std::size_t corners = 0;
-  std::size_t i = 1;
-  while (i < l.size()) {
-    while (i < l.size() && (l[i] == ' ' || l[i] == '\t' || l[i] == '\r')) ++i;
-    std::size_t j = i;
-    while (j < l.size() && l[j] != ' ' && l[j] != '\t' && l[j] != '\r') ++j;
-    if (j == i) break;
-    const std::string_view corner = l.substr(i, j - i);
+  std::size_t at = 1;
+  for (std::string_view corner = next_word(l, at); !corner.empty(); corner = next_word(l, at)) {
     const auto fail = [&](std::string_view why) {
       std::string message = "'f': ";
       message.append(why).append(" ").append(quote_token(corner));
@@ -221,7 +218,6 @@ void check_face(std::string_view l, std::string_view name, std::size_t line) {
       from = k + 1;
     }
     ++corners;
-    i = j;
   }
   if (corners < 3) fail_at_line(name, line, "'f' needs at least 3 corners, has " + std::to_string(corners));
 }

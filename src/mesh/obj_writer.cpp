@@ -65,19 +65,18 @@ void write_obj(const Mesh& mesh, std::ostream& os) {
     for (const MeshProperty* p : {x, y, z}) {
       if (p->is_list) throw std::invalid_argument(what + "vertex property '" + p->name + "' is a list, not a number");
     }
-    const bool colour = obj_colours(*v);
-    for (std::size_t i = 0; i < nv; ++i) {
-      if (colour) {
-        append_row(out, "v", *v, i, {x, y, z, v->find("red"), v->find("green"), v->find("blue")});
-      } else {
-        append_row(out, "v", *v, i, {x, y, z});
-      }
+    if (obj_colours(*v)) {
+      const MeshProperty *r = v->find("red"), *g = v->find("green"), *b = v->find("blue");
+      for (std::size_t i = 0; i < nv; ++i) append_row(out, "v", *v, i, {x, y, z, r, g, b});
+    } else {
+      for (std::size_t i = 0; i < nv; ++i) append_row(out, "v", *v, i, {x, y, z});
     }
   }
   const MeshElement* t = mesh.find("texcoord");
   const bool has_tex = obj_texcoords(mesh);
   if (has_tex) {
-    for (std::size_t i = 0; i < t->count; ++i) append_row(out, "vt", *t, i, {t->find("u"), t->find("v")});
+    const MeshProperty *u = t->find("u"), *tv = t->find("v");
+    for (std::size_t i = 0; i < t->count; ++i) append_row(out, "vt", *t, i, {u, tv});
   }
   const MeshElement* n = mesh.normal_element();
   const bool per_vertex = n && n->name == "vertex";
