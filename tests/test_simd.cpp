@@ -10,9 +10,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <optional>
 #include <random>
 #include <tuple>
 
+#include "codecs/decode_cache.hpp"
 #include "codecs/find_face.hpp"
 #include "codecs/octahedral_simd.hpp"
 #include "codecs/paper_simd.hpp"
@@ -221,15 +223,64 @@ TEST_P(SimdTargets, EveryTargetMatchesTheScalarReferenceBitForBit) {
         ref.report, what);
     ASSERT_EQ(strided, ref.codes) << what;
 
-    std::vector<Float3> back(codes.size(), Float3{9, 9, 9});
-    const DecodeReport dr = codec->decode(codes, back);
-    EXPECT_EQ(dr.invalid_count, ref_dr.invalid_count) << what;
-    EXPECT_EQ(dr.first_invalid, ref_dr.first_invalid) << what;
-    for (std::size_t i = 0; i < codes.size(); ++i) {
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].x), std::bit_cast<std::uint32_t>(ref_out[i].x)) << what << " code " << codes[i];
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].y), std::bit_cast<std::uint32_t>(ref_out[i].y)) << what << " code " << codes[i];
-      ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].z), std::bit_cast<std::uint32_t>(ref_out[i].z)) << what << " code " << codes[i];
+    // One batch (the lattice codecs' decode cache, where it applies:
+    // decode_cache.hpp), and batches too small for the cache (the kernels).
+    for (const std::size_t piece : {codes.size(), kDecodeCacheMinBatch - 1}) {
+      const std::string how = what + (piece == codes.size() ? ", one batch" : ", small batches");
+      std::vector<Float3> back(codes.size(), Float3{9, 9, 9});
+      DecodeReport dr;
+      for (std::size_t start = 0; start < codes.size(); start += piece) {
+        const std::size_t n = std::min(piece, codes.size() - start);
+        const DecodeReport r = codec->decode(std::span(codes).subspan(start, n), std::span(back).subspan(start, n));
+        if (r.invalid_count != 0 && dr.invalid_count == 0) dr.first_invalid = start + r.first_invalid;
+        dr.invalid_count += r.invalid_count;
+      }
+      EXPECT_EQ(dr.invalid_count, ref_dr.invalid_count) << how;
+      EXPECT_EQ(dr.first_invalid, ref_dr.first_invalid) << how;
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].x), std::bit_cast<std::uint32_t>(ref_out[i].x)) << how << " code " << codes[i];
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].y), std::bit_cast<std::uint32_t>(ref_out[i].y)) << how << " code " << codes[i];
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].z), std::bit_cast<std::uint32_t>(ref_out[i].z)) << how << " code " << codes[i];
+      }
     }
+  }
+}
+
+// The decode cache of the lattice codecs (decode_cache.hpp), exhaustively:
+// every code of the budget, and some past it, in one shuffled batch (each
+// code several times where the code space is smaller than the least cached
+// batch) decodes to the scalar reference's bits, and every invalid code
+// (i + j > d, a face past the last, codes past the dense count: the cache's
+// NaN entries and its size) is reported. A fresh codec per target, so that
+// each target's kernel fills its own cache.
+TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
+  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "octahedron", 10},
+                         Config{"barycentric", "tetrahedron", 14}, Config{"barycentric", "icosahedron", 15},
+                         Config{"dense-barycentric", "lattice-115", 16}, Config{"dense-barycentric", "octahedron", 9}}) {
+    set_batch_threads(1);
+    for (const std::int64_t target : simd::compiled_targets()) {
+      simd::force_target(target);
+      const std::string what = label(c) + " on " + simd::target_name(target);
+      const auto codec = make_codec({c.method, c.base, c.bits});
+      const std::uint32_t space = 1u << c.bits;
+      std::vector<std::uint32_t> codes;
+      while (codes.size() < kDecodeCacheMinBatch)
+        for (std::uint32_t code = 0; code < space + 64; ++code) codes.push_back(code);
+      std::shuffle(codes.begin(), codes.end(), std::mt19937_64(c.bits));
+      std::vector<Float3> back(codes.size(), Float3{9, 9, 9});
+      const DecodeReport dr = codec->decode(codes, back);
+      std::size_t invalid = 0;
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        const std::optional<Float3> f = codec->decode(codes[i]);
+        if (!f && invalid++ == 0) EXPECT_EQ(dr.first_invalid, i) << what;
+        const Float3 want = f.value_or(Float3{});
+        ASSERT_EQ(std::memcmp(&back[i], &want, sizeof want), 0) << what << " code " << codes[i];
+      }
+      EXPECT_GT(invalid, 0u) << what;
+      EXPECT_EQ(dr.invalid_count, invalid) << what;
+    }
+    simd::force_target(0);
+    set_batch_threads(0);
   }
 }
 
@@ -300,7 +351,8 @@ TEST(OctahedralDouble, EveryTargetGivesTheReferenceCodes) {
 
 // Threads and layouts: the same codes, floats and reports as one thread.
 TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {
-  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24},
+  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 16},
+                         Config{"barycentric", "covering-34", 24},
                          Config{"octahedral-precise", "", 24}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     std::vector<Float3> in = inputs_for(*codec, 400000, 77);
@@ -515,7 +567,8 @@ TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
 // store path: the same bits as the scalar reference on every target, for
 // outputs on and off a 64-byte boundary, with invalid codes among them.
 TEST(Streaming, LargeDecodesMatchTheReferenceOnEveryTarget) {
-  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 24},
+  for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 16},
+                         Config{"barycentric", "covering-34", 24},
                          Config{"dense-barycentric", "lattice-115", 16}, Config{"table", "lattice-115", 16}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const std::size_t n = kStreamingDecodeBytes / sizeof(Float3) + 4099;

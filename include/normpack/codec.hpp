@@ -180,6 +180,11 @@ class Codec {
   virtual Vec3 direction(std::uint32_t code) const = 0;
 
   // ---- batches: out.size() must equal in.size() (else std::invalid_argument)
+  // Memory: the barycentric and dense-barycentric codecs at 16 bits and
+  // below keep a cache of every code's float decode (12 bytes a code, at
+  // most 786 KB), made on the first batch decode of 4096 codes or more and
+  // freed with the codec; it gives the same bits as the arithmetic, which
+  // smaller batches and decode(code) use.
   EncodeReport encode(std::span<const Float3> in, std::span<std::uint32_t> out) const;
   EncodeReport encode(StridedFloat3 in, std::span<std::uint32_t> out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Float3> out) const;

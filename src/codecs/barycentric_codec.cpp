@@ -33,6 +33,7 @@
 #include <stdexcept>
 
 #include "codecs/barycentric_kernel_data.hpp"
+#include "codecs/decode_cache.hpp"
 #include "codecs/factories.hpp"
 #include "codecs/find_face.hpp"
 #include "codecs/paper_simd.hpp"
@@ -176,6 +177,27 @@ class BarycentricCodec final : public Codec {
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
+    // Small code spaces through the cache (decode_cache.hpp) where the
+    // target's float kernel is the slower of the two.
+    if (bits() <= 16 && count >= kDecodeCacheMinBatch && simd::barycentric_decode_by_table()) {
+      const std::size_t size = std::size_t{1} << bits();
+      const HugePageVector<float>& table = cache_.table(size, [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
+        DecodeReport ignored;
+        float_decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
+        // The invalid codes' entries (i + j > d, or no such face) hold a NaN
+        // x, which lookup_decode defers: validity costs no pass of its own.
+        for (std::size_t c = 0; c < n; ++c)
+          if (!is_valid(codes[c])) xyz[3 * c] = std::numeric_limits<float>::quiet_NaN();
+      });
+      simd::lookup_decode_blocks(*this, table, in, count, out, stride, report, streaming, true);
+      return;
+    }
+    float_decode(in, count, out, stride, report, streaming);
+  }
+
+ private:
+  void float_decode(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                    DecodeReport& report, bool streaming) const {
     simd::decode_blocks(
         *this, in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
@@ -183,7 +205,6 @@ class BarycentricCodec final : public Codec {
         });
   }
 
- private:
   // The code of lattice point w of face f, re-expressed in the canonical
   // owner face when the point lies on a base edge or corner: owner_map_'s
   // entry for the point's case (inside; on the edge opposite slot z; at the
@@ -242,6 +263,7 @@ class BarycentricCodec final : public Codec {
   double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
+  DecodeCache cache_;  // every code's float decode, at 16 bits and below (decode_cache.hpp)
 };
 
 }  // namespace

@@ -22,6 +22,7 @@
 
 #include "codecs/factories.hpp"
 #include "codecs/barycentric_kernel_data.hpp"
+#include "codecs/decode_cache.hpp"
 #include "codecs/dense_lattice.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
@@ -130,6 +131,24 @@ class DenseBarycentricCodec final : public Codec {
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
+    // Small code spaces through the cache (decode_cache.hpp), on every
+    // target: a code's record takes divisions and a rank before its float
+    // arithmetic, which no target's kernel does as fast as one lookup.
+    const std::size_t size = unique_normals();
+    if (size <= kDecodeCacheMaxCodes && count >= kDecodeCacheMinBatch) {
+      const HugePageVector<float>& table = cache_.table(size, [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
+        DecodeReport ignored;  // every code below size is valid
+        float_decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
+      });
+      simd::lookup_decode_blocks(*this, table, in, count, out, stride, report, streaming);
+      return;
+    }
+    float_decode(in, count, out, stride, report, streaming);
+  }
+
+ private:
+  void float_decode(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                    DecodeReport& report, bool streaming) const {
     simd::decode_blocks(
         *this, in, count, out, stride, report, streaming,
         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
@@ -137,7 +156,6 @@ class DenseBarycentricCodec final : public Codec {
         });
   }
 
- private:
   void build_decode_tables() {
     const auto& faces = lattice_.faces();
     const auto& vertices = lattice_.vertices();
@@ -204,6 +222,7 @@ class DenseBarycentricCodec final : public Codec {
   double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
+  DecodeCache cache_;  // every code's float decode, for 2^16 codes or fewer (decode_cache.hpp)
 };
 
 }  // namespace

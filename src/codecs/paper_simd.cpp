@@ -308,7 +308,8 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
 // overlapping ones); on AVX2 the same with 8 codes and 24 floats. Elsewhere,
 // and for invalid codes, the caller's scalar copy loop.
 std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const std::uint32_t* codes,
-                                  std::size_t count, float* xyz, std::uint32_t* deferred, bool stream) {
+                                  std::size_t count, float* xyz, std::uint32_t* deferred, bool stream,
+                                  bool nan_invalid) {
   std::size_t i = 0, k = 0;
 #if HWY_TARGET <= HWY_AVX3
   stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
@@ -343,6 +344,14 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
         v = m == 1 ? _mm512_insertf32x4(v, e, 1) : m == 2 ? _mm512_insertf32x4(v, e, 2) : _mm512_insertf32x4(v, e, 3);
       }
       g[q] = v;
+    }
+    if (nan_invalid) {  // an entry's x, lanes 0, 4, 8 and 12
+      __mmask16 nan = 0;
+      for (int q = 0; q < 4; ++q) nan |= _mm512_cmp_ps_mask(g[q], g[q], _CMP_UNORD_Q);
+      if (nan & 0x1111) {
+        for (std::size_t l = 0; l < 16; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
+        continue;
+      }
     }
     const __m512 o0 = _mm512_permutex2var_ps(g[0], i0, g[1]), o1 = _mm512_permutex2var_ps(g[1], i1, g[2]),
                  o2 = _mm512_permutex2var_ps(g[2], i2, g[3]);
@@ -382,6 +391,14 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
     for (int q = 0; q < 4; ++q)
       g[q] = _mm256_insertf128_ps(_mm256_castps128_ps256(_mm_loadu_ps(table + 3 * std::size_t{codes[i + 2 * q]})),
                                   _mm_loadu_ps(table + 3 * std::size_t{codes[i + 2 * q + 1]}), 1);
+    if (nan_invalid) {  // an entry's x, lanes 0 and 4
+      __m256 nan = _mm256_cmp_ps(g[0], g[0], _CMP_UNORD_Q);
+      for (int q = 1; q < 4; ++q) nan = _mm256_or_ps(nan, _mm256_cmp_ps(g[q], g[q], _CMP_UNORD_Q));
+      if (_mm256_movemask_ps(nan) & 0x11) {
+        for (std::size_t l = 0; l < 8; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
+        continue;
+      }
+    }
     const __m256 o0 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[0], a0), _mm256_permutevar8x32_ps(g[1], b0), 0xC0);
     const __m256 o1 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[1], a1), _mm256_permutevar8x32_ps(g[2], b1), 0xF0);
     const __m256 o2 = _mm256_blend_ps(_mm256_permutevar8x32_ps(g[2], a2), _mm256_permutevar8x32_ps(g[3], b2), 0xFC);
@@ -393,7 +410,7 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
   }
   if (stream) hwy::FlushStream();
 #endif
-  (void)table, (void)size, (void)codes, (void)count, (void)xyz, (void)deferred, (void)stream;
+  (void)table, (void)size, (void)codes, (void)count, (void)xyz, (void)deferred, (void)stream, (void)nan_invalid;
   return i << 32 | k;  // items done, and deferred among them
 }
 
@@ -962,31 +979,44 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;
 // only the last normal copies 12 bytes, so nothing beyond xyz[3 count] is
 // written. Bound by memory, not arithmetic; the same on every target.
-std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
-                          float* xyz, std::uint32_t* deferred, bool stream) {
+// kNanInvalid: an entry whose x is NaN is deferred as well (its copy is
+// left for the caller to overwrite).
+template <bool kNanInvalid>
+std::size_t LookupDecode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
+                         float* xyz, std::uint32_t* deferred, bool stream) {
   if (count == 0) return 0;
-  const std::size_t wide = HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(table, size, codes, count, xyz, deferred, stream);
+  const std::size_t wide =
+      HWY_DYNAMIC_DISPATCH(SubdivisionDecodeWide)(table, size, codes, count, xyz, deferred, stream, kNanInvalid);
   std::size_t k = wide & 0xFFFFFFFFu;
   // Table entries are fetched a distance ahead: at 16 bits the table (1 MB)
   // misses L1 and L2 on random codes, and a miss waited for costs more than
   // the copy.
   constexpr std::size_t kAhead = 128;
+  const auto copy = [&](std::size_t i, std::size_t bytes) {
+    const std::uint32_t c = codes[i];
+    float e[4];
+    if (c < size) std::memcpy(e, table + 3 * std::size_t{c}, sizeof e);
+    if (c < size && !(kNanInvalid && std::isnan(e[0]))) std::memcpy(xyz + 3 * i, e, bytes);
+    else deferred[k++] = static_cast<std::uint32_t>(i);
+  };
   for (std::size_t i = wide >> 32; i + 1 < count; ++i) {
     if (i + kAhead < count && codes[i + kAhead] < size) hwy::Prefetch(table + 3 * std::size_t{codes[i + kAhead]});
-    const std::uint32_t c = codes[i];
-    if (c < size) std::memcpy(xyz + 3 * i, table + 3 * std::size_t{c}, 4 * sizeof(float));
-    else deferred[k++] = static_cast<std::uint32_t>(i);
+    copy(i, 4 * sizeof(float));
   }
-  if (wide >> 32 == count) return k;
-  const std::uint32_t c = codes[count - 1];
-  if (c < size) std::memcpy(xyz + 3 * (count - 1), table + 3 * std::size_t{c}, 3 * sizeof(float));
-  else deferred[k++] = static_cast<std::uint32_t>(count - 1);
+  if (wide >> 32 != count) copy(count - 1, 3 * sizeof(float));
   return k;
+}
+std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
+                          float* xyz, std::uint32_t* deferred, bool stream, bool nan_invalid) {
+  return nan_invalid ? LookupDecode<true>(table, size, codes, count, xyz, deferred, stream)
+                     : LookupDecode<false>(table, size, codes, count, xyz, deferred, stream);
 }
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred, bool stream) {
   return HWY_DYNAMIC_DISPATCH(BarycentricDecode)(t, codes, count, xyz, deferred, stream);
 }
+
+bool barycentric_decode_by_table() { return HWY_DYNAMIC_DISPATCH(Target)() > HWY_AVX3; }
 
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                          std::uint32_t* deferred, bool stream) {

@@ -118,13 +118,19 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
 // aligned (fenced before returning, so that the output is visible to other
 // threads as usual).
 // The lookup decode: table entry `code` (see lookup_table) for codes below
-// `size`, the rest deferred.
+// `size`, the rest deferred; with `nan_invalid`, also the codes whose entry
+// has a NaN x (a table with holes: decode_cache.hpp).
 std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uint32_t* codes, std::size_t count,
-                          float* xyz, std::uint32_t* deferred, bool stream);
+                          float* xyz, std::uint32_t* deferred, bool stream, bool nan_invalid = false);
 std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                std::uint32_t* deferred, bool stream);
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                          std::uint32_t* deferred, bool stream);
+// Whether the target in use decodes barycentric codes faster through a
+// table of them (decode_cache.hpp) than by barycentric_decode: every target
+// below AVX-512, whose two-table permutes fetch the corners of up to 64
+// faces in registers (docs/performance.md).
+bool barycentric_decode_by_table();
 
 // For tests and benchmarks: the targets this binary holds that this CPU runs,
 // their names, and forcing one (0: back to the best).
@@ -268,13 +274,14 @@ inline HugePageVector<float> lookup_table(const std::vector<Vec3>& directions) {
 }
 
 // decode_strided of a codec whose decode is one table lookup.
+// nan_invalid: as lookup_decode's.
 inline void lookup_decode_blocks(const Codec& codec, const HugePageVector<float>& table, const std::uint32_t* in,
                                  std::size_t count, std::byte* out, std::size_t stride, DecodeReport& report,
-                                 bool streaming) {
+                                 bool streaming, bool nan_invalid = false) {
   const auto size = static_cast<std::uint32_t>(table.size() / 3);
   decode_blocks(codec, in, count, out, stride, report, streaming,
                 [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {
-                  return lookup_decode(table.data(), size, codes, n, xyz, deferred, stream);
+                  return lookup_decode(table.data(), size, codes, n, xyz, deferred, stream, nan_invalid);
                 });
 }
 

@@ -1,0 +1,56 @@
+// A batch decoder's table of every code's float decode, for the lattice
+// codecs (barycentric, dense-barycentric) at small budgets, where one
+// lookup in a table of at most 2^16 entries (786 KB) is faster than the
+// float arithmetic of decode_valid: on Zen 3 (AVX2), whose kernels fetch
+// each lane's face corners as rows, the barycentric decode at 16 bits went
+// from 0.66x to about meshoptimizer's speed, and the dense-barycentric
+// decode, whose codes also take divisions and a rank, from 0.3x
+// (docs/performance.md has the measurements). The table is made by the
+// codec's own batch decode, so its floats are decode_valid's bit for bit
+// (tests/test_simd.cpp compares every target's kernel with the reference,
+// and every code through the table), and the codes themselves still need no
+// table: this is a cache, built once per codec, on the first batch large
+// enough to pay for it, and freed with the codec.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <mutex>
+#include <numeric>
+#include <vector>
+
+#include "codecs/paper_simd.hpp"
+
+namespace normpack {
+
+// The largest code space cached (the table is 12 bytes a code), and the
+// least batch that builds or reads the cache: filling it costs about as
+// much as decoding 2^16 codes by the kernels, a fraction of a millisecond,
+// and smaller batches keep the arithmetic, which needs no memory.
+constexpr std::size_t kDecodeCacheMaxCodes = std::size_t{1} << 16;
+constexpr std::size_t kDecodeCacheMinBatch = std::size_t{1} << 12;
+
+class DecodeCache {
+ public:
+  // The table of codes [0, size) in lookup_decode's layout, made on the
+  // first call by fill(codes, n, out): the codec's float batch decode of
+  // every code into contiguous float3, and a NaN x where a code below
+  // `size` is invalid (read with lookup_decode's nan_invalid, which defers
+  // it). Thread-safe: concurrent first calls wait for one fill.
+  template <class Fill>
+  const HugePageVector<float>& table(std::size_t size, Fill fill) const {
+    std::call_once(filled_, [&] {
+      std::vector<std::uint32_t> codes(size);
+      std::iota(codes.begin(), codes.end(), std::uint32_t{0});
+      table_.assign(3 * size + 1, 0.0f);
+      fill(codes.data(), size, table_.data());
+    });
+    return table_;
+  }
+
+ private:
+  mutable std::once_flag filled_;
+  mutable HugePageVector<float> table_;
+};
+
+}  // namespace normpack
