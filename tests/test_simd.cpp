@@ -16,6 +16,7 @@
 
 #include "codecs/decode_cache.hpp"
 #include "codecs/find_face.hpp"
+#include "codecs/nearest_grid.hpp"
 #include "codecs/octahedral_simd.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
@@ -243,6 +244,60 @@ TEST_P(SimdTargets, EveryTargetMatchesTheScalarReferenceBitForBit) {
         ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].z), std::bit_cast<std::uint32_t>(ref_out[i].z)) << how << " code " << codes[i];
       }
     }
+  }
+}
+
+// The barycentric batch encoder's nearest grid (barycentric_codec.cpp,
+// nearest_grid.hpp's encode_labelled), which a codec builds once it has
+// batch-encoded kLabelledGridAfter normals, where Theorem 3 holds: on that
+// many random normals, then on the near-ties of every lattice triangle (its
+// circumcentre, equidistant from its three points, and its edges'
+// midpoints, exactly and a few ulps off), every target and the threaded
+// path give the scalar reference's codes.
+TEST(BarycentricNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
+  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "covering-34", 12}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    ASSERT_TRUE(codec->encodes_nearest()) << label(c);  // else the grid is never used and this tests nothing
+    std::mt19937_64 rng(c.bits);
+    set_batch_threads(1);
+    std::vector<Float3> warm(kLabelledGridAfter);
+    for (Float3& f : warm) f = to_float3(random_unit(rng));
+    std::vector<std::uint32_t> warm_out(warm.size());
+    ASSERT_TRUE(codec->encode(warm, warm_out).ok());
+    for (std::size_t i = 0; i < warm.size(); i += 13)
+      ASSERT_EQ(warm_out[i], *codec->encode(warm[i])) << label(c) << " random input " << i;
+
+    std::vector<Float3> in;
+    const std::uint32_t cb = (c.bits - 6) / 2, d = (1u << cb) - 1;  // covering-34: 64 faces, 6 bits
+    const auto point = [&](std::uint32_t f, std::uint32_t i, std::uint32_t j) {
+      return codec->direction(f << 2 * cb | i << cb | j);
+    };
+    const auto ties = [&](Vec3 a, Vec3 b, Vec3 q) {
+      for (const Vec3 v : {face_normal(a, b, q), normalized(a + b), normalized(b + q), normalized(a + q)}) {
+        in.push_back(to_float3(v));
+        in.push_back(jiggle(v, rng));
+      }
+    };
+    for (std::uint32_t f = 0; f < 64; ++f)
+      for (std::uint32_t i = 0; i < d; ++i)
+        for (std::uint32_t j = 0; i + j < d; ++j) {
+          ties(point(f, i, j), point(f, i + 1, j), point(f, i, j + 1));
+          if (i + j + 1 < d) ties(point(f, i + 1, j), point(f, i, j + 1), point(f, i + 1, j + 1));
+        }
+    const Reference ref = reference_encode(*codec, in);
+    for (const std::int64_t target : simd::compiled_targets()) {
+      simd::force_target(target);
+      std::vector<std::uint32_t> out(in.size(), 7);
+      expect_same_report(codec->encode(in, out), ref.report, label(c));
+      for (std::size_t i = 0; i < in.size(); ++i)
+        ASSERT_EQ(out[i], ref.codes[i]) << label(c) << " on " << simd::target_name(target) << " input " << i << " ("
+                                        << in[i].x << ", " << in[i].y << ", " << in[i].z << ")";
+    }
+    simd::force_target(0);
+    set_batch_threads(0);
+    std::vector<std::uint32_t> threaded(in.size(), 7);
+    expect_same_report(codec->encode(in, threaded), ref.report, label(c) + " threaded");
+    EXPECT_EQ(threaded, ref.codes) << label(c) << " threaded";
   }
 }
 

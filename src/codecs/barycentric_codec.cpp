@@ -21,9 +21,13 @@
 // - Among the 1 to 3 lattice points of the lattice triangle, the nearest by
 //   squared chord |n - p|^2 in double (dot products lose half the digits
 //   near cos = 1, where the 24- and 32-bit lattices live).
+// - Batches at 16 bits and below, once the codec has encoded 2^22 normals
+//   and where Theorem 3 holds, by the nearest grid of every lattice point
+//   (nearest_grid.hpp), which returns the same codes (see kNearestSlack).
 // encode_unit and direction are the scalar references of the SIMD kernels
 // (paper_simd.cpp), which repeat their operations in the same order.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -36,6 +40,7 @@
 #include "codecs/decode_cache.hpp"
 #include "codecs/factories.hpp"
 #include "codecs/find_face.hpp"
+#include "codecs/nearest_grid.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
@@ -43,6 +48,29 @@
 
 namespace normpack {
 namespace {
+
+// The nearest grid (nearest_grid.hpp) as the batch encoder, at 16 bits and
+// below, where it is certified that the reference encodes nearest: on Zen
+// 3 it encodes covering-34 at 16 bits 1.7x as fast as the float filter
+// (docs/performance.md). Why it gives the reference's codes: under Theorem
+// 3 (encodes_nearest(): the refinement convex, every refined face acute)
+// Algorithm 4 in exact arithmetic returns the nearest lattice point. The
+// reference rounds its unit vector, FIND_FACE's plane tests, the scaled
+// weights' floors (d < 2^8 here) and its squared chords, each within 1e-13
+// of exact, so the lattice triangle (or point) whose points it compares
+// holds a direction n' within 1e-12 of the input n: a rounding that
+// crosses a boundary lands in a triangle sharing it, whose shared edge or
+// vertex holds the points nearest there. Its candidates so include the
+// point nearest n', which, when the point p nearest n beats every other by
+// more than kNearestSlack in squared chord, is p (moving n by e moves a
+// squared chord by at most 2e |n - q| + e^2 < 5e); and p wins the
+// reference's double comparison (off by 3e-15). The grid's kernel keeps a
+// lane only when its nearest beats the second by the float error plus that
+// slack (ClearlyNearer), over cell lists that hold every vertex that can be
+// nearest in the cell, so each kept lane's point is p and its label p's
+// canonical code; the other lanes go to the reference.
+constexpr unsigned kNearestGridMaxBits = 16;
+constexpr float kNearestSlack = 0x1p-30f;
 
 class BarycentricCodec final : public Codec {
  public:
@@ -167,6 +195,12 @@ class BarycentricCodec final : public Codec {
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
+    if (nearest_ && encodes_nearest() &&
+        batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter) {
+      nearest_->encode_labelled(in, stride, count, out, report, [&](Vec3 u) { return encode_unit(u); },
+                                kNearestSlack);
+      return;
+    }
     simd::encode_blocks(
         in, stride, count, out, report,
         [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
@@ -244,6 +278,27 @@ class BarycentricCodec final : public Codec {
     }
     kernel_.emplace(locator_, faces_, weights_, owner_map_, layout_.coord_bits, layout_.d);
     float_allowance_ = simd::float_lattice_allowance(kernel_->plane_distance());
+    if (bits() <= kNearestGridMaxBits) build_lattice_points();
+  }
+
+  // Every distinct lattice point, by its canonical code, for the nearest
+  // grid.
+  void build_lattice_points() {
+    const std::uint32_t d = layout_.d, c = layout_.coord_bits;
+    for (std::uint32_t f = 0; f < faces_.size(); ++f)
+      for (std::uint32_t i = 0; i <= d; ++i)
+        for (std::uint32_t j = 0; i + j <= d; ++j) {
+          const std::int64_t w[3] = {i, j, d - i - j};
+          const std::uint32_t code = canonical_code(f, w);
+          if (code == (f << 2 * c | i << c | j)) lattice_codes_.push_back(code);
+        }
+    if (lattice_codes_.size() != unique_normals()) throw std::logic_error("barycentric: canonical codes miscounted");
+    for (const std::uint32_t code : lattice_codes_) lattice_points_.push_back(direction(code));
+    lattice_floats_ = simd::lookup_table(lattice_points_);
+    nearest_.emplace(
+        lattice_points_, lattice_floats_,
+        [this] { return NearestVertexGrid::Source{error_bound(), bucketed_near_query(lattice_points_)}; },
+        &lattice_codes_);
   }
 
   const Certificate& certificate() const {
@@ -264,6 +319,13 @@ class BarycentricCodec final : public Codec {
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
   DecodeCache cache_;  // every code's float decode, at 16 bits and below (decode_cache.hpp)
+  // At 16 bits and below: every distinct lattice point (its direction, as
+  // floats, its canonical code), and the nearest grid over them.
+  std::vector<Vec3> lattice_points_;
+  HugePageVector<float> lattice_floats_;
+  std::vector<std::uint32_t> lattice_codes_;
+  std::optional<NearestVertexGrid> nearest_;
+  mutable std::atomic<std::uint64_t> batch_encoded_{0};  // normals batch-encoded so far (kLabelledGridAfter)
 };
 
 }  // namespace

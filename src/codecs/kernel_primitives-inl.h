@@ -100,12 +100,15 @@ HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
 // which the delta terms cover many times over. The default, 16u, is the
 // paper kernels' (the unit vector 8u per component, the float vertex u,
 // the subtraction u |n - v|; as vectors, with room); each caller with
-// another derives its own.
-HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff) {
+// another derives its own. `slack`: how much the exact squared chords must
+// differ by beyond that (a caller whose reference decides otherwise than
+// by comparing these two chords needs more: NearestVertexGrid's labelled
+// batches).
+HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff, float slack = 1e-14f) {
   const DF32 df;
   const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),
                                     hn::Mul(hn::Set(df, 4 * kUnitRoundoff), hn::Add(b, s))),
-                            hn::Set(df, 6 * delta * delta + 1e-14f));
+                            hn::Set(df, 6 * delta * delta + slack));
   return hn::Gt(hn::Sub(s, b), margin);
 }
 

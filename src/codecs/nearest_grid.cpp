@@ -225,8 +225,8 @@ CellLists build_nearest_lists(const CubeGrid& grid, const std::vector<Vec3>& ver
 }  // namespace
 
 NearestVertexGrid::NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
-                                     std::function<Source()> source)
-    : vertices_(vertices), floats_(floats), source_(std::move(source)) {}
+                                     std::function<Source()> source, const std::vector<std::uint32_t>* labels)
+    : vertices_(vertices), floats_(floats), source_(std::move(source)), labels_(labels) {}
 
 const CellLists& NearestVertexGrid::lists() const {
   std::call_once(built_, [&] { build(); });
@@ -266,10 +266,12 @@ void NearestVertexGrid::build() const {
       line[0] = std::numeric_limits<float>::quiet_NaN();
       continue;
     }
+    // Labelled grids keep the labels in the slots, so that their kernel
+    // writes them directly (and encode_batch is not offered: see there).
     for (std::uint32_t s = 0; s < e - b; ++s) {
-      const std::uint32_t v = lists_.items[b + s];
+      const std::uint32_t v = lists_.items[b + s], label = labels_ ? (*labels_)[v] : v;
       std::memcpy(line + 4 * s, &floats_[3 * std::size_t{v}], 3 * sizeof(float));
-      std::memcpy(line + 4 * s + 3, &v, sizeof v);
+      std::memcpy(line + 4 * s + 3, &label, sizeof label);
     }
   }
 }
@@ -283,6 +285,25 @@ void NearestVertexGrid::encode_batch(const std::byte* in, std::size_t stride, st
         return simd::subdivision_encode(t, xyz, n, o, deferred);
       },
       [&](Vec3 u) { return nearest(u); });
+}
+
+void NearestVertexGrid::encode_labelled(const std::byte* in, std::size_t stride, std::size_t count,
+                                        std::uint32_t* out, EncodeReport& report,
+                                        const std::function<std::uint32_t(Vec3)>& exact, float slack) const {
+  simd::SubdivisionTables t = tables();
+  t.tie_slack = slack;
+  simd::encode_blocks(
+      in, stride, count, out, report,
+      [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+        const std::size_t k = simd::subdivision_encode(t, xyz, n, o, deferred);
+        if (!t.slots)  // the list kernel gives vertex indices
+          for (std::size_t i = 0, s = 0; i < n; ++i) {
+            if (s < k && deferred[s] == i) ++s;
+            else o[i] = (*labels_)[o[i]];
+          }
+        return k;
+      },
+      exact);
 }
 
 simd::SubdivisionTables NearestVertexGrid::tables() const {

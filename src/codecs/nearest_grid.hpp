@@ -54,17 +54,28 @@ class NearestVertexGrid {
 
   // `vertices` (unit) and `floats` (simd::lookup_table(vertices)) must
   // outlive the grid, unmoved, and be filled before its first use.
+  // `labels`, when given (one per vertex, outliving the grid like them):
+  // what encode_labelled writes for each vertex.
   NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
-                    std::function<Source()> source);
+                    std::function<Source()> source, const std::vector<std::uint32_t>* labels = nullptr);
 
   // The nearest vertex of unit n, as above.
   std::uint32_t nearest(Vec3 n) const;
 
   // nearest() of each of `count` float triples `stride` bytes apart, by the
   // SIMD kernel and nearest() for what it defers: a codec's encode_strided
-  // when its encode_unit is nearest().
+  // when its encode_unit is nearest(). Unlabelled grids only.
   void encode_batch(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                     EncodeReport& report) const;
+
+  // For a codec whose encode_unit is not nearest() but returns the label
+  // of the nearest vertex whenever that vertex is nearer than every other
+  // by more than `slack` in exact squared chord (the barycentric codec
+  // under Theorem 3): the kernel's lanes whose nearest clears the float
+  // error by `slack` get their vertex's label, and the rest exact(unit).
+  // Needs labels.
+  void encode_labelled(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
+                       EncodeReport& report, const std::function<std::uint32_t(Vec3)>& exact, float slack) const;
 
  private:
   const CellLists& lists() const;
@@ -74,11 +85,20 @@ class NearestVertexGrid {
   const std::vector<Vec3>& vertices_;
   const HugePageVector<float>& floats_;
   std::function<Source()> source_;
+  const std::vector<std::uint32_t>* labels_;  // or null
   mutable CubeGrid grid_{1};  // sized by build()
   mutable std::once_flag built_;
   mutable CellLists lists_;
   mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
 };
+
+// A codec whose batch encoder could use a labelled grid (encode_labelled)
+// builds it once it has batch-encoded this many normals its own way: about
+// as long as the build takes (for the barycentric codec at 16 bits on
+// covering-34, 0.1 s and 13 MB on Zen 3), so that a codec that encodes
+// little never pays for it, and one that encodes much pays at most twice
+// what it needed.
+constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
 
 // A NearQuery for any vertex set: the vertices bucketed by the cells of a
 // coarse cube-map grid, and every bucket whose cap reaches the query's

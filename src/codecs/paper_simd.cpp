@@ -248,7 +248,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
           best = hn::IfThenElse(better, d2, best);
           code = hn::IfThenElse(hn::RebindMask(di, better), hn::BitCast(di, slot[4 * c + 3]), code);
         }
-        defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
+        defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, 16 * kUnitRoundoff, t.tie_slack)));
         hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
         k = Defer(df, defer, i + a, deferred, k);
       }
@@ -292,7 +292,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
         best = hn::IfThenElse(better, d2, best);
         code = hn::IfThenElse(hn::RebindMask(di, better), v, code);
       }
-      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second)));
+      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, 16 * kUnitRoundoff, t.tie_slack)));
       hn::StoreU(code, di, reinterpret_cast<std::int32_t*>(out + i + a));
       k = Defer(df, defer, i + a, deferred, k);
     }

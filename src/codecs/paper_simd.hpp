@@ -39,6 +39,9 @@ struct SubdivisionTables {
   // nearest); a cell whose list does not fit has NaN for slot 0's x and its
   // lanes go to the reference.
   const float* slots = nullptr;
+  // What the exact squared chords of the nearest and the second must differ
+  // by, beyond the float error, for a lane to be kept (ClearlyNearer's slack).
+  float tie_slack = 1e-14f;
 };
 constexpr int kSlots = 4;
 // Finest barycentric lattice the float encode filter takes (beyond, its
