@@ -21,6 +21,7 @@
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/codec.hpp"
+#include "normpack/dense.hpp"
 #include "normpack/refine.hpp"
 #include "test_support.hpp"
 
@@ -247,17 +248,29 @@ TEST_P(SimdTargets, EveryTargetMatchesTheScalarReferenceBitForBit) {
   }
 }
 
-// The barycentric batch encoder's nearest grid (barycentric_codec.cpp,
-// nearest_grid.hpp's encode_labelled), which a codec builds once it has
+// The lattice codecs' batch encoders by the nearest grid (nearest_grid.hpp,
+// encode_labelled, kLatticeTieSlack), which a codec builds once it has
 // batch-encoded kLabelledGridAfter normals, where Theorem 3 holds: on that
 // many random normals, then on the near-ties of every lattice triangle (its
 // circumcentre, equidistant from its three points, and its edges'
 // midpoints, exactly and a few ulps off), every target and the threaded
 // path give the scalar reference's codes.
-TEST(BarycentricNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
-  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "covering-34", 12}}) {
+TEST(LatticeNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
+  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "covering-34", 12},
+                         Config{"barycentric", "octahedron", 16}, Config{"dense-barycentric", "lattice-115", 16},
+                         Config{"dense-barycentric", "octahedron", 9}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     ASSERT_TRUE(codec->encodes_nearest()) << label(c);  // else the grid is never used and this tests nothing
+    const std::vector<CanonicalFace> faces = canonical_faces(make_polyhedron(c.base));
+    const auto F = static_cast<std::uint32_t>(faces.size());
+    std::uint32_t d = 0;
+    if (c.method == "barycentric") {
+      unsigned face_bits = 0;
+      while ((1u << face_bits) < F) ++face_bits;
+      d = (1u << (c.bits - face_bits) / 2) - 1;
+    } else {
+      d = *dense_frequency_for_bits(F, c.bits);
+    }
     std::mt19937_64 rng(c.bits);
     set_batch_threads(1);
     std::vector<Float3> warm(kLabelledGridAfter);
@@ -268,9 +281,8 @@ TEST(BarycentricNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
       ASSERT_EQ(warm_out[i], *codec->encode(warm[i])) << label(c) << " random input " << i;
 
     std::vector<Float3> in;
-    const std::uint32_t cb = (c.bits - 6) / 2, d = (1u << cb) - 1;  // covering-34: 64 faces, 6 bits
     const auto point = [&](std::uint32_t f, std::uint32_t i, std::uint32_t j) {
-      return codec->direction(f << 2 * cb | i << cb | j);
+      return barycentric_point(faces[f], i, j, d - i - j);
     };
     const auto ties = [&](Vec3 a, Vec3 b, Vec3 q) {
       for (const Vec3 v : {face_normal(a, b, q), normalized(a + b), normalized(b + q), normalized(a + q)}) {
@@ -278,7 +290,7 @@ TEST(BarycentricNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
         in.push_back(jiggle(v, rng));
       }
     };
-    for (std::uint32_t f = 0; f < 64; ++f)
+    for (std::uint32_t f = 0; f < F; ++f)
       for (std::uint32_t i = 0; i < d; ++i)
         for (std::uint32_t j = 0; i + j < d; ++j) {
           ties(point(f, i, j), point(f, i + 1, j), point(f, i, j + 1));

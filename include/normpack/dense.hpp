@@ -3,8 +3,9 @@
 // the F d^2 / 2 + 2 codes is a distinct direction and any d that fits the
 // budget is allowed (the paper's layout needs d = 2^c - 1 and leaves codes
 // unused). Encoding and decoding are table-free and O(1) after FIND_FACE
-// (at 16 bits and below, batch decodes read a cache of every code's decode:
-// see Codec's batch calls).
+// (at 16 bits and below, batch decodes read a cache of every code's decode,
+// and a codec that has batch-encoded many normals encodes by a grid: see
+// Codec's batch calls).
 //
 // Numbering (the code; specified for other decoders in docs/codes.md,
 // section "Dense barycentric codes"), with V0 = F/2 + 2 base vertices and

@@ -23,7 +23,7 @@
 //   near cos = 1, where the 24- and 32-bit lattices live).
 // - Batches at 16 bits and below, once the codec has encoded 2^22 normals
 //   and where Theorem 3 holds, by the nearest grid of every lattice point
-//   (nearest_grid.hpp), which returns the same codes (see kNearestSlack).
+//   (nearest_grid.hpp), which returns the same codes (see kLatticeTieSlack).
 // encode_unit and direction are the scalar references of the SIMD kernels
 // (paper_simd.cpp), which repeat their operations in the same order.
 #include <algorithm>
@@ -51,26 +51,9 @@ namespace {
 
 // The nearest grid (nearest_grid.hpp) as the batch encoder, at 16 bits and
 // below, where it is certified that the reference encodes nearest: on Zen
-// 3 it encodes covering-34 at 16 bits 1.7x as fast as the float filter
-// (docs/performance.md). Why it gives the reference's codes: under Theorem
-// 3 (encodes_nearest(): the refinement convex, every refined face acute)
-// Algorithm 4 in exact arithmetic returns the nearest lattice point. The
-// reference rounds its unit vector, FIND_FACE's plane tests, the scaled
-// weights' floors (d < 2^8 here) and its squared chords, each within 1e-13
-// of exact, so the lattice triangle (or point) whose points it compares
-// holds a direction n' within 1e-12 of the input n: a rounding that
-// crosses a boundary lands in a triangle sharing it, whose shared edge or
-// vertex holds the points nearest there. Its candidates so include the
-// point nearest n', which, when the point p nearest n beats every other by
-// more than kNearestSlack in squared chord, is p (moving n by e moves a
-// squared chord by at most 2e |n - q| + e^2 < 5e); and p wins the
-// reference's double comparison (off by 3e-15). The grid's kernel keeps a
-// lane only when its nearest beats the second by the float error plus that
-// slack (ClearlyNearer), over cell lists that hold every vertex that can be
-// nearest in the cell, so each kept lane's point is p and its label p's
-// canonical code; the other lanes go to the reference.
+// 3 it encodes covering-34 at 16 bits twice as fast as the float filter
+// (docs/performance.md); it gives the reference's codes (kLatticeTieSlack).
 constexpr unsigned kNearestGridMaxBits = 16;
-constexpr float kNearestSlack = 0x1p-30f;
 
 class BarycentricCodec final : public Codec {
  public:
@@ -198,7 +181,7 @@ class BarycentricCodec final : public Codec {
     if (nearest_ && encodes_nearest() &&
         batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter) {
       nearest_->encode_labelled(in, stride, count, out, report, [&](Vec3 u) { return encode_unit(u); },
-                                kNearestSlack);
+                                kLatticeTieSlack);
       return;
     }
     simd::encode_blocks(
@@ -278,12 +261,19 @@ class BarycentricCodec final : public Codec {
     }
     kernel_.emplace(locator_, faces_, weights_, owner_map_, layout_.coord_bits, layout_.d);
     float_allowance_ = simd::float_lattice_allowance(kernel_->plane_distance());
-    if (bits() <= kNearestGridMaxBits) build_lattice_points();
+    if (bits() <= kNearestGridMaxBits)
+      nearest_.emplace(
+          lattice_points_, lattice_floats_,
+          [this] {
+            build_lattice_points();
+            return NearestVertexGrid::Source{error_bound(), bucketed_near_query(lattice_points_)};
+          },
+          &lattice_codes_);
   }
 
   // Every distinct lattice point, by its canonical code, for the nearest
-  // grid.
-  void build_lattice_points() {
+  // grid (on its first use).
+  void build_lattice_points() const {
     const std::uint32_t d = layout_.d, c = layout_.coord_bits;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
       for (std::uint32_t i = 0; i <= d; ++i)
@@ -295,10 +285,6 @@ class BarycentricCodec final : public Codec {
     if (lattice_codes_.size() != unique_normals()) throw std::logic_error("barycentric: canonical codes miscounted");
     for (const std::uint32_t code : lattice_codes_) lattice_points_.push_back(direction(code));
     lattice_floats_ = simd::lookup_table(lattice_points_);
-    nearest_.emplace(
-        lattice_points_, lattice_floats_,
-        [this] { return NearestVertexGrid::Source{error_bound(), bucketed_near_query(lattice_points_)}; },
-        &lattice_codes_);
   }
 
   const Certificate& certificate() const {
@@ -321,9 +307,9 @@ class BarycentricCodec final : public Codec {
   DecodeCache cache_;  // every code's float decode, at 16 bits and below (decode_cache.hpp)
   // At 16 bits and below: every distinct lattice point (its direction, as
   // floats, its canonical code), and the nearest grid over them.
-  std::vector<Vec3> lattice_points_;
-  HugePageVector<float> lattice_floats_;
-  std::vector<std::uint32_t> lattice_codes_;
+  mutable std::vector<Vec3> lattice_points_;
+  mutable HugePageVector<float> lattice_floats_;
+  mutable std::vector<std::uint32_t> lattice_codes_;
   std::optional<NearestVertexGrid> nearest_;
   mutable std::atomic<std::uint64_t> batch_encoded_{0};  // normals batch-encoded so far (kLabelledGridAfter)
 };

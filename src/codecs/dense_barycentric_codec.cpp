@@ -13,6 +13,7 @@
 // a base vertex or an edge point is computed by the same expression from a
 // face whose other weights are zero, and adding a zero product changes no bit.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -24,6 +25,7 @@
 #include "codecs/barycentric_kernel_data.hpp"
 #include "codecs/decode_cache.hpp"
 #include "codecs/dense_lattice.hpp"
+#include "codecs/nearest_grid.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
@@ -64,6 +66,12 @@ class DenseBarycentricCodec final : public Codec {
         base_(std::move(base)),
         lattice_(base_, d) {
     build_decode_tables();
+    if (bits <= 16)
+      nearest_.emplace(points_, point_floats_, [this] {
+        for (std::uint32_t c = 0; c < unique_normals(); ++c) points_.push_back(direction(c));
+        point_floats_ = simd::lookup_table(points_);
+        return NearestVertexGrid::Source{error_bound(), bucketed_near_query(points_)};
+      });
   }
 
   double error_bound() const override { return certificate().eps_max; }
@@ -107,6 +115,15 @@ class DenseBarycentricCodec final : public Codec {
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
+    // The nearest grid (as the barycentric codec's, nearest_grid.hpp:
+    // kLatticeTieSlack), once the codec has batch-encoded kLabelledGridAfter
+    // normals; a code is its point's index, so no labels.
+    if (nearest_ && encodes_nearest() &&
+        batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter) {
+      nearest_->encode_labelled(in, stride, count, out, report, [&](Vec3 u) { return encode_unit(u); },
+                                kLatticeTieSlack);
+      return;
+    }
     if (!kernel_) return Codec::encode_strided(in, stride, count, out, report);
     simd::encode_blocks(
         in, stride, count, out, report,
@@ -223,6 +240,12 @@ class DenseBarycentricCodec final : public Codec {
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
   DecodeCache cache_;  // every code's float decode, for 2^16 codes or fewer (decode_cache.hpp)
+  // At 16 bits and below: every code's direction, as floats, and the
+  // nearest grid over them (filled on its first use).
+  mutable std::vector<Vec3> points_;
+  mutable HugePageVector<float> point_floats_;
+  std::optional<NearestVertexGrid> nearest_;
+  mutable std::atomic<std::uint64_t> batch_encoded_{0};  // normals batch-encoded so far (kLabelledGridAfter)
 };
 
 }  // namespace

@@ -248,9 +248,9 @@ std::uint32_t NearestVertexGrid::nearest(Vec3 n) const {
 
 void NearestVertexGrid::build() const {
   // Sized here, not at construction: the codec fills `vertices` after it
-  // constructs the grid.
-  grid_ = CubeGrid(nearest_grid_resolution(vertices_.size()));
+  // constructs the grid, or in `source`.
   const Source source = source_();
+  grid_ = CubeGrid(nearest_grid_resolution(vertices_.size()));
   lists_ = build_nearest_lists(grid_, vertices_, source.covering_radius + CubeGrid::kAngleMargin, source.near);
   // The slot layout when it pays: at most 64 MB, and lists longer than the
   // slots in under 1% of the cells (they defer to the reference).
@@ -296,7 +296,7 @@ void NearestVertexGrid::encode_labelled(const std::byte* in, std::size_t stride,
       in, stride, count, out, report,
       [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
         const std::size_t k = simd::subdivision_encode(t, xyz, n, o, deferred);
-        if (!t.slots)  // the list kernel gives vertex indices
+        if (!t.slots && labels_)  // the list kernel gives vertex indices
           for (std::size_t i = 0, s = 0; i < n; ++i) {
             if (s < k && deferred[s] == i) ++s;
             else o[i] = (*labels_)[o[i]];

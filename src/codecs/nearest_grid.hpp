@@ -53,7 +53,8 @@ class NearestVertexGrid {
   };
 
   // `vertices` (unit) and `floats` (simd::lookup_table(vertices)) must
-  // outlive the grid, unmoved, and be filled before its first use.
+  // outlive the grid, unmoved, and be filled before its first use (at the
+  // latest by `source`, which that use calls first).
   // `labels`, when given (one per vertex, outliving the grid like them):
   // what encode_labelled writes for each vertex.
   NearestVertexGrid(const std::vector<Vec3>& vertices, const HugePageVector<float>& floats,
@@ -73,7 +74,7 @@ class NearestVertexGrid {
   // by more than `slack` in exact squared chord (the barycentric codec
   // under Theorem 3): the kernel's lanes whose nearest clears the float
   // error by `slack` get their vertex's label, and the rest exact(unit).
-  // Needs labels.
+  // Without labels, each vertex's index is its label.
   void encode_labelled(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                        EncodeReport& report, const std::function<std::uint32_t(Vec3)>& exact, float slack) const;
 
@@ -99,6 +100,27 @@ class NearestVertexGrid {
 // little never pays for it, and one that encodes much pays at most twice
 // what it needed.
 constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
+
+// The slack of the lattice codecs' labelled grids (barycentric and
+// dense-barycentric encode, at 16 bits and below, where it is certified
+// that their reference, Algorithm 4, encodes nearest). Why the grid gives
+// the reference's codes: under Theorem 3 (the refinement convex, every
+// refined face acute) Algorithm 4 in exact arithmetic returns the nearest
+// lattice point. The reference rounds its unit vector, FIND_FACE's plane
+// tests, the scaled weights' floors (d < 2^8 at 16 bits) and its squared
+// chords, each within 1e-13 of exact, so the lattice triangle (or point)
+// whose points it compares holds a direction n' within 1e-12 of the input
+// n: a rounding that crosses a boundary lands in a triangle sharing it,
+// whose shared edge or vertex holds the points nearest there. Its
+// candidates so include the point nearest n', which, when the point p
+// nearest n beats every other by more than the slack in squared chord, is
+// p (moving n by e moves a squared chord by at most 2e |n - q| + e^2 < 5e);
+// and p wins the reference's double comparison (off by 3e-15). The grid's
+// kernel keeps a lane only when its nearest beats the second by the float
+// error plus the slack (ClearlyNearer), over cell lists that hold every
+// vertex that can be nearest in the cell, so each kept lane's point is p
+// and its label p's code; the other lanes go to the reference.
+constexpr float kLatticeTieSlack = 0x1p-30f;
 
 // A NearQuery for any vertex set: the vertices bucketed by the cells of a
 // coarse cube-map grid, and every bucket whose cap reaches the query's
