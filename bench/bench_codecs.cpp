@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "codecs/nearest_grid.hpp"
 #include "codecs/paper_simd.hpp"
 #include "normpack/codec.hpp"
 
@@ -59,6 +60,14 @@ const normpack::Codec& codec(const char* method, const char* base, unsigned bits
   for (const auto& c : cache)
     if (c->method() == method && c->base() == base && c->bits() == bits) return *c;
   cache.push_back(normpack::make_codec({method, base, bits}));
+  // The lattice codecs switch to their nearest grid once they have
+  // batch-encoded kLabelledGridAfter normals (nearest_grid.hpp); measured
+  // here after the switch, as a codec in steady use runs.
+  const std::string m = method;
+  if ((m == "barycentric" || m == "dense-barycentric") && bits <= 16) {
+    std::vector<std::uint32_t> codes(kCount);
+    for (std::uint64_t done = 0; done < normpack::kLabelledGridAfter; done += kCount) cache.back()->encode(normals(), codes);
+  }
   return *cache.back();
 }
 
