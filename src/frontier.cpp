@@ -8,6 +8,8 @@
 #include <span>
 #include <stdexcept>
 
+#include <tbb/task_arena.h>
+
 #include "normpack/catalogue.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/covering.hpp"
@@ -37,24 +39,29 @@ std::optional<CodecChoice> certified_on_demand(unsigned bits) {
   static std::map<unsigned, std::optional<CodecChoice>> cache;
   std::lock_guard<std::mutex> lock(mutex);
   if (auto it = cache.find(bits); it != cache.end()) return it->second;
-  // Certification past 26 bits takes from seconds to a minute: those budgets
-  // are left to the compiled table (and to `normpack bound`).
-  constexpr unsigned kOnDemandMaxBits = 26;
-  if (bits > kOnDemandMaxBits) return std::nullopt;
-  static const char* const kBases[] = {"covering-34", "lattice-115", "dodecahedron"};
-  std::optional<CodecChoice> best;
-  for (const char* base : kBases) {
-    if (bits > 22 && best) break;  // one candidate where certification takes a second or more
-    try {
-      const CodecSpec spec{"dense-barycentric", base, bits};
-      const double bound = make_codec(spec)->error_bound();
-      if (!best || bound < best->eps_max_rad) best = CodecChoice{spec, bound, true};
-    } catch (const std::invalid_argument&) {
-      // the base is not in this build, or the budget does not fit it
+  // Isolated: the certification's TBB loops must not hand this thread a
+  // task of its caller's, which could come back here for the lock it holds
+  // (once_isolated.hpp).
+  return tbb::this_task_arena::isolate([&]() -> std::optional<CodecChoice> {
+    // Certification past 26 bits takes from seconds to a minute: those budgets
+    // are left to the compiled table (and to `normpack bound`).
+    constexpr unsigned kOnDemandMaxBits = 26;
+    if (bits > kOnDemandMaxBits) return std::nullopt;
+    static const char* const kBases[] = {"covering-34", "lattice-115", "dodecahedron"};
+    std::optional<CodecChoice> best;
+    for (const char* base : kBases) {
+      if (bits > 22 && best) break;  // one candidate where certification takes a second or more
+      try {
+        const CodecSpec spec{"dense-barycentric", base, bits};
+        const double bound = make_codec(spec)->error_bound();
+        if (!best || bound < best->eps_max_rad) best = CodecChoice{spec, bound, true};
+      } catch (const std::invalid_argument&) {
+        // the base is not in this build, or the budget does not fit it
+      }
     }
-  }
-  cache[bits] = best;
-  return best;
+    cache[bits] = best;
+    return best;
+  });
 }
 
 }  // namespace

@@ -14,6 +14,10 @@
 #include <random>
 #include <tuple>
 
+#include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
 #include "codecs/decode_cache.hpp"
 #include "codecs/find_face.hpp"
 #include "codecs/nearest_grid.hpp"
@@ -345,6 +349,14 @@ TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
       }
       EXPECT_GT(invalid, 0u) << what;
       EXPECT_EQ(dr.invalid_count, invalid) << what;
+      // Structure of arrays, which decodes in blocks of kDecodeCacheMinBatch.
+      std::vector<float> x(codes.size()), y(codes.size()), z(codes.size());
+      const DecodeReport sr = codec->decode(codes, MutableSoaFloat3{x.data(), y.data(), z.data(), codes.size()});
+      EXPECT_EQ(sr.invalid_count, invalid) << what << ", SoA";
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        const Float3 got{x[i], y[i], z[i]};
+        ASSERT_EQ(std::memcmp(&got, &back[i], sizeof got), 0) << what << ", SoA, code " << codes[i];
+      }
     }
     simd::force_target(0);
     set_batch_threads(0);
@@ -471,6 +483,36 @@ TEST(Threads, ThreadedBatchesAndLayoutsMatchOneThread) {
 // The grid search returns the nearest vertex, checked by brute force over
 // every code, on bases whose refinements are not all acute too; and so is
 // never farther than Algorithm 3 (the face descent of the paper).
+// A codec shared by the tasks of the caller's own TBB loop, each encoding on
+// its own thread (set_batch_threads(1)), builds its lazy tables (its
+// certificate, its nearest grid) inside one of those tasks. The build's own
+// TBB loops must not hand the building thread another of them, which would
+// wait on the call_once it is inside (once_isolated.hpp): before, this hung
+// in three runs of five. The codes are the reference's too.
+TEST(Threads, LazyTablesBuiltInsideTheCallersTbbLoopDoNotDeadlock) {
+  // More threads than this machine's cores, so that tasks wait to be taken.
+  const tbb::global_control threads(tbb::global_control::max_allowed_parallelism, 16);
+  for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "covering-34", 16},
+                         Config{"barycentric", "covering-34", 16}, Config{"dense-barycentric", "lattice-115", 16},
+                         Config{"subdivision", "covering-17", 16}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    constexpr std::size_t kPer = std::size_t{1} << 17;
+    const std::size_t tasks = 2 * kLabelledGridAfter / kPer;  // the grid is built halfway
+    std::mt19937_64 rng(5);
+    std::vector<Float3> in(kPer);
+    for (Float3& f : in) f = to_float3(random_unit(rng));
+    std::vector<std::vector<std::uint32_t>> out(tasks, std::vector<std::uint32_t>(kPer));
+    set_batch_threads(1);
+    tbb::task_arena arena(16);
+    arena.execute([&] {
+      tbb::parallel_for(std::size_t{0}, tasks, [&](std::size_t t) { ASSERT_TRUE(codec->encode(in, out[t]).ok()); });
+    });
+    set_batch_threads(0);
+    for (std::size_t i = 0; i < kPer; i += 101) ASSERT_EQ(out[0][i], *codec->encode(in[i])) << label(c) << " input " << i;
+    for (std::size_t t = 1; t < tasks; ++t) ASSERT_EQ(out[t], out[0]) << label(c) << " task " << t;
+  }
+}
+
 TEST(Subdivision, GridSearchIsNearestAndNeverFartherThanAlgorithm3) {
   for (const Config c : {Config{"subdivision", "tetrahedron", 10}, Config{"subdivision", "cube", 12},
                          Config{"subdivision", "covering-17", 11}, Config{"subdivision", "octahedron", 12}}) {

@@ -1,8 +1,10 @@
 // The codec interface: unit vectors to b-bit codes and back, with a
 // certified worst-case angular error.
 //
-// Every codec is immutable after construction and safe to use from any
-// number of threads at once. Encoding and decoding never allocate.
+// Every codec is immutable after construction (apart from the tables some
+// build once, on first use: see the batch calls) and safe to use from any
+// number of threads at once. Encoding and decoding allocate nothing per
+// call beyond those tables.
 #pragma once
 
 #include <cstddef>
@@ -180,11 +182,11 @@ class Codec {
   virtual Vec3 direction(std::uint32_t code) const = 0;
 
   // ---- batches: out.size() must equal in.size() (else std::invalid_argument)
-  // Memory: the barycentric and dense-barycentric codecs at 16 bits and
-  // below keep a cache of every code's float decode (12 bytes a code, at
-  // most 786 KB), made on the first batch decode of 4096 codes or more and
-  // freed with the codec; it gives the same bits as the arithmetic, which
-  // smaller batches and decode(code) use. The same two codecs at 16 bits
+  // Memory: the barycentric (below AVX-512) and dense-barycentric codecs at
+  // 16 bits and below keep a cache of every code's float decode (12 bytes a
+  // code, at most 786 KB), made on the first batch decode of 1024 codes or
+  // more and freed with the codec; it gives the same bits as the
+  // arithmetic, which smaller batches and decode(code) use. The same two codecs at 16 bits
   // and below, where they encode nearest, build a nearest-point grid (13 MB
   // and 0.1 s for barycentric on covering-34) once they have batch-encoded
   // 2^22 normals, and encode batches by it from then on: the same codes,

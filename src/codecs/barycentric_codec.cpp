@@ -45,6 +45,7 @@
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/refine.hpp"
+#include "once_isolated.hpp"
 
 namespace normpack {
 namespace {
@@ -288,7 +289,7 @@ class BarycentricCodec final : public Codec {
   }
 
   const Certificate& certificate() const {
-    std::call_once(certified_, [&] { certificate_ = certify_barycentric(base_, layout_.d); });
+    call_once_isolated(certified_, [&] { certificate_ = certify_barycentric(base_, layout_.d); });
     return certificate_;
   }
 

@@ -26,9 +26,10 @@ namespace normpack {
 // The largest code space cached (the table is 12 bytes a code), and the
 // least batch that builds or reads the cache: filling it costs about as
 // much as decoding 2^16 codes by the kernels, a fraction of a millisecond,
-// and smaller batches keep the arithmetic, which needs no memory.
+// and smaller batches keep the arithmetic, which needs no memory. 1024: the
+// blocks in which the structure-of-arrays and snorm16 decodes go (codec.cpp).
 constexpr std::size_t kDecodeCacheMaxCodes = std::size_t{1} << 16;
-constexpr std::size_t kDecodeCacheMinBatch = std::size_t{1} << 12;
+constexpr std::size_t kDecodeCacheMinBatch = std::size_t{1} << 10;
 
 class DecodeCache {
  public:

@@ -31,6 +31,7 @@
 #include "normpack/certificate.hpp"
 #include "normpack/dense.hpp"
 #include "normpack/refine.hpp"
+#include "once_isolated.hpp"
 
 namespace normpack {
 
@@ -226,7 +227,7 @@ class DenseBarycentricCodec final : public Codec {
   }
 
   const Certificate& certificate() const {
-    std::call_once(certified_, [&] { certificate_ = certify_barycentric(base_, lattice_.d()); });
+    call_once_isolated(certified_, [&] { certificate_ = certify_barycentric(base_, lattice_.d()); });
     return certificate_;
   }
 

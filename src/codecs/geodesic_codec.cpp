@@ -25,6 +25,7 @@
 #include "codecs/paper_simd.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/dense.hpp"
+#include "once_isolated.hpp"
 
 namespace normpack {
 namespace {
@@ -123,7 +124,7 @@ class GeodesicCodec final : public Codec {
   }
 
   const Certificate& certificate() const {
-    std::call_once(certified_, [&] { certificate_ = certify_lattice(lattice_, [&](std::uint32_t c) { return table_[c]; }); });
+    call_once_isolated(certified_, [&] { certificate_ = certify_lattice(lattice_, [&](std::uint32_t c) { return table_[c]; }); });
     return certificate_;
   }
 

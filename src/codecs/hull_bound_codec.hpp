@@ -26,6 +26,7 @@
 #include "codecs/paper_simd.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/hull_certificate.hpp"
+#include "once_isolated.hpp"
 
 namespace normpack {
 
@@ -35,7 +36,7 @@ class HullBoundCodec : public Codec {
     if (bits() > kMaxHullBits)
       throw std::domain_error(name() + ": the code-set bound is computed up to " + std::to_string(kMaxHullBits) +
                               " bits");
-    std::call_once(once_, [&] { bound_ = certify_codec(*this).eps_max; });
+    call_once_isolated(once_, [&] { bound_ = certify_codec(*this).eps_max; });
     return bound_;
   }
   bool encodes_nearest() const override { return false; }
@@ -50,7 +51,7 @@ class HullBoundCodec : public Codec {
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
     if (count < kTableBatch || bits() > kMaxTableBits) return Codec::decode_strided(in, count, out, stride, report, streaming);
-    std::call_once(table_once_, [&] { build_table(); });
+    call_once_isolated(table_once_, [&] { build_table(); });
     const auto size = static_cast<std::uint32_t>(table_.size() / 3);
     simd::decode_blocks(*this, in, count, out, stride, report, streaming,
                         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool stream) {

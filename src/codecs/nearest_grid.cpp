@@ -1,5 +1,6 @@
 // NearestVertexGrid (nearest_grid.hpp): building the candidate lists.
 #include "codecs/nearest_grid.hpp"
+#include "once_isolated.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -229,7 +230,7 @@ NearestVertexGrid::NearestVertexGrid(const std::vector<Vec3>& vertices, const Hu
     : vertices_(vertices), floats_(floats), source_(std::move(source)), labels_(labels) {}
 
 const CellLists& NearestVertexGrid::lists() const {
-  std::call_once(built_, [&] { build(); });
+  call_once_isolated(built_, [&] { build(); });
   return lists_;
 }
 

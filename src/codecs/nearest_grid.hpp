@@ -108,18 +108,22 @@ constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
 // refined face acute) Algorithm 4 in exact arithmetic returns the nearest
 // lattice point. The reference rounds its unit vector, FIND_FACE's plane
 // tests, the scaled weights' floors (d < 2^8 at 16 bits) and its squared
-// chords, each within 1e-13 of exact, so the lattice triangle (or point)
-// whose points it compares holds a direction n' within 1e-12 of the input
-// n: a rounding that crosses a boundary lands in a triangle sharing it,
-// whose shared edge or vertex holds the points nearest there. Its
-// candidates so include the point nearest n', which, when the point p
-// nearest n beats every other by more than the slack in squared chord, is
-// p (moving n by e moves a squared chord by at most 2e |n - q| + e^2 < 5e);
-// and p wins the reference's double comparison (off by 3e-15). The grid's
-// kernel keeps a lane only when its nearest beats the second by the float
-// error plus the slack (ClearlyNearer), over cell lists that hold every
-// vertex that can be nearest in the cell, so each kept lane's point is p
-// and its label p's code; the other lanes go to the reference.
+// chords (double, a few units of 2^-53 each), so each of its decisions is
+// the exact one for some direction n' within e = 1e-14 of the input n: a
+// rounding that crosses a boundary lands in a triangle sharing it, whose
+// shared edge or vertex holds the points nearest there. Its candidates so
+// include the point nearest n'. Moving n by e moves the difference of two
+// squared chords |n - p|^2 - |n - q|^2 by 2 e |p - q| <= 4e, so if the point
+// p nearest n beats every other by more than 4e, p is the point nearest n'
+// and wins the reference's double comparison (off by 3e-15). The grid's
+// kernel keeps a lane only when its nearest beats every listed vertex by
+// the float error plus this slack (ClearlyNearer), far above 4e; a vertex
+// left off the cell's list loses to a listed one by 2e-12 in squared chord
+// everywhere in the cell (NearestVertexGrid's pruning margin), also above
+// 4e. So each kept lane's point is p and its label p's code; the other
+// lanes go to the reference. (The float error term is about a hundred
+// times the slack, so the tests pass with no slack at all: only this
+// argument rests on it.)
 constexpr float kLatticeTieSlack = 0x1p-30f;
 
 // A NearQuery for any vertex set: the vertices bucketed by the cells of a

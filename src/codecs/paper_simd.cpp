@@ -312,6 +312,9 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
                                   bool nan_invalid) {
   std::size_t i = 0, k = 0;
 #if HWY_TARGET <= HWY_AVX3
+  // Tables with NaN holes (the barycentric decode cache) are read below
+  // AVX-512 only; here the scalar loop would take them.
+  if (nan_invalid) count = 0;
   stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
   // Packed float p of the 48 comes from normal p / 3, component p % 3; in
   // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
@@ -344,14 +347,6 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
         v = m == 1 ? _mm512_insertf32x4(v, e, 1) : m == 2 ? _mm512_insertf32x4(v, e, 2) : _mm512_insertf32x4(v, e, 3);
       }
       g[q] = v;
-    }
-    if (nan_invalid) {  // an entry's x, lanes 0, 4, 8 and 12
-      __mmask16 nan = 0;
-      for (int q = 0; q < 4; ++q) nan |= _mm512_cmp_ps_mask(g[q], g[q], _CMP_UNORD_Q);
-      if (nan & 0x1111) {
-        for (std::size_t l = 0; l < 16; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
-        continue;
-      }
     }
     const __m512 o0 = _mm512_permutex2var_ps(g[0], i0, g[1]), o1 = _mm512_permutex2var_ps(g[1], i1, g[2]),
                  o2 = _mm512_permutex2var_ps(g[2], i2, g[3]);

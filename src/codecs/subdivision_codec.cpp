@@ -31,6 +31,7 @@
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/refine.hpp"
+#include "once_isolated.hpp"
 
 namespace normpack {
 namespace {
@@ -140,7 +141,7 @@ class SubdivisionCodec final : public Codec {
 
  private:
   const Certificate& certificate() const {
-    std::call_once(certified_, [&] { certificate_ = certify_mesh(mesh_.vertices, mesh_.faces.back()); });
+    call_once_isolated(certified_, [&] { certificate_ = certify_mesh(mesh_.vertices, mesh_.faces.back()); });
     return certificate_;
   }
 
