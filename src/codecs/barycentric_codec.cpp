@@ -273,8 +273,11 @@ class BarycentricCodec final : public Codec {
   }
 
   // Every distinct lattice point, by its canonical code, for the nearest
-  // grid (on its first use).
+  // grid (on its first use; again, from scratch, if a build threw, as
+  // bad_alloc can).
   void build_lattice_points() const {
+    lattice_codes_.clear();
+    lattice_points_.clear();
     const std::uint32_t d = layout_.d, c = layout_.coord_bits;
     for (std::uint32_t f = 0; f < faces_.size(); ++f)
       for (std::uint32_t i = 0; i <= d; ++i)

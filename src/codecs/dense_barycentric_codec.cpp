@@ -69,6 +69,7 @@ class DenseBarycentricCodec final : public Codec {
     build_decode_tables();
     if (bits <= 16)
       nearest_.emplace(points_, point_floats_, [this] {
+        points_.clear();  // from scratch if a build threw (bad_alloc)
         for (std::uint32_t c = 0; c < unique_normals(); ++c) points_.push_back(direction(c));
         point_floats_ = simd::lookup_table(points_);
         return NearestVertexGrid::Source{error_bound(), bucketed_near_query(points_)};
