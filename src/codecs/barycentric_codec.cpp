@@ -27,7 +27,6 @@
 // encode_unit and direction are the scalar references of the SIMD kernels
 // (paper_simd.cpp), which repeat their operations in the same order.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -179,8 +178,7 @@ class BarycentricCodec final : public Codec {
  protected:
   void encode_strided(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                       EncodeReport& report) const override {
-    if (nearest_ && encodes_nearest() &&
-        batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter) {
+    if (nearest_ && encodes_nearest() && nearest_->worth_building(count)) {
       nearest_->encode_labelled(in, stride, count, out, report, [&](Vec3 u) { return encode_unit(u); },
                                 kLatticeTieSlack);
       return;
@@ -315,7 +313,6 @@ class BarycentricCodec final : public Codec {
   mutable HugePageVector<float> lattice_floats_;
   mutable std::vector<std::uint32_t> lattice_codes_;
   std::optional<NearestVertexGrid> nearest_;
-  mutable std::atomic<std::uint64_t> batch_encoded_{0};  // normals batch-encoded so far (kLabelledGridAfter)
 };
 
 }  // namespace

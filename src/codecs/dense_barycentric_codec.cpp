@@ -13,7 +13,6 @@
 // a base vertex or an edge point is computed by the same expression from a
 // face whose other weights are zero, and adding a zero product changes no bit.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -120,8 +119,7 @@ class DenseBarycentricCodec final : public Codec {
     // The nearest grid (as the barycentric codec's, nearest_grid.hpp:
     // kLatticeTieSlack), once the codec has batch-encoded kLabelledGridAfter
     // normals; a code is its point's index, so no labels.
-    if (nearest_ && encodes_nearest() &&
-        batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter) {
+    if (nearest_ && encodes_nearest() && nearest_->worth_building(count)) {
       nearest_->encode_labelled(in, stride, count, out, report, [&](Vec3 u) { return encode_unit(u); },
                                 kLatticeTieSlack);
       return;
@@ -247,7 +245,6 @@ class DenseBarycentricCodec final : public Codec {
   mutable std::vector<Vec3> points_;
   mutable HugePageVector<float> point_floats_;
   std::optional<NearestVertexGrid> nearest_;
-  mutable std::atomic<std::uint64_t> batch_encoded_{0};  // normals batch-encoded so far (kLabelledGridAfter)
 };
 
 }  // namespace

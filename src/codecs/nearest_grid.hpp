@@ -27,6 +27,7 @@
 // one costs nothing, so a codec that only decodes never pays for it.
 #pragma once
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -38,6 +39,14 @@
 #include "normpack/vec3.hpp"
 
 namespace normpack {
+
+// A codec whose batch encoder could use a labelled grid (encode_labelled)
+// builds it once it has batch-encoded this many normals its own way: about
+// as long as the build takes (for the barycentric codec at 16 bits on
+// covering-34, 0.1 s and 13 MB on Zen 3), so that a codec that encodes
+// little never pays for it, and one that encodes much pays at most twice
+// what it needed.
+constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
 
 class NearestVertexGrid {
  public:
@@ -78,6 +87,13 @@ class NearestVertexGrid {
   void encode_labelled(const std::byte* in, std::size_t stride, std::size_t count, std::uint32_t* out,
                        EncodeReport& report, const std::function<std::uint32_t(Vec3)>& exact, float slack) const;
 
+  // Whether a codec about to batch-encode `count` normals should do it by
+  // encode_labelled: true once the normals counted here, these included,
+  // reach kLabelledGridAfter. Thread-safe.
+  bool worth_building(std::size_t count) const {
+    return batch_encoded_.fetch_add(count, std::memory_order_relaxed) + count >= kLabelledGridAfter;
+  }
+
  private:
   const CellLists& lists() const;
   void build() const;
@@ -87,19 +103,13 @@ class NearestVertexGrid {
   const HugePageVector<float>& floats_;
   std::function<Source()> source_;
   const std::vector<std::uint32_t>* labels_;  // or null
+  mutable std::atomic<std::uint64_t> batch_encoded_{0};  // worth_building's count
   mutable CubeGrid grid_{1};  // sized by build()
   mutable std::once_flag built_;
   mutable CellLists lists_;
   mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
 };
 
-// A codec whose batch encoder could use a labelled grid (encode_labelled)
-// builds it once it has batch-encoded this many normals its own way: about
-// as long as the build takes (for the barycentric codec at 16 bits on
-// covering-34, 0.1 s and 13 MB on Zen 3), so that a codec that encodes
-// little never pays for it, and one that encodes much pays at most twice
-// what it needed.
-constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
 
 // The slack of the lattice codecs' labelled grids (barycentric and
 // dense-barycentric encode, at 16 bits and below, where it is certified
