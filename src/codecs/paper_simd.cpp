@@ -505,117 +505,155 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     for (int s = 0; s < 3; ++s)
       w[s] = hn::Add(hn::Add(hn::Mul(c[3 * s], x), hn::Mul(c[3 * s + 1], y)), hn::Mul(c[3 * s + 2], z));
   };
+  // Three passes over chunks of kChunk normals, each leaving its results in
+  // L1 for the next: a vector's decisions are one long dependent chain (a
+  // gather, divisions, square roots, row loads, a second gather), and as one
+  // loop body of some 700 instructions the out-of-order window held barely
+  // one vector's; a pass's body is short enough for vectors to overlap. On
+  // Zen 3, AVX2, `normpack bench --bits 24` encodes barycentric:covering-34
+  // at 53 M/s (1.2 to 1.3x meshoptimizer's in the same run), 39 to 49 as
+  // one loop (0.9 to 1.1x); the passes take 3.5, 5.4 and 8.7 ns a normal.
+  constexpr std::size_t kChunk = 256;
+  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
+  HWY_ALIGN std::int32_t cell_word[kChunk], defers[kChunk], faces[kChunk], floors[3][kChunk];
+  const auto load_defer = [&](std::size_t a) { return hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, defers + a))); };
+  const auto store_defer = [&](MF defer, std::size_t a) {
+    hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, defers + a);
+  };
   std::size_t k = 0, i = 0;
-  for (; i + N <= count; i += N) {
-    VF x, y, z;
-    MF defer;
-    const VI cell = LoadCellF(xyz + 3 * i, static_cast<float>(t.resolution), x, y, z, defer);
-    NormalizeF(x, y, z);
-    const VI word = hn::GatherIndex(di, words, cell);
-    const VI n = hn::And(word, hn::Set(di, 15));
-    VI first, face;
-    if (in_word) {
-      first = hn::And(hn::ShiftRight<4>(word), hn::Set(di, 0xFFFF));
-      face = hn::BitCast(di, hn::ShiftRight<20>(hn::BitCast(hn::RebindToUnsigned<DI32F>(), word)));
-    } else {
-      first = hn::ShiftRight<4>(word);
-      face = hn::GatherIndex(di, items, first);
+  while (i + N <= count) {
+    const std::size_t m = std::min(kChunk, (count - i) / N * N);
+    // Pass 1: unit vector, cell, and the cell's word.
+    for (std::size_t a = 0; a < m; a += N) {
+      VF x, y, z;
+      MF defer;
+      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
+      NormalizeF(x, y, z);
+      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+      hn::Store(hn::GatherIndex(di, words, cell), di, cell_word + a);
+      store_defer(defer, a);
     }
-    VF w[3];
-    weights(face, x, y, z, w);
-    const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
-    if (most > 1) {
-      // Lanes with one listed face keep it; the others test in list order.
-      MF found = hn::RebindMask(df, hn::Eq(n, ione));
-      for (std::int32_t c = 0; c < most; ++c) {
-        const VI cv = hn::Set(di, c);
-        const MF live = hn::AndNot(hn::Or(found, defer), hn::RebindMask(df, hn::Lt(cv, n)));
-        if (hn::AllFalse(df, live)) break;
-        VI f = face;
-        VF e[3] = {w[0], w[1], w[2]};
-        if (c > 0) {
-          f = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, hn::Sub(n, ione))));
-          weights(f, x, y, z, e);
+    // Pass 2: FIND_FACE and the floors of the scaled weights.
+    for (std::size_t a = 0; a < m; a += N) {
+      const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+      MF defer = load_defer(a);
+      const VI word = hn::Load(di, cell_word + a);
+      const VI n = hn::And(word, hn::Set(di, 15));
+      VI first, face;
+      if (in_word) {
+        first = hn::And(hn::ShiftRight<4>(word), hn::Set(di, 0xFFFF));
+        face = hn::BitCast(di, hn::ShiftRight<20>(hn::BitCast(hn::RebindToUnsigned<DI32F>(), word)));
+      } else {
+        first = hn::ShiftRight<4>(word);
+        face = hn::GatherIndex(di, items, first);
+      }
+      VF w[3];
+      weights(face, x, y, z, w);
+      const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
+      if (most > 1) {
+        // Lanes with one listed face keep it; the others test in list order.
+        MF found = hn::RebindMask(df, hn::Eq(n, ione));
+        for (std::int32_t c = 0; c < most; ++c) {
+          const VI cv = hn::Set(di, c);
+          const MF live = hn::AndNot(hn::Or(found, defer), hn::RebindMask(df, hn::Lt(cv, n)));
+          if (hn::AllFalse(df, live)) break;
+          VI f = face;
+          VF e[3] = {w[0], w[1], w[2]};
+          if (c > 0) {
+            f = hn::GatherIndex(di, items, hn::Add(first, hn::Min(cv, hn::Sub(n, ione))));
+            weights(f, x, y, z, e);
+          }
+          const VF lo = hn::Min(hn::Min(e[0], e[1]), e[2]);
+          const MF in = hn::Gt(lo, plane_margin);
+          const MF clearly_out = hn::Lt(lo, hn::Neg(plane_margin));
+          defer = hn::Or(defer, hn::And(live, hn::Not(hn::Or(in, clearly_out))));
+          const MF take = hn::And(live, in);
+          face = hn::IfThenElse(hn::RebindMask(di, take), f, face);
+          for (int s = 0; s < 3; ++s) w[s] = hn::IfThenElse(take, e[s], w[s]);
+          found = hn::Or(found, take);
         }
-        const VF lo = hn::Min(hn::Min(e[0], e[1]), e[2]);
-        const MF in = hn::Gt(lo, plane_margin);
-        const MF clearly_out = hn::Lt(lo, hn::Neg(plane_margin));
-        defer = hn::Or(defer, hn::And(live, hn::Not(hn::Or(in, clearly_out))));
-        const MF take = hn::And(live, in);
-        face = hn::IfThenElse(hn::RebindMask(di, take), f, face);
-        for (int s = 0; s < 3; ++s) w[s] = hn::IfThenElse(take, e[s], w[s]);
-        found = hn::Or(found, take);
+        defer = hn::Or(defer, hn::Not(found));
       }
-      defer = hn::Or(defer, hn::Not(found));
-    }
-    face = hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face);
-    const VF sum = hn::Add(hn::Add(w[0], w[1]), w[2]);
-    defer = hn::Or(defer, hn::Not(hn::Gt(sum, hn::Set(df, 1e-3f))));
-    const VF safe_sum = hn::IfThenElse(defer, one, sum);
-    const VF eps = hn::Add(hn::Div(eps_w, safe_sum), eps_abs);
-    VI fl[3];
-    for (int s = 0; s < 3; ++s) {
-      const VF scaled = hn::Div(hn::Mul(w[s], dd), safe_sum);
-      const VF f = hn::Floor(scaled);
-      const VF r = hn::Sub(scaled, f);
-      defer = hn::Or(defer, hn::Or(hn::Lt(r, eps), hn::Gt(r, hn::Sub(one, eps))));
-      fl[s] = hn::ConvertTo(di, hn::Min(hn::Max(f, zero), dd));
-    }
-    const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
-    const auto m0 = hn::Eq(deficit, izero), m1 = hn::Eq(deficit, ione), m2 = hn::Eq(deficit, itwo),
-               m3 = hn::Eq(deficit, hn::Set(di, 3)), mm = hn::Eq(deficit, hn::Set(di, -1));
-    defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
-    const auto multi = hn::Or(hn::Or(m1, m2), mm);
-    VF corner[9];
-    FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
-    const VF far = hn::Set(df, 1e30f);
-    VF best = far, second = far;
-    VI qb[3] = {izero, izero, izero};
-    for (int c = 0; c < 3; ++c) {
-      auto valid = c == 0 ? hn::Eq(izero, izero) : multi;
-      VI q[3];
+      const VF sum = hn::Add(hn::Add(w[0], w[1]), w[2]);
+      defer = hn::Or(defer, hn::Not(hn::Gt(sum, hn::Set(df, 1e-3f))));
+      const VF safe_sum = hn::IfThenElse(defer, one, sum);
+      const VF eps = hn::Add(hn::Div(eps_w, safe_sum), eps_abs);
       for (int s = 0; s < 3; ++s) {
-        const std::int32_t e = s == c ? 1 : 0;
-        VI delta_q = hn::IfThenElseZero(m3, ione);
-        delta_q = hn::IfThenElse(m1, hn::Set(di, e), delta_q);
-        delta_q = hn::IfThenElse(m2, hn::Set(di, 1 - e), delta_q);
-        delta_q = hn::IfThenElse(mm, hn::Set(di, -e), delta_q);
-        q[s] = hn::Add(fl[s], delta_q);
-        valid = hn::And(valid, hn::Gt(q[s], hn::Set(di, -1)));
+        const VF scaled = hn::Div(hn::Mul(w[s], dd), safe_sum);
+        const VF f = hn::Floor(scaled);
+        const VF r = hn::Sub(scaled, f);
+        defer = hn::Or(defer, hn::Or(hn::Lt(r, eps), hn::Gt(r, hn::Sub(one, eps))));
+        hn::Store(hn::ConvertTo(di, hn::Min(hn::Max(f, zero), dd)), di, floors[s] + a);
       }
-      const VF q0 = hn::ConvertTo(df, q[0]), q1 = hn::ConvertTo(df, q[1]), q2 = hn::ConvertTo(df, q[2]);
-      VF p[3];
-      CornerSum(q0, q1, q2, corner, p);
-      NormalizeF(p[0], p[1], p[2]);
-      const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
-      const MF live = hn::RebindMask(df, valid);
-      const MF better = hn::And(live, hn::Lt(d2, best));
-      second = hn::IfThenElse(better, best, hn::IfThenElse(live, hn::Min(d2, second), second));
-      best = hn::IfThenElse(better, d2, best);
-      const auto bi = hn::RebindMask(di, better);
-      for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[s], qb[s]);
+      hn::Store(hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face), di, faces + a);
+      store_defer(defer, a);
     }
-    defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, delta)));
-    // canonical_code.
-    const auto z0 = hn::Eq(qb[0], izero), z1 = hn::Eq(qb[1], izero), z2 = hn::Eq(qb[2], izero);
-    const VI zeros = hn::Add(hn::Add(hn::IfThenElseZero(z0, ione), hn::IfThenElseZero(z1, ione)),
-                             hn::IfThenElseZero(z2, ione));
-    const VI zero_slot = hn::IfThenElse(z0, izero, hn::IfThenElse(z1, ione, itwo));
-    const VI live_slot = hn::IfThenElse(hn::Not(z0), izero, hn::IfThenElse(hn::Not(z1), ione, itwo));
-    VI which = hn::IfThenElse(hn::Eq(zeros, ione), hn::Add(ione, zero_slot), izero);
-    which = hn::IfThenElse(hn::Eq(zeros, itwo), hn::Add(hn::Set(di, 4), live_slot), which);
-    const auto keep = hn::RebindMask(di, hn::Not(defer));
-    which = hn::IfThenElseZero(keep, which);
-    const VI entry = hn::GatherIndex(di, owners, hn::Add(hn::Mul(face, hn::Set(di, 7)), which));
-    const VI owner = hn::And(entry, hn::Set(di, 0xFFFFFF));
-    const VI p0 = hn::And(hn::ShiftRight<24>(entry), hn::Set(di, 3)), p1 = hn::And(hn::ShiftRight<26>(entry), hn::Set(di, 3));
-    const auto pick = [&](VI slot) {
-      return hn::IfThenElse(hn::Eq(slot, izero), qb[0], hn::IfThenElse(hn::Eq(slot, ione), qb[1], qb[2]));
-    };
-    const int cb = static_cast<int>(t.coord_bits);
-    const VI code = hn::Or(hn::Or(hn::ShiftLeftSame(owner, 2 * cb), hn::ShiftLeftSame(pick(p0), cb)), pick(p1));
-    hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i));
-    k = Defer(df, defer, i, deferred, k);
+    // Pass 3: the nearest of the lattice triangle's points, and its code.
+    for (std::size_t a = 0; a < m; a += N) {
+      const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+      MF defer = load_defer(a);
+      const VI face = hn::Load(di, faces + a);
+      VF corner[9];
+      FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
+      const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
+      const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
+      const auto m0 = hn::Eq(deficit, izero), m1 = hn::Eq(deficit, ione), m2 = hn::Eq(deficit, itwo),
+                 m3 = hn::Eq(deficit, hn::Set(di, 3)), mm = hn::Eq(deficit, hn::Set(di, -1));
+      defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
+      const auto multi = hn::Or(hn::Or(m1, m2), mm);
+      // Candidate c is base + step e_c: deficit 0: fl (step 0); 1: fl +
+      // e_c; 2: (fl + 1) - e_c; 3: fl + 1 (step 0); -1: fl - e_c.
+      const auto up = hn::Or(m2, m3);
+      const VI step = hn::IfThenElse(m1, ione, hn::IfThenElseZero(hn::Or(m2, mm), hn::Set(di, -1)));
+      VI base[3];
+      for (int s = 0; s < 3; ++s) base[s] = hn::Add(fl[s], hn::IfThenElseZero(up, ione));
+      const VF far = hn::Set(df, 1e30f);
+      VF best = far, second = far;
+      VI qb[3] = {izero, izero, izero};
+      for (int c = 0; c < 3; ++c) {
+        auto valid = c == 0 ? hn::Eq(izero, izero) : multi;
+        VI q[3];
+        for (int s = 0; s < 3; ++s) {
+          q[s] = s == c ? hn::Add(base[s], step) : base[s];
+          valid = hn::And(valid, hn::Gt(q[s], hn::Set(di, -1)));
+        }
+        const VF q0 = hn::ConvertTo(df, q[0]), q1 = hn::ConvertTo(df, q[1]), q2 = hn::ConvertTo(df, q[2]);
+        VF p[3];
+        CornerSum(q0, q1, q2, corner, p);
+        NormalizeF(p[0], p[1], p[2]);
+        const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
+        const MF live = hn::RebindMask(df, valid);
+        const MF better = hn::And(live, hn::Lt(d2, best));
+        second = hn::IfThenElse(better, best, hn::IfThenElse(live, hn::Min(d2, second), second));
+        best = hn::IfThenElse(better, d2, best);
+        const auto bi = hn::RebindMask(di, better);
+        for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[s], qb[s]);
+      }
+      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, delta)));
+      // canonical_code.
+      const auto z0 = hn::Eq(qb[0], izero), z1 = hn::Eq(qb[1], izero), z2 = hn::Eq(qb[2], izero);
+      const VI zeros = hn::Add(hn::Add(hn::IfThenElseZero(z0, ione), hn::IfThenElseZero(z1, ione)),
+                               hn::IfThenElseZero(z2, ione));
+      const VI zero_slot = hn::IfThenElse(z0, izero, hn::IfThenElse(z1, ione, itwo));
+      const VI live_slot = hn::IfThenElse(hn::Not(z0), izero, hn::IfThenElse(hn::Not(z1), ione, itwo));
+      VI which = hn::IfThenElse(hn::Eq(zeros, ione), hn::Add(ione, zero_slot), izero);
+      which = hn::IfThenElse(hn::Eq(zeros, itwo), hn::Add(hn::Set(di, 4), live_slot), which);
+      const auto keep = hn::RebindMask(di, hn::Not(defer));
+      which = hn::IfThenElseZero(keep, which);
+      const VI entry = hn::GatherIndex(di, owners, hn::Add(hn::Mul(face, hn::Set(di, 7)), which));
+      const VI owner = hn::And(entry, hn::Set(di, 0xFFFFFF));
+      const VI p0 = hn::And(hn::ShiftRight<24>(entry), hn::Set(di, 3)),
+               p1 = hn::And(hn::ShiftRight<26>(entry), hn::Set(di, 3));
+      const auto pick = [&](VI slot) {
+        return hn::IfThenElse(hn::Eq(slot, izero), qb[0], hn::IfThenElse(hn::Eq(slot, ione), qb[1], qb[2]));
+      };
+      const int cb = static_cast<int>(t.coord_bits);
+      const VI code =
+          hn::Or(hn::Or(hn::ShiftLeftSame(owner, 2 * cb), hn::ShiftLeftSame(pick(p0), cb)), pick(p1));
+      hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i + a));
+      k = Defer(df, defer, i + a, deferred, k);
+    }
+    i += m;
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
