@@ -223,6 +223,7 @@ void register_on_target() {
                                    {"barycentric_covering34_16", "barycentric", "covering-34", 16},
                                    {"barycentric_covering34_24", "barycentric", "covering-34", 24},
                                    {"dense_barycentric_lattice115_16", "dense-barycentric", "lattice-115", 16},
+                                   {"dense_barycentric_covering130_24", "dense-barycentric", "covering-130", 24},
                                    {"table_lattice115_16", "table", "lattice-115", 16},
                                    {"octahedral_16", "octahedral", "", 16},
                                    {"octahedral_precise_16", "octahedral-precise", "", 16},

@@ -365,6 +365,47 @@ TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
 
 INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](const auto& info) { return test_name(info.param); });
 
+// The dense-barycentric decode kernel's code arithmetic (paper_simd.cpp,
+// DivideSmall and UnrankInterior: a float division and a float square root,
+// each corrected by one step), over whole code ranges: the first 2^18 codes
+// (every base vertex, every point of the first edges, and the interiors of
+// the first faces, ranks from 0) and the last 2^18 (the last faces'
+// interiors up to their highest rank), on every target, bit for bit as the
+// scalar reference. At 24 bits, covering-65 has 132,355 interior points a
+// face, icosahedron 836,571 and octahedron 2,092,035 (the kernel's limit is
+// 2^21; its rank table before stopped at 2^16), covering-130 64,980.
+TEST(DenseDecode, WholeCodeRangesDecodeAsTheReferenceOnEveryTarget) {
+  for (const Config c : {Config{"dense-barycentric", "covering-65", 24}, Config{"dense-barycentric", "icosahedron", 24},
+                         Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24}}) {
+    const auto codec = make_codec({c.method, c.base, c.bits});
+    const std::uint64_t total = codec->unique_normals();
+    constexpr std::uint64_t kRange = std::uint64_t{1} << 18;
+    ASSERT_GT(total, 2 * kRange) << label(c);
+    std::vector<std::uint32_t> codes;
+    for (std::uint64_t k = 0; k < kRange; ++k) codes.push_back(static_cast<std::uint32_t>(k));
+    for (std::uint64_t k = total - kRange; k < total + 16; ++k) codes.push_back(static_cast<std::uint32_t>(k));
+    std::vector<std::optional<Float3>> ref(codes.size());
+    for (std::size_t i = 0; i < codes.size(); ++i) ref[i] = codec->decode(codes[i]);
+    ASSERT_FALSE(ref.back().has_value()) << label(c);
+    set_batch_threads(1);
+    for (const std::int64_t target : simd::compiled_targets()) {
+      simd::force_target(target);
+      const std::string what = label(c) + " on " + simd::target_name(target);
+      std::vector<Float3> back(codes.size(), Float3{9, 9, 9});
+      const DecodeReport dr = codec->decode(codes, back);
+      EXPECT_EQ(dr.invalid_count, 16u) << what;
+      for (std::size_t i = 0; i < codes.size(); ++i) {
+        if (!ref[i]) continue;
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].x), std::bit_cast<std::uint32_t>(ref[i]->x)) << what << " code " << codes[i];
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].y), std::bit_cast<std::uint32_t>(ref[i]->y)) << what << " code " << codes[i];
+        ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].z), std::bit_cast<std::uint32_t>(ref[i]->z)) << what << " code " << codes[i];
+      }
+    }
+    simd::force_target(0);
+    set_batch_threads(0);
+  }
+}
+
 // The octahedral float filter keeps what its margins allow: on random unit
 // vectors it defers about 16 u s of the lanes for each coordinate's
 // rounding (u = 2^-24, s = 2^(k-1) - 1), more for precise's chord test. A

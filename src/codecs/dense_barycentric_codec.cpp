@@ -200,16 +200,11 @@ class DenseBarycentricCodec final : public Codec {
       }
     }
     float_allowance_ = simd::float_lattice_allowance(least_plane_distance(faces));
-    // The kernel's float divisions need codes below 2^24; its rank table
-    // stays within L2 up to d = 363 (65,341 interior points a face).
-    if (lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 16) && t.d >= 3) {
-      unrank_.resize(std::max<std::uint32_t>(t.interior, 1));
-      for (std::uint32_t r = 0; r < t.interior; ++r) {
-        const InteriorWeights jk = dense_interior_unrank(r);
-        unrank_[r] = static_cast<std::uint32_t>(jk.j | jk.k << 16);
-      }
-      t.unrank = unrank_.data();
-    }
+    // The kernel's float divisions need codes below 2^24 and quotients (faces,
+    // edges) below 2^21, its float unrank ranks below 2^21 (paper_simd.cpp,
+    // DivideSmall and UnrankInterior).
+    t.kernel = lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 21) && t.d >= 3 &&
+               t.faces < (1u << 21) && t.edges < (1u << 21);
     t.records = records_.data();
     t.corners4 = corners4_.data();
     // The encode kernels' tables: identity owners, c bits a weight.
@@ -233,7 +228,6 @@ class DenseBarycentricCodec final : public Codec {
   Polyhedron base_;
   DenseLattice lattice_;
   std::vector<float> records_, corners4_;  // the float decode's corners (DenseTables), two layouts
-  std::vector<std::uint32_t> unrank_;    // and its interior ranks
   simd::DenseTables tables_;
   std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables, where the codes fit 32 bits
   double float_allowance_ = 0;

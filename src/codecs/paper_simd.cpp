@@ -909,23 +909,47 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
 
 // ---- dense barycentric decode ---------------------------------------------------
 
-// floor(r / m) and r mod m for 0 <= r < 2^24, 1 <= m < 2^24: the float
-// quotient r fl(1/m), rounded twice, is within 2.0001 of r / m, so its floor
-// is off by at most 3, which three exact integer corrections remove.
+// floor(r / m) and r mod m for 0 <= r < 2^24, 1 <= m, r / m < 2^21: the
+// float quotient r fl(1/m), rounded twice, is within 2^-23 (r / m) < 1/4 of
+// r / m, so its floor is off by at most one, which one exact integer
+// correction each way removes.
 HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
   const DF32 df;
   const DI32F di;
   VI q = hn::ConvertTo(di, hn::Floor(hn::Mul(hn::ConvertTo(df, r), inv_m)));
   rem = hn::Sub(r, hn::Mul(q, m));
   const VI one = hn::Set(di, 1), zero = hn::Zero(di);
-  for (int pass = 0; pass < 3; ++pass) {
-    const auto low = hn::Lt(rem, zero), high = hn::Not(hn::Lt(rem, m));
-    q = hn::Add(q, hn::IfThenElseZero(high, one));
-    q = hn::Sub(q, hn::IfThenElseZero(low, one));
-    rem = hn::Add(rem, hn::IfThenElseZero(low, m));
-    rem = hn::Sub(rem, hn::IfThenElseZero(high, m));
-  }
+  const auto low = hn::Lt(rem, zero), high = hn::Not(hn::Lt(rem, m));
+  q = hn::Add(q, hn::IfThenElseZero(high, one));
+  q = hn::Sub(q, hn::IfThenElseZero(low, one));
+  rem = hn::Add(rem, hn::IfThenElseZero(low, m));
+  rem = hn::Sub(rem, hn::IfThenElseZero(high, m));
   return q;
+}
+
+// dense_interior_unrank of each lane's rank, below 2^21 (DenseTables::
+// kernel): n = floor((sqrt(8 rank + 1) - 1) / 2) in float, 8 rank + 1 below
+// 2^24 and so exact, the square root correctly rounded, the estimate within
+// 2^-12 of the real quotient and so its floor off by at most one, which one
+// exact correction each way removes; then k - 1 = rank - n (n + 1) / 2 and
+// j = n - (k - 1) + 1 (n < 2^11: the products fit). On Zen 3 a gather from
+// a 256 KB table of the pairs (covering-130 at 24 bits, which the table
+// limited to 2^16 ranks) left the decode waiting on L2 a quarter of its time;
+// with this and DivideSmall's single correction and single division,
+// `OnTarget/Decode/dense_barycentric_covering130_24/AVX2` (bench/) went from
+// 157 to 218 M/s (two passes, as BarycentricDecodeLoop on AVX2, moved nothing).
+HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
+  const DF32 df;
+  const DI32F di;
+  const VI one = hn::Set(di, 1);
+  const VF s = hn::Sqrt(hn::ConvertTo(df, hn::Add(hn::ShiftLeft<3>(rank), one)));
+  VI n = hn::Max(hn::ConvertTo(di, hn::Floor(hn::Mul(hn::Sub(s, hn::Set(df, 1.0f)), hn::Set(df, 0.5f)))), hn::Zero(di));
+  const auto triangle = [&](VI m) { return hn::ShiftRight<1>(hn::Mul(m, hn::Add(m, one))); };
+  n = hn::Sub(n, hn::IfThenElseZero(hn::Gt(triangle(n), rank), one));
+  n = hn::Add(n, hn::IfThenElseZero(hn::Not(hn::Gt(triangle(hn::Add(n, one)), rank)), one));
+  const VI k1 = hn::Sub(rank, triangle(n));
+  j = hn::Add(hn::Sub(n, k1), one);
+  k = hn::Add(k1, one);
 }
 
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
@@ -938,7 +962,7 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
   const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
   const VI total = set(t.codes), v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d),
            interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
-           vertex_records = set(t.faces + t.edges), zero = hn::Zero(di), low16 = set(0xFFFF);
+           vertex_records = set(t.faces + t.edges), zero = hn::Zero(di);
   const VF inv_interior = hn::Set(df, 1.0f / static_cast<float>(t.interior)),
            inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
@@ -948,13 +972,17 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     const auto valid = hn::And(hn::Not(hn::Lt(raw, zero)), hn::Lt(raw, total));  // codes < 2^24 < 2^31
     const VI code = hn::IfThenElseZero(valid, raw);
     const auto is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
-    VI rank, t_minus_1;
-    const VI f = DivideSmall(hn::IfThenElseZero(is_face, hn::Sub(code, ffc)), interior, inv_interior, rank);
     const auto is_edge = hn::AndNot(is_vertex, hn::Not(is_face));
-    const VI e = DivideSmall(hn::IfThenElseZero(is_edge, hn::Sub(code, v0)), edge_len, inv_edge, t_minus_1);
-    const VI record = hn::IfThenElse(is_face, f, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, e)));
-    const VI jk = hn::GatherIndex(di, reinterpret_cast<const std::int32_t*>(t.unrank), hn::IfThenElseZero(is_face, rank));
-    const VI j = hn::And(jk, low16), kk = hn::ShiftRight<16>(jk), te = hn::Add(t_minus_1, hn::Set(di, 1));
+    // One division for both: a face code's face and rank (by the interior
+    // count), an edge code's edge and t - 1 (by d - 1).
+    const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
+    VI rem;
+    const VI q = DivideSmall(r, hn::IfThenElse(is_face, interior, edge_len),
+                             hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
+    const VI record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
+    VI j, kk;
+    UnrankInterior(hn::IfThenElseZero(is_face, rem), j, kk);
+    const VI te = hn::Add(rem, hn::Set(di, 1));
     const VI wa = hn::IfThenElse(is_face, hn::Sub(hn::Sub(dd, j), kk), hn::IfThenElse(is_vertex, dd, hn::Sub(dd, te)));
     const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
     const VI wc = hn::IfThenElseZero(is_face, kk);
@@ -1053,7 +1081,7 @@ bool barycentric_decode_by_table() { return HWY_DYNAMIC_DISPATCH(Target)() > HWY
 
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                          std::uint32_t* deferred, bool stream) {
-  if (!t.unrank) {
+  if (!t.kernel) {
     for (std::size_t i = 0; i < count; ++i) deferred[i] = static_cast<std::uint32_t>(i);
     return count;
   }
