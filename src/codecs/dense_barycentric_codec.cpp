@@ -14,6 +14,7 @@
 // face whose other weights are zero, and adding a zero product changes no bit.
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -130,17 +131,30 @@ class DenseBarycentricCodec final : public Codec {
         [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
           const std::size_t k = simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
           // The kernel's codes are face << 2c | w0 << c | w1 (identity
-          // owners); number them densely, skipping what it deferred.
-          const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1;
-          const std::int64_t d = lattice_.d();
-          for (std::size_t i = 0, s = 0; i < n; ++i) {
-            if (s < k && deferred[s] == i) {
-              ++s;
-              continue;
-            }
-            const std::int64_t w0 = (o[i] >> c) & mask, w1 = o[i] & mask;
-            o[i] = lattice_.code_of(o[i] >> (2 * c), {w0, w1, d - w0 - w1});
+          // owners); number them densely: every lane as a face's interior
+          // point (code_of's last case) in a loop the compiler vectorises,
+          // then code_of for the few on an edge or a base vertex (a weight
+          // 0). Deferred lanes are numbered as 0 too, and overwritten by the
+          // reference. On Zen 3 the scalar loop took a ninth of the 24-bit
+          // encode.
+          const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1, d = lattice_.d();
+          const std::uint64_t interior = lattice_.interior_count(), first = lattice_.first_face_code();
+          std::uint32_t raw[simd::kBlock];
+          std::uint8_t boundary[simd::kBlock];
+          std::memcpy(raw, o, n * sizeof *o);
+          for (std::size_t s = 0; s < k; ++s) raw[deferred[s]] = 0;  // the tail's lanes are unwritten
+          for (std::size_t i = 0; i < n; ++i) {
+            const std::uint32_t w0 = (raw[i] >> c) & mask, w1 = raw[i] & mask, w2 = d - w0 - w1;
+            const std::uint64_t t = std::uint64_t{w1} + w2 - 2;
+            boundary[i] = (w0 == 0) | (w1 == 0) | (w2 == 0);
+            o[i] = static_cast<std::uint32_t>(first + std::uint64_t{raw[i] >> (2 * c)} * interior + t * (t + 1) / 2 + w2 - 1);
           }
+          for (std::size_t s = 0; s < k; ++s) boundary[deferred[s]] = 0;
+          for (std::size_t i = 0; i < n; ++i)
+            if (boundary[i]) {
+              const std::int64_t w0 = (raw[i] >> c) & mask, w1 = raw[i] & mask;
+              o[i] = lattice_.code_of(raw[i] >> (2 * c), {w0, w1, std::int64_t{d} - w0 - w1});
+            }
           return k;
         },
         [&](Vec3 u) { return encode_unit(u); });
