@@ -186,11 +186,11 @@ class Codec {
   // 16 bits and below keep a cache of every code's float decode (12 bytes a
   // code, at most 786 KB), made on the first batch decode of 1024 codes or
   // more and freed with the codec; it gives the same bits as the
-  // arithmetic, which smaller batches and decode(code) use. The same two codecs at 16 bits
-  // and below, where they encode nearest, build a nearest-point grid (13 MB
-  // and 0.1 s for barycentric on covering-34) once they have batch-encoded
-  // 2^22 normals, and encode batches by it from then on: the same codes,
-  // faster.
+  // arithmetic, which smaller batches and decode(code) use. The same two
+  // codecs at 16 bits and below, where they encode nearest, build a
+  // nearest-point grid (13 MB and 0.1 s for barycentric on covering-34)
+  // once they have batch-encoded 2^22 normals, and encode batches by it
+  // from then on: the same codes, faster.
   EncodeReport encode(std::span<const Float3> in, std::span<std::uint32_t> out) const;
   EncodeReport encode(StridedFloat3 in, std::span<std::uint32_t> out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Float3> out) const;

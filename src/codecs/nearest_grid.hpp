@@ -110,7 +110,6 @@ class NearestVertexGrid {
   mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
 };
 
-
 // The slack of the lattice codecs' labelled grids (barycentric and
 // dense-barycentric encode, at 16 bits and below, where it is certified
 // that their reference, Algorithm 4, encodes nearest). Why the grid gives

@@ -183,6 +183,31 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
 }
 #endif
 
+// The first pass of the chunked encoders (subdivision and the barycentric
+// float filter): the unit vectors of the m float triples at xyz (m a
+// multiple of the lanes) into ux, uy, uz, the lanes LoadCellF defers into
+// defers (read back by LoadDefers), and at_cell(a, cell) with each
+// vector's cube-map cells, a its offset in the chunk.
+template <class AtCell>
+HWY_INLINE void LocateChunk(const float* xyz, std::size_t m, std::int32_t resolution, float* ux, float* uy, float* uz,
+                            std::int32_t* defers, const AtCell& at_cell) {
+  const DF32 df;
+  const DI32F di;
+  for (std::size_t a = 0; a < m; a += hn::Lanes(df)) {
+    VF x, y, z;
+    MF defer;
+    const VI cell = LoadCellF(xyz + 3 * a, static_cast<float>(resolution), x, y, z, defer);
+    NormalizeF(x, y, z);
+    hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+    hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, defers + a);
+    at_cell(a, cell);
+  }
+}
+
+HWY_INLINE MF LoadDefers(const std::int32_t* defers) {
+  return hn::RebindMask(DF32(), hn::MaskFromVec(hn::Load(DI32F(), defers)));
+}
+
 // ---- subdivision --------------------------------------------------------------
 
 std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
@@ -202,16 +227,10 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
   HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
   HWY_ALIGN std::int32_t cells[kChunk], early[kChunk];
   const auto locate = [&](std::size_t m, auto ahead) {
-    for (std::size_t a = 0; a < m; a += N) {
-      VF x, y, z;
-      MF defer;
-      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
-      NormalizeF(x, y, z);
-      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+    LocateChunk(xyz + 3 * i, m, t.resolution, ux, uy, uz, early, [&](std::size_t a, VI cell) {
       hn::Store(cell, di, cells + a);
-      hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, early + a);
       for (std::size_t l = 0; l < N; ++l) hwy::Prefetch(ahead(cells[a + l]));
-    }
+    });
   };
   if (t.slots) {
     // The slots: one line per cell (it is L3-sized at 16 bits).
@@ -221,7 +240,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
       locate(m, [&](std::int32_t cell) { return slots + 16 * static_cast<std::size_t>(cell); });
       for (std::size_t a = 0; a < m; a += N) {
         const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-        MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
+        MF defer = LoadDefers(early + a);
         // slot[4 c + a]: slot c's x, y, z, index bits. Below AVX-512 each
         // lane's line is loaded as four rows, not by 16 gathers: on Zen 3,
         // AVX2, `normpack bench --bits 16` encodes subdivision:covering-17
@@ -274,7 +293,7 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
       for (std::int32_t c = 0; c < counts[a]; ++c) hwy::Prefetch(vtx + 3 * static_cast<std::size_t>(items[firsts[a] + c]));
     for (std::size_t a = 0; a < m; a += N) {
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-      MF defer = hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, early + a)));
+      MF defer = LoadDefers(early + a);
       const VI first = hn::Load(di, firsts + a), n = hn::Load(di, counts + a);
       const VI last = hn::Sub(n, hn::Set(di, 1));
       const std::int32_t most = hn::GetLane(hn::MaxOfLanes(di, n));
@@ -516,7 +535,6 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   constexpr std::size_t kChunk = 256;
   HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
   HWY_ALIGN std::int32_t cell_word[kChunk], defers[kChunk], faces[kChunk], floors[3][kChunk];
-  const auto load_defer = [&](std::size_t a) { return hn::RebindMask(df, hn::MaskFromVec(hn::Load(di, defers + a))); };
   const auto store_defer = [&](MF defer, std::size_t a) {
     hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, defers + a);
   };
@@ -524,19 +542,12 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   while (i + N <= count) {
     const std::size_t m = std::min(kChunk, (count - i) / N * N);
     // Pass 1: unit vector, cell, and the cell's word.
-    for (std::size_t a = 0; a < m; a += N) {
-      VF x, y, z;
-      MF defer;
-      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
-      NormalizeF(x, y, z);
-      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
-      hn::Store(hn::GatherIndex(di, words, cell), di, cell_word + a);
-      store_defer(defer, a);
-    }
+    LocateChunk(xyz + 3 * i, m, t.resolution, ux, uy, uz, defers,
+                [&](std::size_t a, VI cell) { hn::Store(hn::GatherIndex(di, words, cell), di, cell_word + a); });
     // Pass 2: FIND_FACE and the floors of the scaled weights.
     for (std::size_t a = 0; a < m; a += N) {
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-      MF defer = load_defer(a);
+      MF defer = LoadDefers(defers + a);
       const VI word = hn::Load(di, cell_word + a);
       const VI n = hn::And(word, hn::Set(di, 15));
       VI first, face;
@@ -591,7 +602,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     // Pass 3: the nearest of the lattice triangle's points, and its code.
     for (std::size_t a = 0; a < m; a += N) {
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-      MF defer = load_defer(a);
+      MF defer = LoadDefers(defers + a);
       const VI face = hn::Load(di, faces + a);
       VF corner[9];
       FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
