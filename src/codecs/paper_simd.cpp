@@ -30,7 +30,14 @@ namespace hn = hwy::HWY_NAMESPACE;
 using DI64 = hn::RebindToSigned<D>;
 using DI32 = hn::Rebind<std::int32_t, D>;
 
-HWY_INLINE hn::Vec<DI64> ToI64(V v) { return hn::ConvertTo(DI64(), v); }
+// v as an integer, for integer-valued v in [0, 2^52): v + 2^52 is exact
+// there and its bits are those of 2^52 plus v. Two operations where
+// ConvertTo takes about fifteen on AVX2, which has no double-to-int64
+// conversion; the double kernels convert every gather index.
+HWY_INLINE hn::Vec<DI64> ToI64(V v) {
+  const V magic = hn::Set(D(), 0x1p52);
+  return hn::Sub(hn::BitCast(DI64(), hn::Add(v, magic)), hn::BitCast(DI64(), magic));
+}
 
 // Gathers base[index] (doubles) for integer-valued double indices.
 HWY_INLINE V GatherD(const double* base, V index) { return hn::GatherIndex(D(), base, ToI64(index)); }
@@ -1039,10 +1046,11 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
   if (!(t.columns && t.d <= kFloatFilterMaxD))
     return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
   const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
-  if (k < 16) return k;
-  // What the float filter leaves (1 to 2% at 24 bits) goes through the
-  // double kernel, which gives the reference's codes, before the scalar
-  // reference sees the few it leaves in turn: a fifth of the cost.
+  if (k == 0) return 0;
+  // What the float filter leaves (1.6% at 24 bits) goes through the double
+  // kernel, which gives the reference's codes, before the scalar reference
+  // sees the few it leaves in turn (0.07%): the double kernel takes a lane in
+  // about a third of the reference's time, padding included.
   return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
     return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, in, n, o, again);
   });

@@ -169,17 +169,25 @@ constexpr std::size_t kBlock = 1024;
 // Runs the lanes a kernel deferred (deferred[0, k), ascending indices into
 // xyz) through `exact`, a kernel of the same signature that defers fewer,
 // writing its codes into out; returns what it defers in turn, left in
-// deferred (ascending).
+// deferred (ascending). The gathered lanes are padded with copies of the
+// last one to a multiple of kPad (the most lanes of any target), because a
+// kernel leaves a partial vector at its end to the scalar reference, which
+// costs several times a lane of the kernel: with 1 to 2% of a 1024-lane
+// block deferred, that was a tenth of the lanes reaching the reference.
 template <class Kernel>
 std::size_t rerun_deferred(const float* xyz, std::uint32_t* out, std::uint32_t* deferred, std::size_t k,
                            Kernel exact) {
-  float buffer[3 * kBlock];
-  std::uint32_t codes[kBlock], again[kBlock];
+  constexpr std::size_t kPad = 16;
+  float buffer[3 * (kBlock + kPad)];
+  std::uint32_t codes[kBlock + kPad], again[kBlock + kPad];
   std::size_t start = 0, kept = 0;
   while (start < k) {
     const std::size_t n = std::min(kBlock, k - start);
     for (std::size_t s = 0; s < n; ++s) std::memcpy(buffer + 3 * s, xyz + 3 * std::size_t{deferred[start + s]}, 12);
-    const std::size_t m = exact(buffer, n, codes, again);
+    const std::size_t padded = (n + kPad - 1) / kPad * kPad;
+    for (std::size_t s = n; s < padded; ++s) std::memcpy(buffer + 3 * s, buffer + 3 * (n - 1), 12);
+    const std::size_t m = exact(buffer, padded, codes, again);
+    // The padding's lanes come last in `again` and are never matched.
     std::size_t a = 0;
     for (std::size_t s = 0; s < n; ++s) {
       const std::uint32_t index = deferred[start + s];
