@@ -367,33 +367,64 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 
 // The dense-barycentric decode kernel's code arithmetic (paper_simd.cpp,
 // DivideSmall and UnrankInterior: a float division and a float square root,
-// each corrected by one step), over whole code ranges: the first 2^18 codes
-// (every base vertex, every point of the first edges, and the interiors of
-// the first faces, ranks from 0) and the last 2^18 (the last faces'
-// interiors up to their highest rank), on every target, bit for bit as the
-// scalar reference. At 24 bits, covering-65 has 132,355 interior points a
-// face, icosahedron 836,571 and octahedron 2,092,035 (the kernel's limit is
-// 2^21; its rank table before stopped at 2^16), covering-130 64,980.
-TEST(DenseDecode, WholeCodeRangesDecodeAsTheReferenceOnEveryTarget) {
+// each corrected by one step), on every target, bit for bit as the scalar
+// reference, at the codes where an off-by-one would show: the first 2^18
+// (every base vertex, the first edges' points, at 24 bits the first faces'
+// interiors), the first 2^16 face codes, the last 2^18 (the last faces'
+// highest ranks), 16 past the end, each interior row's first and last rank
+// (triangular numbers, where the square root's floor turns) in the first,
+// a middle and the last face, the codes either side of each face's start,
+// 2^31 and its neighbours, and random codes. At 24 bits (codes below 2^24,
+// the narrow kernel) covering-65 has 132,355 interior points a face,
+// icosahedron 836,571 and octahedron 2,092,035 (the narrow limit is 2^21),
+// covering-130 64,980; at 32 bits (the wide kernel, up to 2^29) covering-130
+// has 16,766,385 and octahedron 536,772,610.
+TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"dense-barycentric", "covering-65", 24}, Config{"dense-barycentric", "icosahedron", 24},
-                         Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24}}) {
+                         Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24},
+                         Config{"dense-barycentric", "covering-130", 32}, Config{"dense-barycentric", "octahedron", 32},
+                         Config{"dense-barycentric", "icosahedron", 30}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const std::uint64_t total = codec->unique_normals();
+    // The numbering of include/normpack/dense.hpp: base vertices, then d - 1
+    // points an edge, then each face's interior.
+    const std::uint64_t faces = make_polyhedron(c.base).faces.size();
+    const std::uint64_t d = *dense_frequency_for_bits(faces, c.bits);
+    const std::uint64_t first_face = faces / 2 + 2 + 3 * faces / 2 * (d - 1), interior = (d - 1) * (d - 2) / 2;
+    ASSERT_EQ(first_face + faces * interior, total) << label(c);
     constexpr std::uint64_t kRange = std::uint64_t{1} << 18;
     ASSERT_GT(total, 2 * kRange) << label(c);
+    std::vector<std::uint64_t> wanted;
+    const auto span = [&](std::uint64_t from, std::uint64_t to) {
+      for (std::uint64_t k = from; k < to; ++k) wanted.push_back(k);
+    };
+    span(0, kRange);
+    span(first_face, first_face + (1 << 16));
+    span(total - kRange, total + 16);
+    for (const std::uint64_t f : {std::uint64_t{0}, faces / 2, faces - 1})
+      for (std::uint64_t n = 0; n + 1 < d - 1; ++n) {
+        const std::uint64_t row = first_face + f * interior + n * (n + 1) / 2;
+        wanted.insert(wanted.end(), {row, row + n, row + n + 1});  // row n's first and last, row n + 1's first
+      }
+    for (std::uint64_t f = 1; f < faces; ++f) span(first_face + f * interior - 2, first_face + f * interior + 2);
+    span(std::uint64_t{1} << 31, (std::uint64_t{1} << 31) + 4);
+    span((std::uint64_t{1} << 31) - 4, std::uint64_t{1} << 31);
+    std::mt19937_64 rng(17);
+    for (int r = 0; r < (1 << 16); ++r) wanted.push_back(rng() % total);
     std::vector<std::uint32_t> codes;
-    for (std::uint64_t k = 0; k < kRange; ++k) codes.push_back(static_cast<std::uint32_t>(k));
-    for (std::uint64_t k = total - kRange; k < total + 16; ++k) codes.push_back(static_cast<std::uint32_t>(k));
+    for (const std::uint64_t k : wanted)
+      if (k <= UINT32_MAX) codes.push_back(static_cast<std::uint32_t>(k));
     std::vector<std::optional<Float3>> ref(codes.size());
-    for (std::size_t i = 0; i < codes.size(); ++i) ref[i] = codec->decode(codes[i]);
-    ASSERT_FALSE(ref.back().has_value()) << label(c);
+    std::size_t invalid = 0;
+    for (std::size_t i = 0; i < codes.size(); ++i) invalid += !(ref[i] = codec->decode(codes[i]));
+    ASSERT_GE(invalid, c.bits == 32 ? 1u : 16u) << label(c);
     set_batch_threads(1);
     for (const std::int64_t target : simd::compiled_targets()) {
       simd::force_target(target);
       const std::string what = label(c) + " on " + simd::target_name(target);
       std::vector<Float3> back(codes.size(), Float3{9, 9, 9});
       const DecodeReport dr = codec->decode(codes, back);
-      EXPECT_EQ(dr.invalid_count, 16u) << what;
+      EXPECT_EQ(dr.invalid_count, invalid) << what;
       for (std::size_t i = 0; i < codes.size(); ++i) {
         if (!ref[i]) continue;
         ASSERT_EQ(std::bit_cast<std::uint32_t>(back[i].x), std::bit_cast<std::uint32_t>(ref[i]->x)) << what << " code " << codes[i];

@@ -214,11 +214,12 @@ class DenseBarycentricCodec final : public Codec {
       }
     }
     float_allowance_ = simd::float_lattice_allowance(least_plane_distance(faces));
-    // The kernel's float divisions need codes below 2^24 and quotients (faces,
-    // edges) below 2^21, its float unrank ranks below 2^21 (paper_simd.cpp,
-    // DivideSmall and UnrankInterior).
-    t.kernel = lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 21) && t.d >= 3 &&
-               t.faces < (1u << 21) && t.edges < (1u << 21);
+    // The kernel's float divisions need quotients (faces, edges) below 2^21;
+    // with codes below 2^24, ranks below 2^21 unrank exactly, else (wide)
+    // below 2^29 (paper_simd.cpp, DivideSmall and UnrankInterior).
+    const bool narrow = lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 21);
+    t.wide = !narrow && lattice_.codes() <= UINT32_MAX && t.interior <= (1u << 29);
+    t.kernel = (narrow || t.wide) && t.d >= 3 && t.faces < (1u << 21) && t.edges < (1u << 21);
     t.records = records_.data();
     t.corners4 = corners4_.data();
     // The encode kernels' tables: identity owners, c bits a weight.

@@ -927,14 +927,16 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
 
 // ---- dense barycentric decode ---------------------------------------------------
 
-// floor(r / m) and r mod m for 0 <= r < 2^24, 1 <= m, r / m < 2^21: the
-// float quotient r fl(1/m), rounded twice, is within 2^-23 (r / m) < 1/4 of
-// r / m, so its floor is off by at most one, which one exact integer
-// correction each way removes.
-HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
-  const DF32 df;
+// floor(r / m) and r mod m for unsigned r below 2^32, 1 <= m < 2^30 and
+// r / m < 2^21, given rf, r as a float: exact when r < 2^24, else
+// correctly rounded (U32ToFloat). The float quotient rf fl(1/m), rounded
+// at most three times, is within 3.001 2^-24 (r / m) < 1/5 of r / m, so
+// its floor is off by at most one, which one correction each way removes;
+// r - q m wraps in 32-bit lanes, but its exact value, between -m and 2 m,
+// fits a signed one.
+HWY_INLINE VI DivideSmall(VI r, VF rf, VI m, VF inv_m, VI& rem) {
   const DI32F di;
-  VI q = hn::ConvertTo(di, hn::Floor(hn::Mul(hn::ConvertTo(df, r), inv_m)));
+  VI q = hn::ConvertTo(di, hn::Floor(hn::Mul(rf, inv_m)));
   rem = hn::Sub(r, hn::Mul(q, m));
   const VI one = hn::Set(di, 1), zero = hn::Zero(di);
   const auto low = hn::Lt(rem, zero), high = hn::Not(hn::Lt(rem, m));
@@ -945,22 +947,37 @@ HWY_INLINE VI DivideSmall(VI r, VI m, VF inv_m, VI& rem) {
   return q;
 }
 
-// dense_interior_unrank of each lane's rank, below 2^21 (DenseTables::
-// kernel): n = floor((sqrt(8 rank + 1) - 1) / 2) in float, 8 rank + 1 below
-// 2^24 and so exact, the square root correctly rounded, the estimate within
-// 2^-12 of the real quotient and so its floor off by at most one, which one
-// exact correction each way removes; then k - 1 = rank - n (n + 1) / 2 and
-// j = n - (k - 1) + 1 (n < 2^11: the products fit). On Zen 3 a gather from
-// a 256 KB table of the pairs (covering-130 at 24 bits, which the table
-// limited to 2^16 ranks) left the decode waiting on L2 a quarter of its time;
-// with this and DivideSmall's single correction and single division,
+// The unsigned 32-bit lanes of v as floats, correctly rounded: the high
+// half times 2^16 is exact, so the sum is the only rounding.
+HWY_INLINE VF U32ToFloat(VI v) {
+  const DF32 df;
+  const DI32F di;
+  const VI hi = hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(hn::RebindToUnsigned<DI32F>(), v)));
+  return hn::Add(hn::Mul(hn::ConvertTo(df, hi), hn::Set(df, 65536.0f)), hn::ConvertTo(df, hn::And(v, hn::Set(di, 0xFFFF))));
+}
+
+// dense_interior_unrank of each lane's rank (DenseTables::kernel): n =
+// floor((sqrt(8 rank + 1) - 1) / 2) in float, its floor off by at most one,
+// which one exact correction each way removes; then k - 1 = rank - n (n +
+// 1) / 2 and j = n - (k - 1) + 1. Narrow (ranks below 2^21): 8 rank + 1 is
+// below 2^24 and so exact, the estimate within 2^-12. kWide (ranks below
+// 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is rounded twice, the
+// square root once, the subtraction once, so the estimate is within 1.5
+// 2^-24 sqrt(2^32 + 1) < 0.01, and n < 2^15.5 keeps (n + 2)(n + 3) in a
+// signed lane. On Zen 3 a gather from a 256 KB table of the pairs
+// (covering-130 at 24 bits, which the table limited to 2^16 ranks) left the
+// decode waiting on L2 a quarter of its time; with this and DivideSmall's
+// single correction and single division,
 // `OnTarget/Decode/dense_barycentric_covering130_24/AVX2` (bench/) went from
 // 157 to 218 M/s (two passes, as BarycentricDecodeLoop on AVX2, moved nothing).
+template <bool kWide>
 HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
   const DF32 df;
   const DI32F di;
   const VI one = hn::Set(di, 1);
-  const VF s = hn::Sqrt(hn::ConvertTo(df, hn::Add(hn::ShiftLeft<3>(rank), one)));
+  const VF arg = kWide ? hn::Add(hn::Mul(hn::ConvertTo(df, rank), hn::Set(df, 8.0f)), hn::Set(df, 1.0f))
+                       : hn::ConvertTo(df, hn::Add(hn::ShiftLeft<3>(rank), one));
+  const VF s = hn::Sqrt(arg);
   VI n = hn::Max(hn::ConvertTo(di, hn::Floor(hn::Mul(hn::Sub(s, hn::Set(df, 1.0f)), hn::Set(df, 0.5f)))), hn::Zero(di));
   const auto triangle = [&](VI m) { return hn::ShiftRight<1>(hn::Mul(m, hn::Add(m, one))); };
   n = hn::Sub(n, hn::IfThenElseZero(hn::Gt(triangle(n), rank), one));
@@ -972,34 +989,53 @@ HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
 
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
 // in paper_simd.hpp, then the barycentric float decode); invalid codes are
-// deferred.
-std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                        std::uint32_t* deferred, bool stream) {
+// deferred. kWide: 32-bit codes and ranks up to 2^29 (DenseTables::wide),
+// at the cost of unsigned compares (each side's sign bit flipped), so that
+// codes of 2^31 and above are invalid or face codes as they are, and of a
+// rounded conversion of r and of the rank; the narrow kernel keeps 0.4.4's
+// operations, about an eighth faster (the wide one's on 24-bit codes,
+// `OnTarget/Decode/dense_barycentric_covering130_24/AVX2`, Zen 3).
+template <bool kWide>
+HWY_INLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                                       std::uint32_t* deferred, bool stream) {
   const DF32 df;
   const DI32F di;
   const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
-  const VI total = set(t.codes), v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d),
-           interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
-           vertex_records = set(t.faces + t.edges), zero = hn::Zero(di);
+  const VI bias = set(0x80000000u);
+  const auto biased = [&](std::uint32_t v) { return set(v ^ 0x80000000u); };
+  const VI total = biased(t.codes), v0b = biased(t.vertices), ffcb = biased(t.first_face_code),
+           total_signed = set(t.codes);
+  const VI v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d), interior = set(t.interior),
+           edge_len = set(t.d - 1), faces = set(t.faces), vertex_records = set(t.faces + t.edges);
   const VF inv_interior = hn::Set(df, 1.0f / static_cast<float>(t.interior)),
            inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.records + std::size_t{t.record_stride} * q;
   return DecodeLatticePoints<false>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
     const VI raw = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
-    const auto valid = hn::And(hn::Not(hn::Lt(raw, zero)), hn::Lt(raw, total));  // codes < 2^24 < 2^31
-    const VI code = hn::IfThenElseZero(valid, raw);
-    const auto is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
+    hn::Mask<DI32F> valid, is_vertex, is_face;
+    VI code;
+    // Invalid lanes are decoded as code 0 (a base vertex), and deferred.
+    if constexpr (kWide) {
+      valid = hn::Lt(hn::Xor(raw, bias), total);
+      code = hn::IfThenElseZero(valid, raw);
+      const VI codeb = hn::Xor(code, bias);
+      is_vertex = hn::Lt(codeb, v0b), is_face = hn::Not(hn::Lt(codeb, ffcb));
+    } else {  // codes below 2^24 < 2^31: signed compares
+      valid = hn::And(hn::Not(hn::Lt(raw, hn::Zero(di))), hn::Lt(raw, total_signed));
+      code = hn::IfThenElseZero(valid, raw);
+      is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
+    }
     const auto is_edge = hn::AndNot(is_vertex, hn::Not(is_face));
     // One division for both: a face code's face and rank (by the interior
     // count), an edge code's edge and t - 1 (by d - 1).
     const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
     VI rem;
-    const VI q = DivideSmall(r, hn::IfThenElse(is_face, interior, edge_len),
+    const VI q = DivideSmall(r, kWide ? U32ToFloat(r) : hn::ConvertTo(df, r), hn::IfThenElse(is_face, interior, edge_len),
                              hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
     const VI record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
     VI j, kk;
-    UnrankInterior(hn::IfThenElseZero(is_face, rem), j, kk);
+    UnrankInterior<kWide>(hn::IfThenElseZero(is_face, rem), j, kk);
     const VI te = hn::Add(rem, hn::Set(di, 1));
     const VI wa = hn::IfThenElse(is_face, hn::Sub(hn::Sub(dd, j), kk), hn::IfThenElse(is_vertex, dd, hn::Sub(dd, te)));
     const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
@@ -1016,6 +1052,12 @@ std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::s
     LatticePoint(fa, fb, fc, corner, ok, p, len2);
     return ok;
   });
+}
+
+std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                        std::uint32_t* deferred, bool stream) {
+  return t.wide ? DenseDecodeLoop<true>(t, codes, count, xyz, deferred, stream)
+                : DenseDecodeLoop<false>(t, codes, count, xyz, deferred, stream);
 }
 
 // ---- dispatch helpers -----------------------------------------------------------

@@ -97,9 +97,12 @@ struct BarycentricTables {
 // - interior point of face f (code = first_face_code + f interior + rank):
 //   record f, the canonical corners, weights (d - j - k, j, k), (j, k) the
 //   rank's (dense_interior_unrank).
-// The kernel needs codes() < 2^24, fewer than 2^21 faces and edges, and at
-// most 2^21 interior points a face (its divisions and square root are float
-// ones, corrected); the codec sets `kernel` only then.
+// The kernel needs fewer than 2^21 faces and edges, and either codes() <
+// 2^24 and at most 2^21 interior points a face, or (`wide`, a rounded
+// conversion more for each division and square root) any 32-bit codes and
+// at most 2^29 interior points: its divisions and square root are float
+// ones, corrected (paper_simd.cpp, DivideSmall, UnrankInterior). The codec
+// sets `kernel` only then.
 struct DenseTables {
   std::uint32_t vertices = 0, edges = 0, faces = 0, d = 0, interior = 0, first_face_code = 0, codes = 0;
   // Corner s, axis a of record r, rounded to float: records[(3 s + a) * record_stride + r].
@@ -109,7 +112,7 @@ struct DenseTables {
   // corners4 + 2^kCornerRowShift r + 4 s, (x, y, z, 0) (loaded whole, as
   // face_rows are; the last 4 of the 16 floats are padding).
   const float* corners4 = nullptr;
-  bool kernel = false;
+  bool kernel = false, wide = false;
 };
 
 // Encode `count` float triples (x, y, z interleaved, contiguous).
