@@ -993,11 +993,10 @@ HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
 // at the cost of unsigned compares (each side's sign bit flipped), so that
 // codes of 2^31 and above are invalid or face codes as they are, and of a
 // rounded conversion of r and of the rank; the narrow kernel keeps 0.4.4's
-// operations, about an eighth faster (the wide one's on 24-bit codes,
-// `OnTarget/Decode/dense_barycentric_covering130_24/AVX2`, Zen 3).
+// signed compares and exact conversions.
 template <bool kWide>
-HWY_INLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
-                                       std::uint32_t* deferred, bool stream) {
+HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
+                                         std::uint32_t* deferred, bool stream) {
   const DF32 df;
   const DI32F di;
   const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
@@ -1011,7 +1010,9 @@ HWY_INLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t
            inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
   for (int q = 0; q < 9; ++q) column[q] = t.records + std::size_t{t.record_stride} * q;
-  return DecodeLatticePoints<false>(count, xyz, deferred, stream, [&](std::size_t i, VF p[3], VF& len2) {
+  // Inlined by force: in a template the lambda has vague linkage, and gcc
+  // 12 then kept it out of line (a call a vector, 12% slower on Zen 3).
+  const auto point = [&](std::size_t i, VF p[3], VF& len2) __attribute__((always_inline)) {
     const VI raw = hn::BitCast(di, hn::LoadU(hn::RebindToUnsigned<DF32>(), codes + i));
     hn::Mask<DI32F> valid, is_vertex, is_face;
     VI code;
@@ -1051,7 +1052,8 @@ HWY_INLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t
     const MF ok = hn::RebindMask(df, valid);
     LatticePoint(fa, fb, fc, corner, ok, p, len2);
     return ok;
-  });
+  };
+  return DecodeLatticePoints<false>(count, xyz, deferred, stream, point);
 }
 
 std::size_t DenseDecode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
