@@ -45,6 +45,9 @@ const Config kConfigs[] = {
     {"barycentric", "octahedron", 10},  {"barycentric", "icosahedron", 20}, {"barycentric", "tetrahedron", 14},
     {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
     {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
+    // Faces and weights past 32 bits: the double kernel's 64-bit codes, and
+    // the wide decode kernel.
+    {"dense-barycentric", "covering-130", 32}, {"dense-barycentric", "icosahedron", 30},
     {"table", "lattice-115", 16},             {"geodesic", "covering-34", 16},
     // The octahedral methods' own kernels (octahedral_simd.hpp), odd and
     // even budgets, the finest where the float filter defers most.

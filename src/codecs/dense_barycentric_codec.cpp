@@ -20,6 +20,7 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <type_traits>
 
 #include "codecs/factories.hpp"
 #include "codecs/barycentric_kernel_data.hpp"
@@ -126,35 +127,55 @@ class DenseBarycentricCodec final : public Codec {
       return;
     }
     if (!kernel_) return Codec::encode_strided(in, stride, count, out, report);
+    // The kernel's codes are face << 2c | w0 << c | w1 (identity owners);
+    // number them densely: every lane as a face's interior point (code_of's
+    // last case) in a loop the compiler vectorises, then code_of for the few
+    // on an edge or a base vertex (a weight 0). Deferred lanes are numbered
+    // as 0 too, and overwritten by the reference. On Zen 3 the scalar loop
+    // took a ninth of the 24-bit encode.
+    const auto number = [&](auto* raw, std::size_t n, std::size_t k, const std::uint32_t* deferred, std::uint32_t* o) {
+      using Raw = std::remove_pointer_t<decltype(raw)>;
+      const std::uint32_t c = kernel_->tables().coord_bits, d = lattice_.d();
+      const Raw mask = (Raw{1} << c) - 1;
+      const std::uint64_t interior = lattice_.interior_count(), first = lattice_.first_face_code();
+      std::uint8_t boundary[simd::kBlock];
+      for (std::size_t s = 0; s < k; ++s) raw[deferred[s]] = 0;  // the tail's lanes are unwritten
+      for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t w0 = static_cast<std::uint32_t>((raw[i] >> c) & mask),
+                            w1 = static_cast<std::uint32_t>(raw[i] & mask), w2 = d - w0 - w1;
+        const std::uint64_t t = std::uint64_t{w1} + w2 - 2;
+        boundary[i] = (w0 == 0) | (w1 == 0) | (w2 == 0);
+        o[i] = static_cast<std::uint32_t>(first + std::uint64_t{raw[i] >> (2 * c)} * interior + t * (t + 1) / 2 + w2 - 1);
+      }
+      for (std::size_t s = 0; s < k; ++s) boundary[deferred[s]] = 0;
+      for (std::size_t i = 0; i < n; ++i)
+        if (boundary[i]) {
+          const std::int64_t w0 = static_cast<std::int64_t>((raw[i] >> c) & mask),
+                             w1 = static_cast<std::int64_t>(raw[i] & mask);
+          o[i] = lattice_.code_of(static_cast<std::uint32_t>(raw[i] >> (2 * c)), {w0, w1, std::int64_t{d} - w0 - w1});
+        }
+    };
+    if (wide_raw_) {
+      // Faces and weights past 32 bits (covering-130 at 32 bits): the double
+      // kernel, whose 64-bit codes carry them.
+      simd::encode_blocks(
+          in, stride, count, out, report,
+          [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+            std::uint64_t raw[simd::kBlock];
+            const std::size_t k = simd::barycentric_encode_double64(kernel_->tables(), xyz, n, raw, deferred);
+            number(raw, n, k, deferred, o);
+            return k;
+          },
+          [&](Vec3 u) { return encode_unit(u); });
+      return;
+    }
     simd::encode_blocks(
         in, stride, count, out, report,
         [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
           const std::size_t k = simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
-          // The kernel's codes are face << 2c | w0 << c | w1 (identity
-          // owners); number them densely: every lane as a face's interior
-          // point (code_of's last case) in a loop the compiler vectorises,
-          // then code_of for the few on an edge or a base vertex (a weight
-          // 0). Deferred lanes are numbered as 0 too, and overwritten by the
-          // reference. On Zen 3 the scalar loop took a ninth of the 24-bit
-          // encode.
-          const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1, d = lattice_.d();
-          const std::uint64_t interior = lattice_.interior_count(), first = lattice_.first_face_code();
           std::uint32_t raw[simd::kBlock];
-          std::uint8_t boundary[simd::kBlock];
           std::memcpy(raw, o, n * sizeof *o);
-          for (std::size_t s = 0; s < k; ++s) raw[deferred[s]] = 0;  // the tail's lanes are unwritten
-          for (std::size_t i = 0; i < n; ++i) {
-            const std::uint32_t w0 = (raw[i] >> c) & mask, w1 = raw[i] & mask, w2 = d - w0 - w1;
-            const std::uint64_t t = std::uint64_t{w1} + w2 - 2;
-            boundary[i] = (w0 == 0) | (w1 == 0) | (w2 == 0);
-            o[i] = static_cast<std::uint32_t>(first + std::uint64_t{raw[i] >> (2 * c)} * interior + t * (t + 1) / 2 + w2 - 1);
-          }
-          for (std::size_t s = 0; s < k; ++s) boundary[deferred[s]] = 0;
-          for (std::size_t i = 0; i < n; ++i)
-            if (boundary[i]) {
-              const std::int64_t w0 = (raw[i] >> c) & mask, w1 = raw[i] & mask;
-              o[i] = lattice_.code_of(raw[i] >> (2 * c), {w0, w1, std::int64_t{d} - w0 - w1});
-            }
+          number(raw, n, k, deferred, o);
           return k;
         },
         [&](Vec3 u) { return encode_unit(u); });
@@ -227,7 +248,8 @@ class DenseBarycentricCodec final : public Codec {
     while ((1u << c) <= t.d) ++c;
     std::uint32_t face_bits = 0;
     while ((std::uint64_t{1} << face_bits) < t.faces) ++face_bits;
-    if (face_bits + 2 * c <= 32) {
+    wide_raw_ = face_bits + 2 * c > 32;
+    if (face_bits + 2 * c <= 53 && t.faces < (1u << 24)) {
       std::vector<std::uint32_t> owners(7 * std::size_t{t.faces});
       for (std::uint32_t f = 0; f < t.faces; ++f)
         for (int z = 0; z < 7; ++z) owners[7 * f + z] = f | 1u << 26;  // owner f, slots 0 and 1
@@ -244,7 +266,8 @@ class DenseBarycentricCodec final : public Codec {
   DenseLattice lattice_;
   std::vector<float> records_, corners4_;  // the float decode's corners (DenseTables), two layouts
   simd::DenseTables tables_;
-  std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables, where the codes fit 32 bits
+  std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables
+  bool wide_raw_ = false;  // the kernels' codes need more than 32 bits: the double kernel's 64-bit ones
   double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;

@@ -74,11 +74,12 @@ HWY_INLINE V Chord2(V nx, V ny, V nz, V vx, V vy, V vz) {
   return hn::Add(hn::Add(hn::Mul(dx, dx), hn::Mul(dy, dy)), hn::Mul(dz, dz));
 }
 
-HWY_INLINE void StoreCodes(V code, std::uint32_t* out) {
+template <class Code>
+HWY_INLINE void StoreCodes(V code, Code* out) {
   const D d;
   HWY_ALIGN double tmp[HWY_MAX_BYTES / sizeof(double)];
   hn::Store(code, d, tmp);
-  for (std::size_t l = 0; l < hn::Lanes(d); ++l) out[l] = static_cast<std::uint32_t>(tmp[l]);
+  for (std::size_t l = 0; l < hn::Lanes(d); ++l) out[l] = static_cast<Code>(tmp[l]);
 }
 
 // ---- float filters ---------------------------------------------------------------
@@ -685,8 +686,11 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
 
 // The double kernel, for lattices too fine for the float filter (d above
 // kFloatFilterMaxD, where its floors would defer too often).
-std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
-                              std::uint32_t* deferred) {
+// Code: std::uint32_t, or std::uint64_t for codes face << 2c | w0 << c | w1
+// wider than 32 bits (exact in double below 2^53).
+template <class Code>
+HWY_INLINE std::size_t BarycentricEncodeDoubleLoop(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                                   Code* out, std::uint32_t* deferred) {
   const D d;
   const std::size_t N = hn::Lanes(d);
   const V zero = hn::Zero(d), one = hn::Set(d, 1.0), nine = hn::Set(d, 9.0);
@@ -790,6 +794,15 @@ std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz
   }
   for (; i < count; ++i) deferred[k++] = static_cast<std::uint32_t>(i);
   return k;
+}
+
+std::size_t BarycentricEncodeDouble(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
+                                    std::uint32_t* deferred) {
+  return BarycentricEncodeDoubleLoop(t, xyz, count, out, deferred);
+}
+std::size_t BarycentricEncodeDouble64(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                      std::uint64_t* out, std::uint32_t* deferred) {
+  return BarycentricEncodeDoubleLoop(t, xyz, count, out, deferred);
 }
 
 // Stores x, y, z lanes interleaved (x0 y0 z0 x1 ...). On AVX-512 by two
@@ -1077,6 +1090,7 @@ HWY_EXPORT(SubdivisionEncode);
 HWY_EXPORT(BarycentricEncode);
 HWY_EXPORT(SubdivisionDecodeWide);
 HWY_EXPORT(BarycentricEncodeDouble);
+HWY_EXPORT(BarycentricEncodeDouble64);
 HWY_EXPORT(BarycentricDecode);
 HWY_EXPORT(DenseDecode);
 HWY_EXPORT(Target);
@@ -1098,6 +1112,10 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
   return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
     return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, in, n, o, again);
   });
+}
+std::size_t barycentric_encode_double64(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                       std::uint64_t* out, std::uint32_t* deferred) {
+  return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, xyz, count, out, deferred);
 }
 // One load and one store per code, no SIMD needed: the padded table entry
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;

@@ -120,6 +120,11 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
                                std::uint32_t* deferred);
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred);
+// The double kernel alone, its codes face << 2c | w0 << c | w1 (identity
+// owners) as 64-bit integers: for the dense codec's lattices whose faces and
+// weights need more than 32 bits (face bits + 2c up to 53).
+std::size_t barycentric_encode_double64(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                        std::uint64_t* out, std::uint32_t* deferred);
 // Decode `count` codes into float triples (contiguous). `stream`: write
 // with non-temporal stores where the target has them and xyz is 64-byte
 // aligned (fenced before returning, so that the output is visible to other
