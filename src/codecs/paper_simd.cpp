@@ -684,10 +684,10 @@ std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std:
   return BarycentricEncodeLoop<false>(t, xyz, count, out, deferred);
 }
 
-// The double kernel, for lattices too fine for the float filter (d above
-// kFloatFilterMaxD, where its floors would defer too often).
-// Code: std::uint32_t, or std::uint64_t for codes face << 2c | w0 << c | w1
-// wider than 32 bits (exact in double below 2^53).
+// The double kernel: the lanes the float filter defers, lattices too fine
+// for it (d above kFloatFilterMaxD), and codes too wide for it. Code:
+// std::uint32_t, or std::uint64_t for codes face << 2c | w0 << c | w1 wider
+// than 32 bits (exact in double below 2^53).
 template <class Code>
 HWY_INLINE std::size_t BarycentricEncodeDoubleLoop(const BarycentricTables& t, const float* xyz, std::size_t count,
                                                    Code* out, std::uint32_t* deferred) {

@@ -44,9 +44,13 @@ struct SubdivisionTables {
   float tie_slack = 1e-14f;
 };
 constexpr int kSlots = 4;
-// Finest barycentric lattice the float encode filter takes (beyond, its
-// floor margins grow with d and the double kernel is faster).
-constexpr std::uint32_t kFloatFilterMaxD = 1u << 12;
+// Finest barycentric lattice the float encode filter takes: its floor
+// margins grow with d, and beyond, the lanes it defers would cost more in
+// the double kernel than it saves. At d = 8191 (covering-34 at 32 bits) it
+// defers a quarter of random normals and still encodes 1.6x as fast as the
+// double kernel alone (Zen 3, AVX2, `BM_Encode/barycentric_covering34_32/1`,
+// 17.9 -> 28.7 M/s); finer lattices are unmeasured.
+constexpr std::uint32_t kFloatFilterMaxD = 1u << 13;
 // Strides, as powers of two floats, of the per-face and per-record rows the
 // kernels load whole (BarycentricTables::face_rows, DenseTables::corners4).
 constexpr int kFaceRowShift = 5, kCornerRowShift = 4;
