@@ -156,13 +156,13 @@ class DenseBarycentricCodec final : public Codec {
         }
     };
     if (wide_raw_) {
-      // Faces and weights past 32 bits (covering-130 at 32 bits): the double
-      // kernel, whose 64-bit codes carry them.
+      // Faces and weights past 32 bits (covering-130 at 32 bits): the same
+      // kernels, their codes in 64 bits.
       simd::encode_blocks(
           in, stride, count, out, report,
           [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
             std::uint64_t raw[simd::kBlock];
-            const std::size_t k = simd::barycentric_encode_double64(kernel_->tables(), xyz, n, raw, deferred);
+            const std::size_t k = simd::barycentric_encode64(kernel_->tables(), xyz, n, raw, deferred);
             number(raw, n, k, deferred, o);
             return k;
           },

@@ -504,9 +504,11 @@ HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
 // faces), else by FaceValues (row loads or gathers); a template parameter,
 // and the columns in locals, so that the loop neither branches on it nor
 // reloads the table pointers.
-template <bool kPermute>
+// Code: std::uint32_t, or std::uint64_t where face << 2c needs more than 32
+// bits (the lanes' codes then leave as their two halves).
+template <bool kPermute, class Code>
 HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const float* xyz, std::size_t count,
-                                             std::uint32_t* out, std::uint32_t* deferred) {
+                                             Code* out, std::uint32_t* deferred) {
   const DF32 df;
   const DI32F di;
   const std::size_t N = hn::Lanes(df);
@@ -667,9 +669,18 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
         return hn::IfThenElse(hn::Eq(slot, izero), qb[0], hn::IfThenElse(hn::Eq(slot, ione), qb[1], qb[2]));
       };
       const int cb = static_cast<int>(t.coord_bits);
-      const VI code =
-          hn::Or(hn::Or(hn::ShiftLeftSame(owner, 2 * cb), hn::ShiftLeftSame(pick(p0), cb)), pick(p1));
-      hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i + a));
+      const VI weights_part = hn::Or(hn::ShiftLeftSame(pick(p0), cb), pick(p1));
+      if constexpr (sizeof(Code) == 4) {
+        const VI code = hn::Or(hn::ShiftLeftSame(owner, 2 * cb), weights_part);
+        hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i + a));
+      } else {
+        HWY_ALIGN std::uint32_t hi[hn::MaxLanes(di)], lo[hn::MaxLanes(di)];
+        hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::IfThenElseZero(keep, owner)),
+                  hn::RebindToUnsigned<DI32F>(), hi);
+        hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::IfThenElseZero(keep, weights_part)),
+                  hn::RebindToUnsigned<DI32F>(), lo);
+        for (std::size_t l = 0; l < N; ++l) out[i + a + l] = std::uint64_t{hi[l]} << (2 * cb) | lo[l];
+      }
       k = Defer(df, defer, i + a, deferred, k);
     }
     i += m;
@@ -678,10 +689,19 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   return k;
 }
 
-std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
-                              std::uint32_t* deferred) {
+template <class Code>
+HWY_INLINE std::size_t BarycentricEncodeFor(const BarycentricTables& t, const float* xyz, std::size_t count,
+                                            Code* out, std::uint32_t* deferred) {
   if (HWY_TARGET <= HWY_AVX3 && t.faces <= 64) return BarycentricEncodeLoop<true>(t, xyz, count, out, deferred);
   return BarycentricEncodeLoop<false>(t, xyz, count, out, deferred);
+}
+std::size_t BarycentricEncode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
+                              std::uint32_t* deferred) {
+  return BarycentricEncodeFor(t, xyz, count, out, deferred);
+}
+std::size_t BarycentricEncode64(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint64_t* out,
+                                std::uint32_t* deferred) {
+  return BarycentricEncodeFor(t, xyz, count, out, deferred);
 }
 
 // The double kernel: the lanes the float filter defers, lattices too fine
@@ -1088,6 +1108,7 @@ namespace normpack::simd {
 
 HWY_EXPORT(SubdivisionEncode);
 HWY_EXPORT(BarycentricEncode);
+HWY_EXPORT(BarycentricEncode64);
 HWY_EXPORT(SubdivisionDecodeWide);
 HWY_EXPORT(BarycentricEncodeDouble);
 HWY_EXPORT(BarycentricEncodeDouble64);
@@ -1105,17 +1126,24 @@ std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std
     return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
   const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
   if (k == 0) return 0;
-  // What the float filter leaves (1.6% at 24 bits) goes through the double
-  // kernel, which gives the reference's codes, before the scalar reference
-  // sees the few it leaves in turn (0.07%): the double kernel takes a lane in
-  // about a third of the reference's time, padding included.
+  // What the float filter leaves (1.6% at 24 bits, a quarter at 32) goes
+  // through the double kernel, which gives the reference's codes, before the
+  // scalar reference sees the few it leaves in turn (none of 67 M random
+  // normals at 24 bits): the double kernel takes a lane in about a third of
+  // the reference's time, padding included.
   return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
     return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, in, n, o, again);
   });
 }
-std::size_t barycentric_encode_double64(const BarycentricTables& t, const float* xyz, std::size_t count,
-                                       std::uint64_t* out, std::uint32_t* deferred) {
-  return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, xyz, count, out, deferred);
+std::size_t barycentric_encode64(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint64_t* out,
+                                 std::uint32_t* deferred) {
+  if (!(t.columns && t.d <= kFloatFilterMaxD))
+    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, xyz, count, out, deferred);
+  const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode64)(t, xyz, count, out, deferred);
+  if (k == 0) return 0;
+  return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint64_t* o, std::uint32_t* again) {
+    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, in, n, o, again);
+  });
 }
 // One load and one store per code, no SIMD needed: the padded table entry
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;

@@ -124,11 +124,11 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
                                std::uint32_t* deferred);
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred);
-// The double kernel alone, its codes face << 2c | w0 << c | w1 (identity
-// owners) as 64-bit integers: for the dense codec's lattices whose faces and
-// weights need more than 32 bits (face bits + 2c up to 53).
-std::size_t barycentric_encode_double64(const BarycentricTables& t, const float* xyz, std::size_t count,
-                                        std::uint64_t* out, std::uint32_t* deferred);
+// The same, its codes owner << 2c | w << c | w' as 64-bit integers: for the
+// dense codec's lattices whose faces and weights need more than 32 bits
+// (face bits + 2c up to 53).
+std::size_t barycentric_encode64(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint64_t* out,
+                                 std::uint32_t* deferred);
 // Decode `count` codes into float triples (contiguous). `stream`: write
 // with non-temporal stores where the target has them and xyz is 64-byte
 // aligned (fenced before returning, so that the output is visible to other
@@ -186,12 +186,12 @@ constexpr std::size_t kBlock = 1024;
 // kernel leaves a partial vector at its end to the scalar reference, which
 // costs several times a lane of the kernel: with 1 to 2% of a 1024-lane
 // block deferred, that was a tenth of the lanes reaching the reference.
-template <class Kernel>
-std::size_t rerun_deferred(const float* xyz, std::uint32_t* out, std::uint32_t* deferred, std::size_t k,
-                           Kernel exact) {
+template <class Code, class Kernel>
+std::size_t rerun_deferred(const float* xyz, Code* out, std::uint32_t* deferred, std::size_t k, Kernel exact) {
   constexpr std::size_t kPad = 16;
   float buffer[3 * (kBlock + kPad)];
-  std::uint32_t codes[kBlock + kPad], again[kBlock + kPad];
+  Code codes[kBlock + kPad];
+  std::uint32_t again[kBlock + kPad];
   std::size_t start = 0, kept = 0;
   while (start < k) {
     const std::size_t n = std::min(kBlock, k - start);
