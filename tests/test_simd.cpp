@@ -45,8 +45,9 @@ const Config kConfigs[] = {
     {"barycentric", "octahedron", 10},  {"barycentric", "icosahedron", 20}, {"barycentric", "tetrahedron", 14},
     {"dense-barycentric", "lattice-115", 16}, {"dense-barycentric", "covering-130", 24},
     {"dense-barycentric", "octahedron", 9},   {"dense-barycentric", "covering-130", 28},
-    // Faces and weights past 32 bits: the double kernel's 64-bit codes, and
-    // the wide decode kernel.
+    // Faces and weights past 32 bits: the encode kernels' 64-bit codes
+    // (covering-130 at 32 bits through the float filter, icosahedron at 30,
+    // d = 10362, through the double kernel alone), and the wide decode kernel.
     {"dense-barycentric", "covering-130", 32}, {"dense-barycentric", "icosahedron", 30},
     {"table", "lattice-115", 16},             {"geodesic", "covering-34", 16},
     // The octahedral methods' own kernels (octahedral_simd.hpp), odd and
@@ -380,8 +381,9 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 // 2^31 and its neighbours, and random codes. At 24 bits (codes below 2^24,
 // the narrow kernel) covering-65 has 132,355 interior points a face,
 // icosahedron 836,571 and octahedron 2,092,035 (the narrow limit is 2^21),
-// covering-130 64,980; at 32 bits (the wide kernel, up to 2^29) covering-130
-// has 16,766,385 and octahedron 536,772,610.
+// covering-130 64,980; past 2^24 codes (the wide kernel, up to 2^29)
+// covering-130 at 32 bits has 16,764,945, octahedron at 32 bits 536,788,995
+// (2^29 is 536,870,912), icosahedron at 30 bits 53,669,980.
 TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"dense-barycentric", "covering-65", 24}, Config{"dense-barycentric", "icosahedron", 24},
                          Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24},

@@ -267,7 +267,7 @@ class DenseBarycentricCodec final : public Codec {
   std::vector<float> records_, corners4_;  // the float decode's corners (DenseTables), two layouts
   simd::DenseTables tables_;
   std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables
-  bool wide_raw_ = false;  // the kernels' codes need more than 32 bits: the double kernel's 64-bit ones
+  bool wide_raw_ = false;  // the kernels' codes need more than 32 bits: their 64-bit forms
   double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;

@@ -1120,30 +1120,30 @@ std::size_t subdivision_encode(const SubdivisionTables& t, const float* xyz, std
                                std::uint32_t* deferred) {
   return HWY_DYNAMIC_DISPATCH(SubdivisionEncode)(t, xyz, count, out, deferred);
 }
+// The float filter where it applies, then what it leaves (1.6% at 24 bits,
+// a quarter at 32) through the double kernel, which gives the reference's
+// codes, before the scalar reference sees the few it leaves in turn (none
+// of 67 M random normals at 24 bits): the double kernel takes a lane in
+// about a third of the reference's time, padding included.
+template <class Code, class Filter, class Exact>
+std::size_t FilterThenDouble(const BarycentricTables& t, const float* xyz, std::size_t count, Code* out,
+                             std::uint32_t* deferred, Filter* filter, Exact* exact) {
+  if (!(t.columns && t.d <= kFloatFilterMaxD)) return exact(t, xyz, count, out, deferred);
+  const std::size_t k = filter(t, xyz, count, out, deferred);
+  if (k == 0) return 0;
+  return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, Code* o, std::uint32_t* again) {
+    return exact(t, in, n, o, again);
+  });
+}
 std::size_t barycentric_encode(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint32_t* out,
                                std::uint32_t* deferred) {
-  if (!(t.columns && t.d <= kFloatFilterMaxD))
-    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, xyz, count, out, deferred);
-  const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode)(t, xyz, count, out, deferred);
-  if (k == 0) return 0;
-  // What the float filter leaves (1.6% at 24 bits, a quarter at 32) goes
-  // through the double kernel, which gives the reference's codes, before the
-  // scalar reference sees the few it leaves in turn (none of 67 M random
-  // normals at 24 bits): the double kernel takes a lane in about a third of
-  // the reference's time, padding included.
-  return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint32_t* o, std::uint32_t* again) {
-    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble)(t, in, n, o, again);
-  });
+  return FilterThenDouble(t, xyz, count, out, deferred, &HWY_DYNAMIC_DISPATCH(BarycentricEncode),
+                          &HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble));
 }
 std::size_t barycentric_encode64(const BarycentricTables& t, const float* xyz, std::size_t count, std::uint64_t* out,
                                  std::uint32_t* deferred) {
-  if (!(t.columns && t.d <= kFloatFilterMaxD))
-    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, xyz, count, out, deferred);
-  const std::size_t k = HWY_DYNAMIC_DISPATCH(BarycentricEncode64)(t, xyz, count, out, deferred);
-  if (k == 0) return 0;
-  return rerun_deferred(xyz, out, deferred, k, [&](const float* in, std::size_t n, std::uint64_t* o, std::uint32_t* again) {
-    return HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64)(t, in, n, o, again);
-  });
+  return FilterThenDouble(t, xyz, count, out, deferred, &HWY_DYNAMIC_DISPATCH(BarycentricEncode64),
+                          &HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64));
 }
 // One load and one store per code, no SIMD needed: the padded table entry
 // (16 bytes) is copied whole, its pad overwritten by the next normal's x;

@@ -184,8 +184,8 @@ constexpr std::size_t kBlock = 1024;
 // deferred (ascending). The gathered lanes are padded with copies of the
 // last one to a multiple of kPad (the most lanes of any target), because a
 // kernel leaves a partial vector at its end to the scalar reference, which
-// costs several times a lane of the kernel: with 1 to 2% of a 1024-lane
-// block deferred, that was a tenth of the lanes reaching the reference.
+// costs about three times a lane of the double kernel (at 24 bits the
+// tails were 4% of the deferred lanes).
 template <class Code, class Kernel>
 std::size_t rerun_deferred(const float* xyz, Code* out, std::uint32_t* deferred, std::size_t k, Kernel exact) {
   constexpr std::size_t kPad = 16;
