@@ -962,11 +962,12 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
 
 // floor(r / m) and r mod m for unsigned r below 2^32, 1 <= m < 2^30 and
 // r / m < 2^21, given rf, r as a float: exact when r < 2^24, else
-// correctly rounded (U32ToFloat). The float quotient rf fl(1/m), rounded
-// at most three times, is within 3.001 2^-24 (r / m) < 1/5 of r / m, so
-// its floor is off by at most one, which one correction each way removes;
-// r - q m wraps in 32-bit lanes, but its exact value, between -m and 2 m,
-// fits a signed one.
+// correctly rounded (U32ToFloat). The float quotient rf fl(1/fl(m)),
+// rounded at most four times (r, m above 2^24, 1/m, the product), is
+// within 4.001 2^-24 (r / m) < 1/2 of r / m (twice and 1/4 for the narrow
+// kernel, r and m exact), so its floor is off by at most one, which one
+// correction each way removes; r - q m wraps in 32-bit lanes, but its exact
+// value, between -m and 2 m, fits a signed one.
 HWY_INLINE VI DivideSmall(VI r, VF rf, VI m, VF inv_m, VI& rem) {
   const DI32F di;
   VI q = hn::ConvertTo(di, hn::Floor(hn::Mul(rf, inv_m)));
@@ -996,8 +997,8 @@ HWY_INLINE VF U32ToFloat(VI v) {
 // below 2^24 and so exact, the estimate within 2^-12. kWide (ranks below
 // 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is rounded twice, the
 // square root once, the subtraction once, so the estimate is within 1.5
-// 2^-24 sqrt(2^32 + 1) < 0.01, and n < 2^15.5 keeps (n + 2)(n + 3) in a
-// signed lane. On Zen 3 a gather from a 256 KB table of the pairs
+// 2^-24 sqrt(2^32 + 1) < 0.01, and n < 2^15 (n (n + 1) / 2 <= rank < 2^29)
+// keeps the largest product, (n + 1)(n + 2), in a signed lane. On Zen 3 a gather from a 256 KB table of the pairs
 // (covering-130 at 24 bits, which the table limited to 2^16 ranks) left the
 // decode waiting on L2 a quarter of its time; with this and DivideSmall's
 // single correction and single division,

@@ -182,7 +182,8 @@ constexpr std::size_t kBlock = 1024;
 // xyz) through `exact`, a kernel of the same signature that defers fewer,
 // writing its codes into out; returns what it defers in turn, left in
 // deferred (ascending). The gathered lanes are padded with copies of the
-// last one to a multiple of kPad (the most lanes of any target), because a
+// last one to a multiple of kPad (the most lanes of any x86 target; on a
+// wider one a tail would reach the reference: slower, the same codes), as a
 // kernel leaves a partial vector at its end to the scalar reference, which
 // costs about three times a lane of the double kernel (at 24 bits the
 // tails were 4% of the deferred lanes).
