@@ -123,6 +123,7 @@ NORMPACK_BENCH(subdivision_covering17_24, "subdivision", "covering-17", 24)
 NORMPACK_BENCH(barycentric_covering34_16, "barycentric", "covering-34", 16)
 NORMPACK_BENCH(barycentric_covering34_24, "barycentric", "covering-34", 24)
 NORMPACK_BENCH(barycentric_covering34_32, "barycentric", "covering-34", 32)
+NORMPACK_BENCH(dense_barycentric_covering130_32, "dense-barycentric", "covering-130", 32)
 BENCHMARK_CAPTURE(BM_DecodeSnorm16, barycentric_covering34_24, "barycentric", "covering-34", 24)->Arg(1)->Unit(benchmark::kMillisecond);
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
@@ -224,6 +225,7 @@ void register_on_target() {
                                    {"barycentric_covering34_24", "barycentric", "covering-34", 24},
                                    {"dense_barycentric_lattice115_16", "dense-barycentric", "lattice-115", 16},
                                    {"dense_barycentric_covering130_24", "dense-barycentric", "covering-130", 24},
+                                   {"dense_barycentric_covering130_32", "dense-barycentric", "covering-130", 32},
                                    {"table_lattice115_16", "table", "lattice-115", 16},
                                    {"octahedral_16", "octahedral", "", 16},
                                    {"octahedral_precise_16", "octahedral-precise", "", 16},
