@@ -674,12 +674,10 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
         const VI code = hn::Or(hn::ShiftLeftSame(owner, 2 * cb), weights_part);
         hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i + a));
       } else {
-        HWY_ALIGN std::uint32_t hi[hn::MaxLanes(di)], lo[hn::MaxLanes(di)];
-        hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::IfThenElseZero(keep, owner)),
-                  hn::RebindToUnsigned<DI32F>(), hi);
-        hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::IfThenElseZero(keep, weights_part)),
-                  hn::RebindToUnsigned<DI32F>(), lo);
-        for (std::size_t l = 0; l < N; ++l) out[i + a + l] = std::uint64_t{hi[l]} << (2 * cb) | lo[l];
+        HWY_ALIGN std::int32_t hi[hn::MaxLanes(di)], lo[hn::MaxLanes(di)];
+        hn::Store(hn::IfThenElseZero(keep, owner), di, hi), hn::Store(hn::IfThenElseZero(keep, weights_part), di, lo);
+        for (std::size_t l = 0; l < N; ++l)
+          out[i + a + l] = static_cast<std::uint64_t>(hi[l]) << (2 * cb) | static_cast<std::uint64_t>(lo[l]);
       }
       k = Defer(df, defer, i + a, deferred, k);
     }
@@ -962,7 +960,9 @@ std::size_t BarycentricDecode(const BarycentricTables& t, const std::uint32_t* c
 
 // floor(r / m) and r mod m for unsigned r below 2^32, 1 <= m < 2^30 and
 // r / m < 2^21, given rf, r as a float: exact when r < 2^24, else
-// correctly rounded (U32ToFloat). The float quotient rf fl(1/fl(m)),
+// correctly rounded (Highway's unsigned ConvertTo: on every target one
+// rounding of the exact high half times 2^16 plus the low half, or the
+// hardware's). The float quotient rf fl(1/fl(m)),
 // rounded at most four times (r, m above 2^24, 1/m, the product), is
 // within 4.001 2^-24 (r / m) < 1/2 of r / m (twice and 1/4 for the narrow
 // kernel, r and m exact), so its floor is off by at most one, which one
@@ -981,15 +981,6 @@ HWY_INLINE VI DivideSmall(VI r, VF rf, VI m, VF inv_m, VI& rem) {
   return q;
 }
 
-// The unsigned 32-bit lanes of v as floats, correctly rounded: the high
-// half times 2^16 is exact, so the sum is the only rounding.
-HWY_INLINE VF U32ToFloat(VI v) {
-  const DF32 df;
-  const DI32F di;
-  const VI hi = hn::BitCast(di, hn::ShiftRight<16>(hn::BitCast(hn::RebindToUnsigned<DI32F>(), v)));
-  return hn::Add(hn::Mul(hn::ConvertTo(df, hi), hn::Set(df, 65536.0f)), hn::ConvertTo(df, hn::And(v, hn::Set(di, 0xFFFF))));
-}
-
 // dense_interior_unrank of each lane's rank (DenseTables::kernel): n =
 // floor((sqrt(8 rank + 1) - 1) / 2) in float, its floor off by at most one,
 // which one exact correction each way removes; then k - 1 = rank - n (n +
@@ -998,12 +989,13 @@ HWY_INLINE VF U32ToFloat(VI v) {
 // 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is rounded twice, the
 // square root once, the subtraction once, so the estimate is within 1.5
 // 2^-24 sqrt(2^32 + 1) < 0.01, and n < 2^15 (n (n + 1) / 2 <= rank < 2^29)
-// keeps the largest product, (n + 1)(n + 2), in a signed lane. On Zen 3 a gather from a 256 KB table of the pairs
-// (covering-130 at 24 bits, which the table limited to 2^16 ranks) left the
-// decode waiting on L2 a quarter of its time; with this and DivideSmall's
-// single correction and single division,
-// `OnTarget/Decode/dense_barycentric_covering130_24/AVX2` (bench/) went from
-// 157 to 218 M/s (two passes, as BarycentricDecodeLoop on AVX2, moved nothing).
+// keeps the largest product, (n + 1)(n + 2), in a signed lane. On Zen 3 a
+// gather from a 256 KB table of the pairs (covering-130 at 24 bits, which
+// the table limited to 2^16 ranks) left the decode waiting on L2 a quarter
+// of its time; with this and DivideSmall's single correction and single
+// division, `OnTarget/Decode/dense_barycentric_covering130_24/AVX2` (bench/)
+// went from 157 to 218 M/s (two passes, as BarycentricDecodeLoop on AVX2,
+// moved nothing).
 template <bool kWide>
 HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
   const DF32 df;
@@ -1024,22 +1016,20 @@ HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
 // DenseBarycentricCodec::decode_valid lane by lane (records and weights as
 // in paper_simd.hpp, then the barycentric float decode); invalid codes are
 // deferred. kWide: 32-bit codes and ranks up to 2^29 (DenseTables::wide),
-// at the cost of unsigned compares (each side's sign bit flipped), so that
-// codes of 2^31 and above are invalid or face codes as they are, and of a
-// rounded conversion of r and of the rank; the narrow kernel keeps 0.4.4's
-// signed compares and exact conversions.
+// at the cost of unsigned compares (Highway flips each side's sign bit
+// below AVX-512), so that codes of 2^31 and above are invalid or face codes
+// as they are, and of a rounded conversion of r and of the rank; the narrow
+// kernel keeps 0.4.4's signed compares and exact conversions.
 template <bool kWide>
 HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                                          std::uint32_t* deferred, bool stream) {
   const DF32 df;
   const DI32F di;
+  const hn::RebindToUnsigned<DI32F> du;
   const auto set = [&](std::uint32_t v) { return hn::Set(di, static_cast<std::int32_t>(v)); };
-  const VI bias = set(0x80000000u);
-  const auto biased = [&](std::uint32_t v) { return set(v ^ 0x80000000u); };
-  const VI total = biased(t.codes), v0b = biased(t.vertices), ffcb = biased(t.first_face_code),
-           total_signed = set(t.codes);
-  const VI v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d), interior = set(t.interior),
-           edge_len = set(t.d - 1), faces = set(t.faces), vertex_records = set(t.faces + t.edges);
+  const VI total = set(t.codes), v0 = set(t.vertices), ffc = set(t.first_face_code), dd = set(t.d),
+           interior = set(t.interior), edge_len = set(t.d - 1), faces = set(t.faces),
+           vertex_records = set(t.faces + t.edges);
   const VF inv_interior = hn::Set(df, 1.0f / static_cast<float>(t.interior)),
            inv_edge = hn::Set(df, 1.0f / static_cast<float>(std::max<std::uint32_t>(t.d - 1, 1)));
   const float* column[9];
@@ -1052,12 +1042,12 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
     VI code;
     // Invalid lanes are decoded as code 0 (a base vertex), and deferred.
     if constexpr (kWide) {
-      valid = hn::Lt(hn::Xor(raw, bias), total);
+      const auto below = [&](VI a, VI b) { return hn::RebindMask(di, hn::Lt(hn::BitCast(du, a), hn::BitCast(du, b))); };
+      valid = below(raw, total);
       code = hn::IfThenElseZero(valid, raw);
-      const VI codeb = hn::Xor(code, bias);
-      is_vertex = hn::Lt(codeb, v0b), is_face = hn::Not(hn::Lt(codeb, ffcb));
+      is_vertex = below(code, v0), is_face = hn::Not(below(code, ffc));
     } else {  // codes below 2^24 < 2^31: signed compares
-      valid = hn::And(hn::Not(hn::Lt(raw, hn::Zero(di))), hn::Lt(raw, total_signed));
+      valid = hn::And(hn::Not(hn::Lt(raw, hn::Zero(di))), hn::Lt(raw, total));
       code = hn::IfThenElseZero(valid, raw);
       is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
     }
@@ -1066,7 +1056,8 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
     // count), an edge code's edge and t - 1 (by d - 1).
     const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
     VI rem;
-    const VI q = DivideSmall(r, kWide ? U32ToFloat(r) : hn::ConvertTo(df, r), hn::IfThenElse(is_face, interior, edge_len),
+    const VF rf = kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r);
+    const VI q = DivideSmall(r, rf, hn::IfThenElse(is_face, interior, edge_len),
                              hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
     const VI record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
     VI j, kk;
