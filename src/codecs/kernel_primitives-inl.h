@@ -104,12 +104,24 @@ HWY_INLINE VF Chord2F(VF nx, VF ny, VF nz, VF vx, VF vy, VF vz) {
 // differ by beyond that (a caller whose reference decides otherwise than
 // by comparing these two chords needs more: NearestVertexGrid's labelled
 // batches).
+//
+// So a lane is kept when s - b > m1 + m2, m1 = 2 delta (sqrt(b) + sqrt(s)),
+// m2 = 4u (b + s) + 6 delta^2 + slack, tested without square roots (two a
+// vector cost more than the rest of the test on Zen 3): g = s - b - m2 > 0
+// and g^2 > 8 delta^2 (b + s) (1 + 2^-8), since (sqrt(b) + sqrt(s))^2 <=
+// 2 (b + s), with equality at the ties that matter. The float roundings of
+// g (at most u (s - b) + 3u m2 + u g) and of the two squares are covered by
+// the 2^-8: a kept g exceeds m1 (1 + 2^-10), and 4u m2 + 2u m1 < 2^-10 m1
+// because s - b > m2 makes b + s at least 6 delta^2 + slack (delta >= 16u and
+// slack <= 2^-20, as every caller's). A b or s of 1e30 (no such candidate)
+// squares to infinity, which still compares as it should.
 HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff, float slack = 1e-14f) {
   const DF32 df;
-  const VF margin = hn::Add(hn::Add(hn::Mul(hn::Set(df, 2 * delta), hn::Add(hn::Sqrt(b), hn::Sqrt(s))),
-                                    hn::Mul(hn::Set(df, 4 * kUnitRoundoff), hn::Add(b, s))),
-                            hn::Set(df, 6 * delta * delta + slack));
-  return hn::Gt(hn::Sub(s, b), margin);
+  const VF bs = hn::Add(b, s);
+  const VF m2 = hn::MulAdd(hn::Set(df, 4 * kUnitRoundoff), bs, hn::Set(df, 6 * delta * delta + slack));
+  const VF g = hn::Sub(hn::Sub(s, b), m2);
+  const VF m1_squared = hn::Mul(hn::Set(df, 8 * delta * delta * (1 + 0x1p-8f)), bs);
+  return hn::And(hn::Gt(g, hn::Zero(df)), hn::Gt(hn::Mul(g, g), m1_squared));
 }
 
 }  // namespace HWY_NAMESPACE

@@ -495,8 +495,10 @@ HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
 //   leaves alone: each weight is off by at most 6u W relative to the weight
 //   of the float vector's exact direction (W the largest |weight vector|:
 //   the float plane u, the vector's components u, the dot 3u, with room),
-//   the sum by 18u W + 2u sum, so the scaled value by d (24u W / sum + 4u);
-//   within that of an integer, the lane defers.
+//   the sum by 18u W + 2u sum, so the scaled value w_s d (1 / sum), three
+//   roundings, by d (24u W / sum + 5u); within that of an integer, the lane
+//   defers. (One division a vector, not one a weight: the divider is Zen
+//   3's slowest unit.)
 // - The nearest of the 1 to 3 lattice points: ClearlyNearer with the float
 //   lattice point's own error bound (point_error_u) added to the unit
 //   vector's.
@@ -519,7 +521,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const VI di_d = hn::Set(di, static_cast<std::int32_t>(t.d));
   const VF plane_margin = hn::Set(df, 32 * kUnitRoundoff);
   const VF eps_w = hn::Set(df, dflt * 24 * kUnitRoundoff * t.weight_norm_max);
-  const VF eps_abs = hn::Set(df, dflt * 4 * kUnitRoundoff + 1e-6f);
+  const VF eps_abs = hn::Set(df, dflt * 5 * kUnitRoundoff + 1e-6f);
   const float delta = (16 + t.point_error_u) * kUnitRoundoff;
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.filter_items);
@@ -597,10 +599,10 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       }
       const VF sum = hn::Add(hn::Add(w[0], w[1]), w[2]);
       defer = hn::Or(defer, hn::Not(hn::Gt(sum, hn::Set(df, 1e-3f))));
-      const VF safe_sum = hn::IfThenElse(defer, one, sum);
-      const VF eps = hn::Add(hn::Div(eps_w, safe_sum), eps_abs);
+      const VF inv_sum = hn::Div(one, hn::IfThenElse(defer, one, sum));
+      const VF eps = hn::MulAdd(eps_w, inv_sum, eps_abs);
       for (int s = 0; s < 3; ++s) {
-        const VF scaled = hn::Div(hn::Mul(w[s], dd), safe_sum);
+        const VF scaled = hn::Mul(hn::Mul(w[s], dd), inv_sum);
         const VF f = hn::Floor(scaled);
         const VF r = hn::Sub(scaled, f);
         defer = hn::Or(defer, hn::Or(hn::Lt(r, eps), hn::Gt(r, hn::Sub(one, eps))));
@@ -661,7 +663,13 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       which = hn::IfThenElse(hn::Eq(zeros, itwo), hn::Add(hn::Set(di, 4), live_slot), which);
       const auto keep = hn::RebindMask(di, hn::Not(defer));
       which = hn::IfThenElseZero(keep, which);
-      const VI entry = hn::GatherIndex(di, owners, hn::Add(hn::Mul(face, hn::Set(di, 7)), which));
+      // A point inside its face is its own (entry 0 of face f is f | 1 << 26,
+      // BarycentricTables::owners), and all 8 or 16 lanes are inside but for
+      // about one vector in twenty at 24 bits: the gather (about 12 cycles on
+      // Zen 3 even from L1) only for the others.
+      const VI entry = hn::AllTrue(di, hn::Eq(which, izero))
+                           ? hn::Or(face, hn::Set(di, 1 << 26))
+                           : hn::GatherIndex(di, owners, hn::Add(hn::Mul(face, hn::Set(di, 7)), which));
       const VI owner = hn::And(entry, hn::Set(di, 0xFFFFFF));
       const VI p0 = hn::And(hn::ShiftRight<24>(entry), hn::Set(di, 3)),
                p1 = hn::And(hn::ShiftRight<26>(entry), hn::Set(di, 3));
