@@ -536,16 +536,21 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     for (int s = 0; s < 3; ++s)
       w[s] = hn::Add(hn::Add(hn::Mul(c[3 * s], x), hn::Mul(c[3 * s + 1], y)), hn::Mul(c[3 * s + 2], z));
   };
-  // Three passes over chunks of kChunk normals, each leaving its results in
+  // Five passes over chunks of kChunk normals, each leaving its results in
   // L1 for the next: a vector's decisions are one long dependent chain (a
   // gather, divisions, square roots, row loads, a second gather), and as one
   // loop body of some 700 instructions the out-of-order window held barely
   // one vector's; a pass's body is short enough for vectors to overlap. On
   // Zen 3, AVX2, `normpack bench --bits 24` encodes barycentric:covering-34
-  // at 53 M/s (1.2 to 1.3x meshoptimizer's in the same run), 39 to 49 as
-  // one loop (0.9 to 1.1x); the passes take 3.5, 5.4 and 8.7 ns a normal.
+  // at 53 M/s in three passes (1.2 to 1.3x meshoptimizer's in the same
+  // run), 39 to 49 as one loop (0.9 to 1.1x); splitting the third (8.7 ns a
+  // normal) into chords, choice and code gave 4% and then 2 to 6% more
+  // (0.4.6). Splitting the others did not pay: the gather of cell words
+  // apart from pass 1, the floors apart from pass 2 (within noise), and
+  // the cells listing several faces tested in vectors of their own lanes
+  // (2% slower: skipping that test altogether would give only 4%).
   constexpr std::size_t kChunk = 256;
-  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk];
+  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk], chords[3][kChunk];
   HWY_ALIGN std::int32_t cell_word[kChunk], defers[kChunk], faces[kChunk], floors[3][kChunk];
   const auto store_defer = [&](MF defer, std::size_t a) {
     hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, defers + a);
@@ -611,14 +616,10 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       hn::Store(hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face), di, faces + a);
       store_defer(defer, a);
     }
-    // Pass 3: the nearest of the lattice triangle's points, and its code.
-    for (std::size_t a = 0; a < m; a += N) {
-      const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-      MF defer = LoadDefers(defers + a);
-      const VI face = hn::Load(di, faces + a);
-      VF corner[9];
-      FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
-      const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
+    // Pass 3: the squared chords to the lattice triangle's 1 to 3 points
+    // (1e30 where a point does not exist).
+    const auto candidates = [&](const VI fl[3], MF& defer, VI q[3][3], hn::Mask<DI32F> valid[3])
+                                __attribute__((always_inline)) {
       const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
       const auto m0 = hn::Eq(deficit, izero), m1 = hn::Eq(deficit, ione), m2 = hn::Eq(deficit, itwo),
                  m3 = hn::Eq(deficit, hn::Set(di, 3)), mm = hn::Eq(deficit, hn::Set(di, -1));
@@ -630,30 +631,60 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       const VI step = hn::IfThenElse(m1, ione, hn::IfThenElseZero(hn::Or(m2, mm), hn::Set(di, -1)));
       VI base[3];
       for (int s = 0; s < 3; ++s) base[s] = hn::Add(fl[s], hn::IfThenElseZero(up, ione));
-      const VF far = hn::Set(df, 1e30f);
-      VF best = far, second = far;
-      VI qb[3] = {izero, izero, izero};
       for (int c = 0; c < 3; ++c) {
-        auto valid = c == 0 ? hn::Eq(izero, izero) : multi;
-        VI q[3];
+        valid[c] = c == 0 ? hn::Eq(izero, izero) : multi;
         for (int s = 0; s < 3; ++s) {
-          q[s] = s == c ? hn::Add(base[s], step) : base[s];
-          valid = hn::And(valid, hn::Gt(q[s], hn::Set(di, -1)));
+          q[c][s] = s == c ? hn::Add(base[s], step) : base[s];
+          valid[c] = hn::And(valid[c], hn::Gt(q[c][s], hn::Set(di, -1)));
         }
-        const VF q0 = hn::ConvertTo(df, q[0]), q1 = hn::ConvertTo(df, q[1]), q2 = hn::ConvertTo(df, q[2]);
+      }
+    };
+    for (std::size_t a = 0; a < m; a += N) {
+      const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+      MF defer = LoadDefers(defers + a);
+      const VI face = hn::Load(di, faces + a);
+      VF corner[9];
+      FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
+      const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
+      VI q[3][3];
+      hn::Mask<DI32F> valid[3];
+      candidates(fl, defer, q, valid);
+      for (int c = 0; c < 3; ++c) {
+        const VF q0 = hn::ConvertTo(df, q[c][0]), q1 = hn::ConvertTo(df, q[c][1]), q2 = hn::ConvertTo(df, q[c][2]);
         VF p[3];
         CornerSum(q0, q1, q2, corner, p);
         NormalizeF(p[0], p[1], p[2]);
         const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
-        const MF live = hn::RebindMask(df, valid);
-        const MF better = hn::And(live, hn::Lt(d2, best));
-        second = hn::IfThenElse(better, best, hn::IfThenElse(live, hn::Min(d2, second), second));
+        hn::Store(hn::IfThenElse(hn::RebindMask(df, valid[c]), d2, hn::Set(df, 1e30f)), df, chords[c] + a);
+      }
+    }
+    // Pass 3b: the nearest, where ClearlyNearer can tell.
+    for (std::size_t a = 0; a < m; a += N) {
+      MF defer = LoadDefers(defers + a);
+      const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
+      VI q[3][3];
+      hn::Mask<DI32F> valid[3];
+      candidates(fl, defer, q, valid);
+      const VF far = hn::Set(df, 1e30f);
+      VF best = far, second = far;
+      VI qb[3] = {izero, izero, izero};
+      for (int c = 0; c < 3; ++c) {
+        const VF d2 = hn::Load(df, chords[c] + a);
+        const MF better = hn::Lt(d2, best);
+        second = hn::IfThenElse(better, best, hn::Min(d2, second));
         best = hn::IfThenElse(better, d2, best);
         const auto bi = hn::RebindMask(di, better);
-        for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[s], qb[s]);
+        for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[c][s], qb[s]);
       }
       defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, delta)));
-      // canonical_code.
+      for (int s = 0; s < 3; ++s) hn::Store(qb[s], di, floors[s] + a);
+      store_defer(defer, a);
+    }
+    // Pass 4: the point's code (canonical_code).
+    for (std::size_t a = 0; a < m; a += N) {
+      const MF defer = LoadDefers(defers + a);
+      const VI face = hn::Load(di, faces + a);
+      const VI qb[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
       const auto z0 = hn::Eq(qb[0], izero), z1 = hn::Eq(qb[1], izero), z2 = hn::Eq(qb[2], izero);
       const VI zeros = hn::Add(hn::Add(hn::IfThenElseZero(z0, ione), hn::IfThenElseZero(z1, ione)),
                                hn::IfThenElseZero(z2, ione));
