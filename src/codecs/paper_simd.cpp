@@ -558,9 +558,21 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   std::size_t k = 0, i = 0;
   while (i + N <= count) {
     const std::size_t m = std::min(kChunk, (count - i) / N * N);
-    // Pass 1: unit vector, cell, and the cell's word.
-    LocateChunk(xyz + 3 * i, m, t.resolution, ux, uy, uz, defers,
-                [&](std::size_t a, VI cell) { hn::Store(hn::GatherIndex(di, words, cell), di, cell_word + a); });
+    // Pass 1: the cell (LoadCellF), then the unit vector and the cell's word.
+    for (std::size_t a = 0; a < m; a += N) {
+      VF x, y, z;
+      MF defer;
+      const VI cell = LoadCellF(xyz + 3 * (i + a), static_cast<float>(t.resolution), x, y, z, defer);
+      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+      hn::Store(cell, di, cell_word + a);
+      store_defer(defer, a);
+    }
+    for (std::size_t a = 0; a < m; a += N) {
+      VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
+      NormalizeF(x, y, z);
+      hn::Store(x, df, ux + a), hn::Store(y, df, uy + a), hn::Store(z, df, uz + a);
+      hn::Store(hn::GatherIndex(di, words, hn::Load(di, cell_word + a)), di, cell_word + a);
+    }
     // Pass 2: FIND_FACE and the floors of the scaled weights.
     for (std::size_t a = 0; a < m; a += N) {
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
