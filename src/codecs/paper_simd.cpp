@@ -536,7 +536,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     for (int s = 0; s < 3; ++s)
       w[s] = hn::Add(hn::Add(hn::Mul(c[3 * s], x), hn::Mul(c[3 * s + 1], y)), hn::Mul(c[3 * s + 2], z));
   };
-  // Five passes over chunks of kChunk normals, each leaving its results in
+  // Six passes over chunks of kChunk normals, each leaving its results in
   // L1 for the next: a vector's decisions are one long dependent chain (a
   // gather, divisions, square roots, row loads, a second gather), and as one
   // loop body of some 700 instructions the out-of-order window held barely
@@ -544,11 +544,12 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   // Zen 3, AVX2, `normpack bench --bits 24` encodes barycentric:covering-34
   // at 53 M/s in three passes (1.2 to 1.3x meshoptimizer's in the same
   // run), 39 to 49 as one loop (0.9 to 1.1x); splitting the third (8.7 ns a
-  // normal) into chords, choice and code gave 4% and then 2 to 6% more
-  // (0.4.6). Splitting the others did not pay: the gather of cell words
-  // apart from pass 1, the floors apart from pass 2 (within noise), and
-  // the cells listing several faces tested in vectors of their own lanes
-  // (2% slower: skipping that test altogether would give only 4%).
+  // normal) into chords, choice and code gave 4% and then 2 to 6% more,
+  // and the first into the cell and the rest 1 to 3% (0.4.6). What did not
+  // pay: the gather of cell words in a pass of its own, the floors apart
+  // from FIND_FACE (within noise), and the cells listing several faces
+  // tested in vectors of their own lanes (2% slower; skipping that test
+  // altogether would give only 4%).
   constexpr std::size_t kChunk = 256;
   HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk], chords[3][kChunk];
   HWY_ALIGN std::int32_t cell_word[kChunk], defers[kChunk], faces[kChunk], floors[3][kChunk];
