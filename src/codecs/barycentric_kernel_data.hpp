@@ -107,11 +107,23 @@ class BarycentricKernelData {
       cell_words_.push_back(first | b << 4 | n);
     }
     tables_.first_face_in_word = first_in_word;
-    // A float lattice point q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
-    // most (vertex, product and two sums, u each per component), and has
-    // length at least d times the plane distance; normalizing adds 8u.
     tables_.weight_norm_max = static_cast<float>(weight_norm);
-    tables_.point_error_u = static_cast<float>(4 * std::sqrt(3.0) / plane_distance_ + 10);
+    // The encoder's sines |n x p| / |p| (paper_simd.cpp, pass 3). A float
+    // lattice point p = q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
+    // most (vertex, product and two sums, u each per component), and has
+    // length at least d h, h the plane distance: e = 4 sqrt(3) u / h
+    // relative (with room, 4.0001). n's components are each within 8u of
+    // the exact unit vector's (14u as a vector), and each
+    // component of n x p, one product and one fused multiply-subtract, within
+    // 2u |n| |p| + u of itself (3.5u |p| as a vector, and u |n x p|): so |n x
+    // p| / |p| is off by at most (18 + e/u) u absolute plus, with the
+    // roundings of the squares and sums below the two square roots it stands
+    // for (1.5u each), (e/u + 4) u relative, rho. A squared sine is then off
+    // by 2 sin delta + 3 delta^2 + 3 rho sin^2 (rho^2 and 2 rho delta sin
+    // inside the room), as ClearlyNearerRatio takes it.
+    const double e_u = 4.0001 * std::sqrt(3.0) / plane_distance_;
+    tables_.sine_delta_u = static_cast<float>(18 + e_u);
+    tables_.sine_rel_u = static_cast<float>(3 * (e_u + 4) + 1);
     if (planes_match && lists_fit && weight_norm <= 1) {
       tables_.columns = columns_.data();
       tables_.cell_words = cell_words_.data();

@@ -3,7 +3,7 @@
 // Highway's -inl.h headers are (the guard below toggles once per target).
 // - Defer, for masks of any lane type.
 // - Exact repeats in double: unit_direction (LoadUnit).
-// - Float filters: NormalizeF, Chord2F, ClearlyNearer.
+// - Float filters: NormalizeF, Chord2F, ClearlyNearer, ClearlyNearerRatio.
 //
 // The float kernels decide in single precision, 16 lanes on AVX-512, and
 // keep a decision only when its rounding cannot have changed it: every
@@ -121,6 +121,24 @@ HWY_INLINE MF ClearlyNearer(VF b, VF s, float delta = 16 * kUnitRoundoff, float 
   const VF m2 = hn::MulAdd(hn::Set(df, 4 * kUnitRoundoff), bs, hn::Set(df, 6 * delta * delta + slack));
   const VF g = hn::Sub(hn::Sub(s, b), m2);
   const VF m1_squared = hn::Mul(hn::Set(df, 8 * delta * delta * (1 + 0x1p-8f)), bs);
+  return hn::And(hn::Gt(g, hn::Zero(df)), hn::Gt(hn::Mul(g, g), m1_squared));
+}
+
+// ClearlyNearer for values given as ratios b = X / P and s = Y / P (P >
+// 0, X = S_b L_s, Y = S_s L_b, P = L_b L_s for ratios S / L), each off by at
+// most 2 sqrt(c) delta + 3 delta^2 + rel c, without dividing: the same test
+// multiplied through by P, with one more delta^2 and 4u more of rel: 2u for
+// the roundings of the three products, 2u for those of the comparisons
+// that chose the second (the third point's ratio may be below the second's
+// by that much, and is then still beyond the margin, as in ClearlyNearer,
+// where the third is farther than the second). An infinite ratio (S = 1,
+// L = 0) never passes as b and always as s, since then X = P = 0 < Y.
+HWY_INLINE MF ClearlyNearerRatio(VF x, VF y, VF p, float delta, float rel, float slack = 1e-14f) {
+  const DF32 df;
+  const VF xy = hn::Add(x, y);
+  const VF m2 = hn::MulAdd(hn::Set(df, rel + 4 * kUnitRoundoff), xy, hn::Mul(hn::Set(df, 7 * delta * delta + slack), p));
+  const VF g = hn::Sub(hn::Sub(y, x), m2);
+  const VF m1_squared = hn::Mul(hn::Mul(hn::Set(df, 8 * delta * delta * (1 + 0x1p-8f)), xy), p);
   return hn::And(hn::Gt(g, hn::Zero(df)), hn::Gt(hn::Mul(g, g), m1_squared));
 }
 

@@ -476,7 +476,7 @@ HWY_INLINE void FaceValues(const float* const* column, const float* rows, VI fac
 
 // The float lattice point p = (w0 v0 + w1 v1) + w2 v2 of each lane, in the
 // order of float_lattice_point (paper_simd.hpp), which the encoder's error
-// bound (point_error_u) and the decoders' bits both rest on.
+// bounds (BarycentricTables::sine_delta_u) and the decoders' bits rest on.
 HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
   for (int a = 0; a < 3; ++a)
     p[a] = hn::Add(hn::Add(hn::Mul(w0, corner[a]), hn::Mul(w1, corner[3 + a])), hn::Mul(w2, corner[6 + a]));
@@ -499,9 +499,10 @@ HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
 //   roundings, by d (24u W / sum + 5u); within that of an integer, the lane
 //   defers. (One division a vector, not one a weight: the divider is Zen
 //   3's slowest unit.)
-// - The nearest of the 1 to 3 lattice points: ClearlyNearer with the float
-//   lattice point's own error bound (point_error_u) added to the unit
-//   vector's.
+// - The nearest of the 1 to 3 lattice points, by the squared sines of
+//   their angles from n (|n x p|^2 / |p|^2 of the unnormalised float point
+//   p, which orders them as the reference's chords do):
+//   ClearlyNearerRatio with BarycentricTables' sine_delta_u and sine_rel_u.
 // kPermute: per-face values by FaceValue's permutes (AVX-512, at most 64
 // faces), else by FaceValues (row loads or gathers); a template parameter,
 // and the columns in locals, so that the loop neither branches on it nor
@@ -522,7 +523,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const VF plane_margin = hn::Set(df, 32 * kUnitRoundoff);
   const VF eps_w = hn::Set(df, dflt * 24 * kUnitRoundoff * t.weight_norm_max);
   const VF eps_abs = hn::Set(df, dflt * 5 * kUnitRoundoff + 1e-6f);
-  const float delta = (16 + t.point_error_u) * kUnitRoundoff;
+  const float sine_delta = t.sine_delta_u * kUnitRoundoff, sine_rel = t.sine_rel_u * kUnitRoundoff;
   const auto* words = reinterpret_cast<const std::int32_t*>(t.cell_words);
   const auto* items = reinterpret_cast<const std::int32_t*>(t.filter_items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
@@ -551,7 +552,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   // tested in vectors of their own lanes (2% slower; skipping that test
   // altogether would give only 4%).
   constexpr std::size_t kChunk = 256;
-  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk], chords[3][kChunk];
+  HWY_ALIGN float ux[kChunk], uy[kChunk], uz[kChunk], sines[3][kChunk], lengths[3][kChunk];
   HWY_ALIGN std::int32_t cell_word[kChunk], defers[kChunk], faces[kChunk], floors[3][kChunk];
   const auto store_defer = [&](MF defer, std::size_t a) {
     hn::Store(hn::VecFromMask(di, hn::RebindMask(di, defer)), di, defers + a);
@@ -629,8 +630,10 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       hn::Store(hn::IfThenElseZero(hn::RebindMask(di, hn::Not(defer)), face), di, faces + a);
       store_defer(defer, a);
     }
-    // Pass 3: the squared chords to the lattice triangle's 1 to 3 points
-    // (1e30 where a point does not exist).
+    // Pass 3: each of the lattice triangle's 1 to 3 points p as |n x p|^2
+    // and |p|^2, whose ratio is the squared sine of its angle from n (1 and
+    // 0, an infinite one, where the point does not exist): no square root
+    // or division, which the normalised chords took 6 of a vector.
     const auto candidates = [&](const VI fl[3], MF& defer, VI q[3][3], hn::Mask<DI32F> valid[3])
                                 __attribute__((always_inline)) {
       const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
@@ -666,9 +669,13 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
         const VF q0 = hn::ConvertTo(df, q[c][0]), q1 = hn::ConvertTo(df, q[c][1]), q2 = hn::ConvertTo(df, q[c][2]);
         VF p[3];
         CornerSum(q0, q1, q2, corner, p);
-        NormalizeF(p[0], p[1], p[2]);
-        const VF d2 = Chord2F(x, y, z, p[0], p[1], p[2]);
-        hn::Store(hn::IfThenElse(hn::RebindMask(df, valid[c]), d2, hn::Set(df, 1e30f)), df, chords[c] + a);
+        const VF vx = hn::MulSub(y, p[2], hn::Mul(z, p[1])), vy = hn::MulSub(z, p[0], hn::Mul(x, p[2])),
+                 vz = hn::MulSub(x, p[1], hn::Mul(y, p[0]));
+        const MF live = hn::RebindMask(df, valid[c]);
+        const VF s2 = hn::MulAdd(vz, vz, hn::MulAdd(vy, vy, hn::Mul(vx, vx)));
+        const VF l2 = hn::MulAdd(p[2], p[2], hn::MulAdd(p[1], p[1], hn::Mul(p[0], p[0])));
+        hn::Store(hn::IfThenElse(live, s2, one), df, sines[c] + a);
+        hn::Store(hn::IfThenElseZero(live, l2), df, lengths[c] + a);
       }
     }
     // Pass 3b: the nearest, where ClearlyNearer can tell.
@@ -678,18 +685,21 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       VI q[3][3];
       hn::Mask<DI32F> valid[3];
       candidates(fl, defer, q, valid);
-      const VF far = hn::Set(df, 1e30f);
-      VF best = far, second = far;
+      // Ratios compared by cross-multiplying: S_c L_b < S_b L_c.
+      VF best_s = one, best_l = zero, second_s = one, second_l = zero;
       VI qb[3] = {izero, izero, izero};
       for (int c = 0; c < 3; ++c) {
-        const VF d2 = hn::Load(df, chords[c] + a);
-        const MF better = hn::Lt(d2, best);
-        second = hn::IfThenElse(better, best, hn::Min(d2, second));
-        best = hn::IfThenElse(better, d2, best);
+        const VF s2 = hn::Load(df, sines[c] + a), l2 = hn::Load(df, lengths[c] + a);
+        const MF better = hn::Lt(hn::Mul(s2, best_l), hn::Mul(best_s, l2));
+        const MF better_second = hn::Lt(hn::Mul(s2, second_l), hn::Mul(second_s, l2));
+        second_s = hn::IfThenElse(better, best_s, hn::IfThenElse(better_second, s2, second_s));
+        second_l = hn::IfThenElse(better, best_l, hn::IfThenElse(better_second, l2, second_l));
+        best_s = hn::IfThenElse(better, s2, best_s), best_l = hn::IfThenElse(better, l2, best_l);
         const auto bi = hn::RebindMask(di, better);
         for (int s = 0; s < 3; ++s) qb[s] = hn::IfThenElse(bi, q[c][s], qb[s]);
       }
-      defer = hn::Or(defer, hn::Not(ClearlyNearer(best, second, delta)));
+      defer = hn::Or(defer, hn::Not(ClearlyNearerRatio(hn::Mul(best_s, second_l), hn::Mul(second_s, best_l),
+                                                       hn::Mul(best_l, second_l), sine_delta, sine_rel)));
       for (int s = 0; s < 3; ++s) hn::Store(qb[s], di, floors[s] + a);
       store_defer(defer, a);
     }

@@ -65,8 +65,8 @@ struct BarycentricTables {
   const std::uint32_t* owners = nullptr;  // per face: 7 entries owner | p0 << 24 | p1 << 26
   std::uint32_t faces = 0, coord_bits = 0, d = 0;
   // The float filter (paper_simd.cpp): locate, weights and corners rounded
-  // to float, the largest |weight vector|, and the error bound of a float
-  // lattice point's unit vector, in units of u = 2^-24.
+  // to float, the largest |weight vector|, and the error bounds of the
+  // nearest-point test (below), in units of u = 2^-24.
   // Null when the filter does not apply (the double kernel runs instead).
   // columns: 18 per-face quantities, column q at columns + q * column_stride
   // (at least 64 entries, zero-padded): the canonical weight vectors
@@ -89,7 +89,11 @@ struct BarycentricTables {
   // at face_rows + 2^kFaceRowShift f + 4 s, its corner s 12 floats further
   // (the last 8 of the 32 are padding).
   const float* face_rows = nullptr;
-  float weight_norm_max = 0, point_error_u = 0;
+  float weight_norm_max = 0;
+  // The encoder's nearest-point test compares squared sines |n x p|^2 /
+  // |p|^2 of unnormalised float lattice points p: each sine is off by at
+  // most sine_delta_u u + sine_rel_u u sin / 3 (barycentric_kernel_data.hpp).
+  float sine_delta_u = 0, sine_rel_u = 0;
 };
 
 // The dense-barycentric float decode (dense_barycentric_codec.cpp): every
