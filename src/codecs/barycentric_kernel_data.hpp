@@ -144,6 +144,11 @@ class BarycentricKernelData {
   BarycentricKernelData& operator=(const BarycentricKernelData&) = delete;
 
   const simd::BarycentricTables& tables() const { return tables_; }
+  // BarycentricTables::dense_first_face_code and dense_interior.
+  void number_densely(std::uint32_t first_face_code, std::uint32_t interior) {
+    tables_.dense_first_face_code = first_face_code;
+    tables_.dense_interior = interior;
+  }
   // The least distance of a face plane from the origin (h of the float
   // decode's allowance, docs/bounds.md).
   double plane_distance() const { return plane_distance_; }

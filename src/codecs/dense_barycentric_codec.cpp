@@ -169,6 +169,28 @@ class DenseBarycentricCodec final : public Codec {
           [&](Vec3 u) { return encode_unit(u); });
       return;
     }
+    if (kernel_->tables().dense_interior != 0) {
+      // The kernels' interior points are numbered; the rest (a face's edges
+      // and corners, and every lane of the double kernel) come marked with
+      // bit 31 as raw codes.
+      const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1;
+      const std::int64_t d = lattice_.d();
+      simd::encode_blocks(
+          in, stride, count, out, report,
+          [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
+            const std::size_t k = simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
+            for (std::size_t s = 0; s < k; ++s) o[deferred[s]] = 0;  // the tail's lanes are unwritten
+            for (std::size_t i = 0; i < n; ++i)
+              if (o[i] >> 31 != 0) {
+                const std::uint32_t raw = o[i] & 0x7FFFFFFFu;
+                const std::int64_t w0 = (raw >> c) & mask, w1 = raw & mask;
+                o[i] = lattice_.code_of(raw >> (2 * c), {w0, w1, d - w0 - w1});
+              }
+            return k;
+          },
+          [&](Vec3 u) { return encode_unit(u); });
+      return;
+    }
     simd::encode_blocks(
         in, stride, count, out, report,
         [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
@@ -254,6 +276,11 @@ class DenseBarycentricCodec final : public Codec {
       for (std::uint32_t f = 0; f < t.faces; ++f)
         for (int z = 0; z < 7; ++z) owners[7 * f + z] = f | 1u << 26;  // owner f, slots 0 and 1
       kernel_.emplace(lattice_.locator(), faces, lattice_.weights(), std::move(owners), c, t.d);
+      // The kernels number interior points themselves where every code and
+      // raw code fits in 31 bits (BarycentricTables::dense_interior).
+      if (face_bits + 2 * c <= 31 && lattice_.codes() <= (std::uint64_t{1} << 31))
+        kernel_->number_densely(static_cast<std::uint32_t>(lattice_.first_face_code()),
+                                static_cast<std::uint32_t>(lattice_.interior_count()));
     }
   }
 

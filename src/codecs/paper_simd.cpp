@@ -528,6 +528,9 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
   const auto* items = reinterpret_cast<const std::int32_t*>(t.filter_items);
   const auto* owners = reinterpret_cast<const std::int32_t*>(t.owners);
   const bool in_word = t.first_face_in_word;
+  const bool dense = t.dense_interior != 0;
+  const VI dense_first = hn::Set(di, static_cast<std::int32_t>(t.dense_first_face_code)),
+           dense_interior = hn::Set(di, static_cast<std::int32_t>(t.dense_interior));
   const float* columns[18];
   for (int q = 0; q < 18; ++q) columns[q] = t.columns + std::size_t{t.column_stride} * q;
   // The three weights of face f (canonical slot order).
@@ -708,6 +711,25 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       const MF defer = LoadDefers(defers + a);
       const VI face = hn::Load(di, faces + a);
       const VI qb[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
+      const auto keep = hn::RebindMask(di, hn::Not(defer));
+      if constexpr (sizeof(Code) == 4) {
+        if (dense) {
+          // DenseTables' numbering of a face's interior point: first + f
+          // interior + t (t + 1) / 2 + w2 - 1, t = w1 + w2 - 2 (at most
+          // 2^31 in all, so no lane wraps); a point on the face's boundary
+          // leaves as its raw code with bit 31 set, for the codec.
+          const auto inside = hn::Not(hn::Or(hn::Or(hn::Eq(qb[0], izero), hn::Eq(qb[1], izero)), hn::Eq(qb[2], izero)));
+          const VI tt = hn::Sub(hn::Add(qb[1], qb[2]), itwo);
+          const VI rank = hn::Add(hn::ShiftRight<1>(hn::Mul(tt, hn::Add(tt, ione))), hn::Sub(qb[2], ione));
+          const VI numbered = hn::Add(hn::Add(dense_first, hn::Mul(face, dense_interior)), rank);
+          const int cb = static_cast<int>(t.coord_bits);
+          const VI raw = hn::Or(hn::Or(hn::ShiftLeftSame(face, 2 * cb), hn::ShiftLeftSame(qb[0], cb)), qb[1]);
+          const VI code = hn::IfThenElse(inside, numbered, hn::Or(raw, hn::Set(di, INT32_MIN)));
+          hn::StoreU(hn::IfThenElseZero(keep, code), di, reinterpret_cast<std::int32_t*>(out + i + a));
+          k = Defer(df, defer, i + a, deferred, k);
+          continue;
+        }
+      }
       const auto z0 = hn::Eq(qb[0], izero), z1 = hn::Eq(qb[1], izero), z2 = hn::Eq(qb[2], izero);
       const VI zeros = hn::Add(hn::Add(hn::IfThenElseZero(z0, ione), hn::IfThenElseZero(z1, ione)),
                                hn::IfThenElseZero(z2, ione));
@@ -715,7 +737,6 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       const VI live_slot = hn::IfThenElse(hn::Not(z0), izero, hn::IfThenElse(hn::Not(z1), ione, itwo));
       VI which = hn::IfThenElse(hn::Eq(zeros, ione), hn::Add(ione, zero_slot), izero);
       which = hn::IfThenElse(hn::Eq(zeros, itwo), hn::Add(hn::Set(di, 4), live_slot), which);
-      const auto keep = hn::RebindMask(di, hn::Not(defer));
       which = hn::IfThenElseZero(keep, which);
       // A point inside its face is its own (entry 0 of face f is f | 1 << 26,
       // BarycentricTables::owners), and all 8 or 16 lanes are inside but for
@@ -868,7 +889,8 @@ HWY_INLINE std::size_t BarycentricEncodeDoubleLoop(const BarycentricTables& t, c
       return hn::IfThenElse(hn::Eq(slot, zero), q_best[0], hn::IfThenElse(hn::Eq(slot, one), q_best[1], q_best[2]));
     };
     const double scale = static_cast<double>(1u << t.coord_bits);
-    const V code = hn::Add(hn::Mul(hn::Add(hn::Mul(owner, hn::Set(d, scale)), pick(p0)), hn::Set(d, scale)), pick(p1));
+    V code = hn::Add(hn::Mul(hn::Add(hn::Mul(owner, hn::Set(d, scale)), pick(p0)), hn::Set(d, scale)), pick(p1));
+    if (sizeof(Code) == 4 && t.dense_interior != 0) code = hn::Add(code, hn::Set(d, 2147483648.0));  // raw, marked
     StoreCodes(hn::IfThenElseZero(hn::Not(rare), code), out + i);
     k = Defer(d, rare, i, deferred, k);
   }

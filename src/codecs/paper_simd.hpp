@@ -94,6 +94,13 @@ struct BarycentricTables {
   // |p|^2 of unnormalised float lattice points p: each sine is off by at
   // most sine_delta_u u + sine_rel_u u sin / 3 (barycentric_kernel_data.hpp).
   float sine_delta_u = 0, sine_rel_u = 0;
+  // Dense numbering (dense_barycentric_codec.cpp), where dense_interior > 0
+  // and every code and raw code is below 2^31: the 32-bit encode kernels
+  // then write a face's interior point as dense_first_face_code + f
+  // dense_interior + its rank, and any other point as its raw code face <<
+  // 2c | w0 << c | w1 (identity owners) with bit 31 set, for the codec to
+  // number (the double kernel marks every lane so).
+  std::uint32_t dense_first_face_code = 0, dense_interior = 0;
 };
 
 // The dense-barycentric float decode (dense_barycentric_codec.cpp): every
