@@ -321,7 +321,7 @@ TEST(LatticeNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
   }
 }
 
-// The decode cache of the lattice codecs (decode_cache.hpp), exhaustively:
+// The decode cache of the lattice and octahedral codecs (decode_cache.hpp), exhaustively:
 // every code of the budget, and some past it, in one shuffled batch (each
 // code several times where the code space is smaller than the least cached
 // batch) decodes to the scalar reference's bits, and every invalid code
@@ -331,7 +331,8 @@ TEST(LatticeNearestGrid, EveryLatticeTrianglesTiesGiveTheReferenceCodes) {
 TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"barycentric", "covering-34", 16}, Config{"barycentric", "octahedron", 10},
                          Config{"barycentric", "tetrahedron", 14}, Config{"barycentric", "icosahedron", 15},
-                         Config{"dense-barycentric", "lattice-115", 16}, Config{"dense-barycentric", "octahedron", 9}}) {
+                         Config{"dense-barycentric", "lattice-115", 16}, Config{"dense-barycentric", "octahedron", 9},
+                         Config{"octahedral", "", 16}, Config{"octahedral", "", 11}, Config{"octahedral-precise", "", 14}}) {
     set_batch_threads(1);
     for (const std::int64_t target : simd::compiled_targets()) {
       simd::force_target(target);

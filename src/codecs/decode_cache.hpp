@@ -1,5 +1,6 @@
 // A batch decoder's table of every code's float decode, for the lattice
-// codecs (barycentric, dense-barycentric) at small budgets, where one
+// codecs (barycentric, dense-barycentric) and the octahedral ones (whose
+// kernel normalises in double) at small budgets, where one
 // lookup in a table of at most 2^16 entries (786 KB) is faster than the
 // float arithmetic of decode_valid: on Zen 3 (AVX2), whose kernels fetch
 // each lane's face corners as rows, the barycentric decode at 16 bits went

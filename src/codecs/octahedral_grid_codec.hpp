@@ -2,13 +2,15 @@
 // octahedral_precise_codec.cpp): the grid, its validity and directions
 // (octahedral_map.hpp), and the SIMD batch paths (octahedral_simd.hpp),
 // which give each method's scalar reference's codes and floats bit for bit.
-// Decoding computes every code's direction directly, at every budget,
-// instead of HullBoundCodec's table (which stops at 16 bits).
+// Decoding computes every code's direction directly above 16 bits, and
+// through a cache of every code's decode at 16 bits and below.
 #pragma once
 
+#include <limits>
 #include <string>
 #include <utility>
 
+#include "codecs/decode_cache.hpp"
 #include "codecs/hull_bound_codec.hpp"
 #include "codecs/octahedral_map.hpp"
 #include "codecs/octahedral_simd.hpp"
@@ -41,16 +43,40 @@ class OctahedralGridCodec : public HullBoundCodec {
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
+    // At 16 bits and below, one lookup in a table of every code's decode
+    // (decode_cache.hpp) instead of the kernel, whose square root and
+    // division are in double (the reference's): on Zen 3 (AVX2), 10 M
+    // random codes, `normpack bench --bits 16` decodes octahedral:16 at 0.77x
+    // meshoptimizer's decoder instead of 0.57x. (Not measured on AVX-512,
+    // where the kernel has twice the lanes and the table the same one load.)
+    if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
+      const HugePageVector<float>& table =
+          cache_.table(std::size_t{1} << bits(), [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
+            DecodeReport ignored;
+            direct_decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
+            // Invalid codes' entries hold a NaN x, which lookup_decode defers.
+            for (std::size_t c = 0; c < n; ++c)
+              if (!is_valid(codes[c])) xyz[3 * c] = std::numeric_limits<float>::quiet_NaN();
+          });
+      simd::lookup_decode_blocks(*this, table, in, count, out, stride, report, streaming, true);
+      return;
+    }
+    direct_decode(in, count, out, stride, report, streaming);
+  }
+
+  octahedral::Grid g_;
+
+ private:
+  void direct_decode(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+                     DecodeReport& report, bool streaming) const {
     simd::decode_blocks(*this, in, count, out, stride, report, streaming,
                         [&](const std::uint32_t* codes, std::size_t n, float* xyz, std::uint32_t* deferred, bool) {
                           return simd::octahedral_decode(g_.k, codes, n, xyz, deferred);
                         });
   }
 
-  octahedral::Grid g_;
-
- private:
   bool precise_;
+  DecodeCache cache_;  // every code's float decode, at 16 bits and below
 };
 
 }  // namespace normpack
