@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <random>
+#include <string>
 
 #include "command.hpp"
 #include "normpack/codec.hpp"
@@ -82,7 +83,11 @@ void add_table2_command(CLI::App& app) {
       ->check(CLI::Range(std::size_t{0}, std::size_t{1} << 28))
       ->capture_default_str();
   cmd->add_flag("--no-synthetic", no_synthetic, "Leave out the synthetic row");
+  // One thread by default, as the paper's timings (one Pentium 4 core).
+  static unsigned threads = 1;
+  cmd->add_option("--threads", threads, "Threads (0: every core)")->check(CLI::Range(0u, 4096u))->capture_default_str();
   cmd->callback([] {
+    set_batch_threads(threads);
     const auto sub = make_codec({"subdivision", "covering-17", 16});
     const auto bary = make_codec({"barycentric", "covering-34", 24});
     struct Input { std::string name; std::vector<Float3> normals; std::size_t skipped = 0; };
@@ -115,10 +120,11 @@ void add_table2_command(CLI::App& app) {
     }
     nlohmann::json rows = nlohmann::json::array();
     if (!json) {
+      const std::string cores = threads == 1 ? "One thread" : threads == 0 ? "Every core" : std::to_string(threads) + " threads";
       std::printf("Subdivision on covering-17 at 16 bits (certified %.4f deg); barycentric on covering-34 at 24 bits "
-                  "(certified %.5f deg).\nOne core; times exclude reading files and building the codec. "
-                  "[paper: 3.0 GHz Pentium 4]\n\n",
-                  degrees(sub->error_bound()), degrees(bary->error_bound()));
+                  "(certified %.5f deg).\n%s; times exclude reading files and building the codec. "
+                  "[paper: 3.0 GHz Pentium 4, one core]\n\n",
+                  degrees(sub->error_bound()), degrees(bary->error_bound()), cores.c_str());
       std::printf("%-24s %10s | %9s %9s %7s %7s | %9s %9s %8s %8s\n", "model", "normals", "sub t_com", "t_dec",
                   "max", "mean", "bary t_com", "t_dec", "max", "mean");
     }
@@ -130,7 +136,8 @@ void add_table2_command(CLI::App& app) {
           return nlohmann::json{{"t_com_s", m.t_com}, {"t_dec_s", m.t_dec}, {"max_error_deg", m.max_deg},
                                 {"mean_error_deg", m.mean_deg}, {"eps_max_deg", m.bound_deg}};
         };
-        nlohmann::json row{{"mesh", in.name}, {"normals", in.normals.size()}, {"skipped_zero_normals", in.skipped},
+        nlohmann::json row{{"mesh", in.name}, {"normals", in.normals.size()}, {"threads", threads},
+                           {"skipped_zero_normals", in.skipped},
                            {"subdivision", part(s)}, {"barycentric", part(b)}};
         const double n = static_cast<double>(in.normals.size());
         row["subdivision"]["com_mnps"] = s.t_com > 0 ? n / s.t_com * 1e-6 : 0.0;
