@@ -625,3 +625,28 @@ TEST(CliTool, BenchJsonHasEveryKeyAndErrorsWithinTheBounds) {
   EXPECT_TRUE(draco);
   EXPECT_TRUE(normpack_rows);
 }
+
+// `normpack table2`: the paper's timings are one core's, so the command
+// times one thread unless told otherwise, and says how many it used (it
+// once printed "One core" while its batches ran on every core).
+TEST(CliTool, Table2TimesOneThreadUnlessToldAndSaysSo) {
+  const CliRun text = run("table2 --synthetic 5000");
+  ASSERT_EQ(text.code, 0) << text.err;
+  EXPECT_NE(text.out.find("One thread;"), std::string::npos) << text.out;
+  for (const unsigned threads : {1u, 2u}) {
+    const CliRun r = run("table2 --synthetic 5000 --json" + std::string(threads == 1 ? "" : " --threads 2"));
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json rows = nlohmann::json::parse(r.out);
+    ASSERT_EQ(rows.size(), 1u) << r.out;  // the synthetic row alone
+    EXPECT_EQ(rows[0]["threads"].get<unsigned>(), threads);
+    EXPECT_EQ(rows[0]["normals"].get<std::size_t>(), 5000u);
+    for (const auto& [method, spec] : {std::pair{"subdivision", CodecSpec{"subdivision", "covering-17", 16}},
+                                       std::pair{"barycentric", CodecSpec{"barycentric", "covering-34", 24}}}) {
+      const auto codec = make_codec(spec);
+      EXPECT_NEAR(rows[0][method]["eps_max_deg"].get<double>(), degrees(codec->error_bound()), 1e-12) << method;
+      EXPECT_LE(rows[0][method]["max_error_deg"].get<double>(),
+                degrees(codec->error_bound() + codec->float_allowance()) + 1e-9)
+          << method;
+    }
+  }
+}
