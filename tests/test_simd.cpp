@@ -26,6 +26,7 @@
 #include "normpack/catalogue.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/dense.hpp"
+#include "normpack/hull.hpp"
 #include "normpack/refine.hpp"
 #include "test_support.hpp"
 
@@ -366,6 +367,46 @@ TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
     simd::force_target(0);
     set_batch_threads(0);
   }
+}
+
+// Bases a user builds: convex hulls of 4 to 6 random unit points (the
+// origin inside, else hull_polyhedron or the codec refuses them), with
+// faces far larger than any catalogue base's, at frequencies 1 to 40, on
+// every target. A review found the batch path wrong here in two ways: the
+// float filter's squared sines order candidates as chords do only within 90
+// degrees of the input (a seventh of the codes wrong at d = 1 to 3, until
+// coarse lattices on large faces were kept from the filter), and the
+// double kernel took a cell listing no face for its neighbour's list, or
+// read past the lists (wrong codes, and a crash on one hull).
+TEST(IrregularBases, RandomHullsEncodeAsTheReferenceOnEveryTarget) {
+  std::mt19937_64 rng(11);
+  int built = 0;
+  for (int t = 0; t < 300 && built < 50; ++t) {
+    const int count = 4 + static_cast<int>(rng() % 3);
+    std::vector<Vec3> points;
+    for (int k = 0; k < count; ++k) points.push_back(random_unit(rng));
+    constexpr std::uint32_t kFrequencies[] = {1, 2, 3, 8, 40};
+    const std::uint32_t d = kFrequencies[t % 5];
+    std::unique_ptr<Codec> codec;
+    try {
+      codec = make_dense_barycentric_codec(hull_polyhedron("hull", points), d > 8 ? 16 : 12, d);
+    } catch (const std::invalid_argument&) {
+      continue;  // not in convex position, or the origin outside
+    }
+    ++built;
+    std::vector<Float3> in(4000);
+    for (Float3& f : in) f = to_float3(random_unit(rng));
+    const Reference ref = reference_encode(*codec, in);
+    for (const std::int64_t target : simd::compiled_targets()) {
+      simd::force_target(target);
+      std::vector<std::uint32_t> out(in.size(), 7);
+      codec->encode(in, out);
+      ASSERT_EQ(out, ref.codes) << "hull " << t << " (" << count << " points), d = " << d << " on "
+                                << simd::target_name(target);
+    }
+    simd::force_target(0);
+  }
+  EXPECT_GE(built, 40);
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](const auto& info) { return test_name(info.param); });

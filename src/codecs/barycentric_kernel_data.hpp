@@ -29,6 +29,22 @@ inline double least_plane_distance(const std::vector<CanonicalFace>& faces) {
   return h;
 }
 
+// The largest ratio, over faces, of the longest edge to the plane's distance
+// from the origin. A candidate point of the encoder (weights within 2 of the
+// input's scaled weights, which sum to d as its own do) lies within 4 e / d
+// of the input's projection onto the face plane, e the longest edge, and two
+// points of a plane at distance h that far apart subtend at most 2 atan(2 e
+// / (d h)) at the origin: below 80 degrees when this ratio is at most 0.4 d.
+inline double largest_edge_to_plane_ratio(const std::vector<CanonicalFace>& faces) {
+  double r = 0;
+  for (const CanonicalFace& f : faces) {
+    const Vec3* v = f.v;
+    const double e = std::max({norm(v[1] - v[0]), norm(v[2] - v[1]), norm(v[0] - v[2])});
+    r = std::max(r, e * norm(cross(v[1] - v[0], v[2] - v[0])) / std::abs(triple(v[0], v[1], v[2])));
+  }
+  return r;
+}
+
 class BarycentricKernelData {
  public:
   // owners: per face, 7 entries owner | p0 << 24 | p1 << 26 (see
@@ -124,7 +140,14 @@ class BarycentricKernelData {
     const double e_u = 4.0001 * std::sqrt(3.0) / plane_distance_;
     tables_.sine_delta_u = static_cast<float>(18 + e_u);
     tables_.sine_rel_u = static_cast<float>(3 * (e_u + 4) + 1);
-    if (planes_match && lists_fit && weight_norm <= 1) {
+    // The filter orders candidates by sine (paper_simd.cpp, pass 3), which
+    // orders them as the reference's chords do only while the nearest is
+    // within 90 degrees of the input: so it runs only where every candidate
+    // is within 80 (coarse lattices on large faces, such as d below 13 on
+    // the tetrahedron, take the double kernel; a review found random hulls
+    // at d = 1 to 3 encoding a seventh of their inputs wrongly otherwise).
+    const bool candidates_near = largest_edge_to_plane_ratio(faces) <= 0.4 * d;
+    if (planes_match && lists_fit && weight_norm <= 1 && candidates_near) {
       tables_.columns = columns_.data();
       tables_.cell_words = cell_words_.data();
       tables_.filter_items = filter_items_.data();

@@ -805,7 +805,10 @@ HWY_INLINE std::size_t BarycentricEncodeDoubleLoop(const BarycentricTables& t, c
     const V cell = Cell(x, y, z, t.resolution);
     const V first = GatherU32(t.offsets, cell);
     const V n = hn::Sub(GatherU32(t.offsets, hn::Add(cell, one)), first);
-    V face = GatherU32(t.items, first);
+    // A cell may list no face (the reference then scans them all): its lane
+    // reads items[0], not its neighbour's list or past the end, and defers.
+    rare = hn::Or(rare, hn::Eq(n, zero));
+    V face = GatherU32(t.items, hn::IfThenElseZero(hn::Not(rare), first));
     const double most = hn::GetLane(hn::MaxOfLanes(d, n));
     if (most > 1) {
       M found = hn::Eq(n, one);
