@@ -370,14 +370,12 @@ TEST(DecodeCache, EveryCodeDecodesAsTheReferenceOnEveryTarget) {
 }
 
 // Bases a user builds: convex hulls of 4 to 6 random unit points (the
-// origin inside, else hull_polyhedron or the codec refuses them), with
-// faces far larger than any catalogue base's, at frequencies 1 to 40, on
-// every target. A review found the batch path wrong here in two ways: the
-// float filter's squared sines order candidates as chords do only within 90
-// degrees of the input (a seventh of the codes wrong at d = 1 to 3, until
-// coarse lattices on large faces were kept from the filter), and the
-// double kernel took a cell listing no face for its neighbour's list, or
-// read past the lists (wrong codes, and a crash on one hull).
+// origin inside, else the codec refuses them), with faces far larger than
+// any catalogue base's, at frequencies 1 to 40, on every target. A review
+// found the float filter's squared sines wrong here: they order candidates
+// as chords do only within 90 degrees of the input (a seventh of the codes
+// wrong at d = 1 to 3, until coarse lattices on large faces were kept from
+// the filter; this test fails without that).
 TEST(IrregularBases, RandomHullsEncodeAsTheReferenceOnEveryTarget) {
   std::mt19937_64 rng(11);
   int built = 0;
@@ -391,7 +389,7 @@ TEST(IrregularBases, RandomHullsEncodeAsTheReferenceOnEveryTarget) {
     try {
       codec = make_dense_barycentric_codec(hull_polyhedron("hull", points), d > 8 ? 16 : 12, d);
     } catch (const std::invalid_argument&) {
-      continue;  // not in convex position, or the origin outside
+      continue;  // the origin outside (about half of them)
     }
     ++built;
     std::vector<Float3> in(4000);
@@ -407,6 +405,21 @@ TEST(IrregularBases, RandomHullsEncodeAsTheReferenceOnEveryTarget) {
     simd::force_target(0);
   }
   EXPECT_GE(built, 40);
+}
+
+// A base that does not surround the origin has no radial tiling: the
+// codec refuses it, naming the face (the same review found one accepted,
+// with codes up to 179 degrees off a bound of 15, and a cell of the face
+// grid listing no face, which the double kernel now defers as well).
+TEST(IrregularBases, ABaseNotAroundTheOriginIsRefused) {
+  const std::vector<Vec3> hemisphere = {normalized(Vec3{1, 0.1, 0.2}), normalized(Vec3{1, -0.5, 0.1}),
+                                        normalized(Vec3{1, 0.3, -0.6}), normalized(Vec3{0.4, 0.2, 0.3})};
+  try {
+    (void)make_dense_barycentric_codec(hull_polyhedron("cap", hemisphere), 12, 2);
+    FAIL() << "accepted a base that does not surround the origin";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("not a sound base polyhedron: face"), std::string::npos) << e.what();
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](const auto& info) { return test_name(info.param); });

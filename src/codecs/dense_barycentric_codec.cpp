@@ -20,6 +20,7 @@
 #include <mutex>
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 
 #include "codecs/factories.hpp"
@@ -31,6 +32,7 @@
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/dense.hpp"
+#include "normpack/polyhedron.hpp"
 #include "normpack/refine.hpp"
 #include "once_isolated.hpp"
 
@@ -309,6 +311,11 @@ class DenseBarycentricCodec final : public Codec {
 }  // namespace
 
 std::unique_ptr<Codec> make_dense_barycentric_codec(Polyhedron base, unsigned bits, std::optional<std::uint32_t> d) {
+  // A base that does not surround the origin (every face's plane on the far
+  // side of it), or is not closed, has no radial tiling: FIND_FACE, the
+  // lattice and the bound would all be meaningless.
+  if (const std::optional<std::string> problem = validate(base))
+    throw std::invalid_argument("dense-barycentric on " + base.name + ": not a sound base polyhedron: " + *problem);
   const std::uint64_t F = base.faces.size();
   const auto largest = dense_frequency_for_bits(F, bits);
   if (!largest) {
