@@ -501,7 +501,9 @@ HWY_INLINE void CornerSum(VF w0, VF w1, VF w2, const VF corner[9], VF p[3]) {
 //   3's slowest unit.)
 // - The nearest of the 1 to 3 lattice points, by the squared sines of
 //   their angles from n (|n x p|^2 / |p|^2 of the unnormalised float point
-//   p, which orders them as the reference's chords do):
+//   p, which orders them as the reference's chords do while the nearest is
+//   within 90 degrees: the tables enable the filter only where every
+//   candidate is within 80, BarycentricKernelData):
 //   ClearlyNearerRatio with BarycentricTables' sine_delta_u and sine_rel_u.
 // kPermute: per-face values by FaceValue's permutes (AVX-512, at most 64
 // faces), else by FaceValues (row loads or gathers); a template parameter,
