@@ -195,17 +195,10 @@ class BarycentricCodec final : public Codec {
                       DecodeReport& report, bool streaming) const override {
     // Small code spaces through the cache (decode_cache.hpp) where the
     // target's float kernel is the slower of the two.
+    // Invalid codes: i + j > d, or no such face.
     if (bits() <= 16 && count >= kDecodeCacheMinBatch && simd::barycentric_decode_by_table()) {
-      const std::size_t size = std::size_t{1} << bits();
-      const HugePageVector<float>& table = cache_.table(size, [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
-        DecodeReport ignored;
-        float_decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
-        // The invalid codes' entries (i + j > d, or no such face) hold a NaN
-        // x, which lookup_decode defers: validity costs no pass of its own.
-        for (std::size_t c = 0; c < n; ++c)
-          if (!is_valid(codes[c])) xyz[3 * c] = std::numeric_limits<float>::quiet_NaN();
-      });
-      simd::lookup_decode_blocks(*this, table, in, count, out, stride, report, streaming, true);
+      cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
+                                    [&](auto... args) { float_decode(args...); });
       return;
     }
     float_decode(in, count, out, stride, report, streaming);

@@ -16,6 +16,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <mutex>
 #include <numeric>
 #include <vector>
@@ -48,6 +49,24 @@ class DecodeCache {
       fill(codes.data(), size, table_.data());
     });
     return table_;
+  }
+
+  // A batch decode of `in` through the table of codes [0, size) of a code
+  // space with invalid codes: the table is filled by decode(codes, n, out,
+  // stride, report, streaming), the codec's float batch decode, and each
+  // code codec.is_valid refuses gets a NaN x, which the lookup defers to the
+  // codec like a code past the table (so validity costs no pass of its own).
+  template <class Decode>
+  void decode_marking_invalid(const Codec& codec, std::size_t size, const std::uint32_t* in, std::size_t count,
+                              std::byte* out, std::size_t stride, DecodeReport& report, bool streaming,
+                              Decode decode) const {
+    const HugePageVector<float>& t = table(size, [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
+      DecodeReport ignored;
+      decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
+      for (std::size_t c = 0; c < n; ++c)
+        if (!codec.is_valid(codes[c])) xyz[3 * c] = std::numeric_limits<float>::quiet_NaN();
+    });
+    simd::lookup_decode_blocks(codec, t, in, count, out, stride, report, streaming, true);
   }
 
  private:

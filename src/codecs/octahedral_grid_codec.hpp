@@ -6,7 +6,6 @@
 // through a cache of every code's decode at 16 bits and below.
 #pragma once
 
-#include <limits>
 #include <string>
 #include <utility>
 
@@ -50,15 +49,8 @@ class OctahedralGridCodec : public HullBoundCodec {
     // meshoptimizer's decoder instead of 0.57x. (Not measured on AVX-512,
     // where the kernel has twice the lanes and the table the same one load.)
     if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
-      const HugePageVector<float>& table =
-          cache_.table(std::size_t{1} << bits(), [&](const std::uint32_t* codes, std::size_t n, float* xyz) {
-            DecodeReport ignored;
-            direct_decode(codes, n, reinterpret_cast<std::byte*>(xyz), sizeof(Float3), ignored, false);
-            // Invalid codes' entries hold a NaN x, which lookup_decode defers.
-            for (std::size_t c = 0; c < n; ++c)
-              if (!is_valid(codes[c])) xyz[3 * c] = std::numeric_limits<float>::quiet_NaN();
-          });
-      simd::lookup_decode_blocks(*this, table, in, count, out, stride, report, streaming, true);
+      cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
+                                    [&](auto... args) { direct_decode(args...); });
       return;
     }
     direct_decode(in, count, out, stride, report, streaming);
