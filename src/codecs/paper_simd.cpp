@@ -191,8 +191,8 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
 }
 #endif
 
-// The first pass of the chunked encoders (subdivision and the barycentric
-// float filter): the unit vectors of the m float triples at xyz (m a
+// The first pass of the chunked subdivision encoder (the barycentric float
+// filter does the same in two passes): the unit vectors of the m float triples at xyz (m a
 // multiple of the lanes) into ux, uy, uz, the lanes LoadCellF defers into
 // defers (read back by LoadDefers), and at_cell(a, cell) with each
 // vector's cube-map cells, a its offset in the chunk.
@@ -639,12 +639,13 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
     // and |p|^2, whose ratio is the squared sine of its angle from n (1 and
     // 0, an infinite one, where the point does not exist): no square root
     // or division, which the normalised chords took 6 of a vector.
-    const auto candidates = [&](const VI fl[3], MF& defer, VI q[3][3], hn::Mask<DI32F> valid[3])
+    // The candidates of floors fl, and the lanes whose deficit names no
+    // lattice triangle (to defer).
+    const auto candidates = [&](const VI fl[3], VI q[3][3], hn::Mask<DI32F> valid[3])
                                 __attribute__((always_inline)) {
       const VI deficit = hn::Sub(di_d, hn::Add(hn::Add(fl[0], fl[1]), fl[2]));
       const auto m0 = hn::Eq(deficit, izero), m1 = hn::Eq(deficit, ione), m2 = hn::Eq(deficit, itwo),
                  m3 = hn::Eq(deficit, hn::Set(di, 3)), mm = hn::Eq(deficit, hn::Set(di, -1));
-      defer = hn::Or(defer, hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm))));
       const auto multi = hn::Or(hn::Or(m1, m2), mm);
       // Candidate c is base + step e_c: deficit 0: fl (step 0); 1: fl +
       // e_c; 2: (fl + 1) - e_c; 3: fl + 1 (step 0); -1: fl - e_c.
@@ -659,17 +660,17 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
           valid[c] = hn::And(valid[c], hn::Gt(q[c][s], hn::Set(di, -1)));
         }
       }
+      return hn::RebindMask(df, hn::Not(hn::Or(hn::Or(hn::Or(m0, m1), hn::Or(m2, m3)), mm)));
     };
     for (std::size_t a = 0; a < m; a += N) {
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
-      MF defer = LoadDefers(defers + a);
       const VI face = hn::Load(di, faces + a);
       VF corner[9];
       FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
       const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
       VI q[3][3];
       hn::Mask<DI32F> valid[3];
-      candidates(fl, defer, q, valid);
+      (void)candidates(fl, q, valid);  // pass 3b defers those lanes
       for (int c = 0; c < 3; ++c) {
         const VF q0 = hn::ConvertTo(df, q[c][0]), q1 = hn::ConvertTo(df, q[c][1]), q2 = hn::ConvertTo(df, q[c][2]);
         VF p[3];
@@ -683,13 +684,14 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
         hn::Store(hn::IfThenElseZero(live, l2), df, lengths[c] + a);
       }
     }
-    // Pass 3b: the nearest, where ClearlyNearer can tell.
+    // Pass 3b: the nearest, where ClearlyNearer can tell. The candidates
+    // again from the floors: a few integer operations, where keeping pass
+    // 3's would take nine more stores and loads a vector.
     for (std::size_t a = 0; a < m; a += N) {
-      MF defer = LoadDefers(defers + a);
       const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
       VI q[3][3];
       hn::Mask<DI32F> valid[3];
-      candidates(fl, defer, q, valid);
+      MF defer = hn::Or(LoadDefers(defers + a), candidates(fl, q, valid));
       // Ratios compared by cross-multiplying: S_c L_b < S_b L_c.
       VF best_s = one, best_l = zero, second_s = one, second_l = zero;
       VI qb[3] = {izero, izero, izero};
