@@ -278,9 +278,10 @@ class DenseBarycentricCodec final : public Codec {
       for (std::uint32_t f = 0; f < t.faces; ++f)
         for (int z = 0; z < 7; ++z) owners[7 * f + z] = f | 1u << 26;  // owner f, slots 0 and 1
       kernel_.emplace(lattice_.locator(), faces, lattice_.weights(), std::move(owners), c, t.d);
-      // The kernels number interior points themselves where every code and
-      // raw code fits in 31 bits (BarycentricTables::dense_interior).
-      if (face_bits + 2 * c <= 31 && lattice_.codes() <= (std::uint64_t{1} << 31))
+      // The kernels number interior points themselves where every raw code
+      // fits in 31 bits (BarycentricTables::dense_interior); the dense codes,
+      // F d^2 / 2 + 2 of them with d < 2^c, then fit too.
+      if (face_bits + 2 * c <= 31)
         kernel_->number_densely(static_cast<std::uint32_t>(lattice_.first_face_code()),
                                 static_cast<std::uint32_t>(lattice_.interior_count()));
     }
