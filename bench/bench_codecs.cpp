@@ -9,6 +9,11 @@
 // only: the machines are shared. `normpack bench` measures the same at 10 M
 // normals with any thread count.
 //
+// NORMPACK_BENCH_COUNT=N sets how many normals each benchmark takes (default
+// 2^20, whose float3 output fits in most last-level caches); 10000000 gives
+// the yardstick, where a decode's 120 MB output goes to memory
+// (streamed: kStreamingDecodeBytes) and bandwidth joins the arithmetic.
+//
 // The OnTarget/ benchmarks run the same batch calls with each SIMD target
 // this binary holds and the CPU runs forced in turn (Highway's
 // SetSupportedTargetsForTest), so one run compares AVX-512, AVX2, SSE4 and
@@ -18,6 +23,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <memory>
 #include <random>
@@ -37,7 +44,18 @@
 
 namespace {
 
-constexpr std::size_t kCount = 1 << 20;
+std::size_t bench_count() {
+  const char* set = std::getenv("NORMPACK_BENCH_COUNT");
+  if (set == nullptr) return std::size_t{1} << 20;
+  char* end = nullptr;
+  const unsigned long long n = std::strtoull(set, &end, 10);
+  if (end == set || *end != '\0' || n == 0 || n > (1ull << 30)) {
+    std::fprintf(stderr, "NORMPACK_BENCH_COUNT=%s: not a count from 1 to 2^30\n", set);
+    std::exit(1);
+  }
+  return static_cast<std::size_t>(n);
+}
+const std::size_t kCount = bench_count();
 
 const std::vector<normpack::Float3>& normals() {
   static const std::vector<normpack::Float3> n = [] {

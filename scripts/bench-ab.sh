@@ -13,8 +13,10 @@ fi
 filter=$1 before=$2 after=$3 rounds=${4:-6}
 for _ in $(seq "$rounds"); do
   for bin in "$before" "$after"; do
+    # items_per_second in M/s, whichever prefix Google Benchmark chose (k, M, G)
     rate=$("$bin" --benchmark_min_time=0.3 --benchmark_filter="$filter" 2>&1 |
-           grep -o 'items_per_second=[0-9.]*M' | head -1 | grep -o '[0-9.]*' || true)
+           grep -o 'items_per_second=[0-9.]*[kMG]' | head -1 |
+           awk -F= '{v = $2 + 0; u = substr($2, length($2)); print (u == "G" ? v * 1000 : u == "k" ? v / 1000 : v)}' || true)
     [ -n "$rate" ] || { echo "$bin: no benchmark matches $filter" >&2; exit 1; }
     echo "$bin $rate"
   done

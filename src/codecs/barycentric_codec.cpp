@@ -193,10 +193,12 @@ class BarycentricCodec final : public Codec {
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
-    // Small code spaces through the cache (decode_cache.hpp) where the
-    // target's float kernel is the slower of the two.
+    // Small code spaces through the cache (decode_cache.hpp), on every
+    // target: on Zen 3 (AVX2) the float kernel was the slower, and on Zen 5
+    // (AVX-512) as well, since the lookup kernel also reads NaN-marked tables
+    // there: 575 to 841 M/s at 16 bits, 10 M codes (docs/performance.md).
     // Invalid codes: i + j > d, or no such face.
-    if (bits() <= 16 && count >= kDecodeCacheMinBatch && simd::barycentric_decode_by_table()) {
+    if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
       cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
                                     [&](auto... args) { float_decode(args...); });
       return;

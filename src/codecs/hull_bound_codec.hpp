@@ -58,11 +58,16 @@ class HullBoundCodec : public Codec {
                           std::size_t k = simd::lookup_decode(table_.data(), size, codes, n, xyz, deferred, stream);
                           if (!holes_) return k;
                           // The invalid codes inside the table, in index order with the
-                          // kernel's own (codes past it), as decode_blocks reports them.
+                          // kernel's own, as decode_blocks reports them. The kernel's are
+                          // the codes past the table and, on AVX-512, every lane of a
+                          // vector holding one, which can hold a hole too: listing that
+                          // lane twice counted it twice as invalid.
                           const std::size_t past = k;
-                          for (std::size_t i = 0; i < n; ++i)
-                            if (codes[i] < size && std::isnan(table_[3 * std::size_t{codes[i]}]))
-                              deferred[k++] = static_cast<std::uint32_t>(i);
+                          for (std::size_t i = 0, s = 0; i < n; ++i)
+                            if (codes[i] < size && std::isnan(table_[3 * std::size_t{codes[i]}])) {
+                              while (s < past && deferred[s] < i) ++s;
+                              if (s == past || deferred[s] != i) deferred[k++] = static_cast<std::uint32_t>(i);
+                            }
                           if (past != 0 && k != past) std::inplace_merge(deferred, deferred + past, deferred + k);
                           return k;
                         });

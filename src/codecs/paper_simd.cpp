@@ -339,10 +339,14 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
                                   bool nan_invalid) {
   std::size_t i = 0, k = 0;
 #if HWY_TARGET <= HWY_AVX3
-  // Tables with NaN holes (the barycentric decode cache) are read below
-  // AVX-512 only; here the scalar loop would take them.
-  if (nan_invalid) count = 0;
   stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
+  // The codes are fetched ahead as non-temporal (prefetchnta): the cached
+  // fetch of a large batch's codes evicts the table from L2, which a
+  // 16-bit table (1 MB at most) about fills. On Zen 5, 10 M codes,
+  // `OnTarget/Decode/subdivision_covering17_16/AVX3`: 858 to 941 M/s, mean
+  // of six alternated runs (NORMPACK_BENCH_COUNT=10000000). The same fetch
+  // slowed the barycentric float decode, which reads no table.
+
   // Packed float p of the 48 comes from normal p / 3, component p % 3; in
   // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
   alignas(64) std::int32_t idx[3][16];
@@ -355,6 +359,7 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
   const __m512i limit = _mm512_set1_epi32(static_cast<std::int32_t>(size));
   constexpr std::size_t kAhead = 128;
   for (; i + 16 <= count; i += 16) {
+    __builtin_prefetch(codes + i + 512, 0, 0);
     const __m512i c = _mm512_loadu_si512(codes + i);
     if (_mm512_cmplt_epu32_mask(c, limit) != 0xFFFF) {
       for (std::size_t l = 0; l < 16; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
@@ -374,6 +379,14 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
         v = m == 1 ? _mm512_insertf32x4(v, e, 1) : m == 2 ? _mm512_insertf32x4(v, e, 2) : _mm512_insertf32x4(v, e, 3);
       }
       g[q] = v;
+    }
+    if (nan_invalid) {  // an invalid code's x (decode_cache.hpp): lanes 0, 4, 8, 12
+      __mmask16 nan = 0;
+      for (int q = 0; q < 4; ++q) nan |= _mm512_cmp_ps_mask(g[q], g[q], _CMP_UNORD_Q);
+      if (nan & 0x1111) {
+        for (std::size_t l = 0; l < 16; ++l) deferred[k++] = static_cast<std::uint32_t>(i + l);
+        continue;
+      }
     }
     const __m512 o0 = _mm512_permutex2var_ps(g[0], i0, g[1]), o1 = _mm512_permutex2var_ps(g[1], i1, g[2]),
                  o2 = _mm512_permutex2var_ps(g[2], i2, g[3]);
@@ -963,10 +976,16 @@ HWY_INLINE void LatticePoint(VF w0, VF w1, VF w2, const VF corner[9], MF ok, VF 
 // at 1 M codes (bench/, OnTarget/Decode/barycentric, medians of three):
 // AVX2 397 -> 437 M/s, SSE4 257 -> 289 against 0.3.0; the dense decoder,
 // whose points take twice the work, lost a tenth to a fifth and stays in one
-// pass, and so does AVX-512 until it is measured (no machine with it here).
-// `stream` (and xyz 64-byte aligned): non-temporal stores, on AVX-512 (on
-// AVX2, Zen 3, staging each block in L1 to stream it from there moved
-// nothing beyond the noise at 10 M codes).
+// pass, and so does AVX-512: on Zen 5 two passes took the 24-bit decode at
+// 1 M codes from 738 to 658 M/s (means of four alternated runs).
+// `stream` (and xyz 64-byte aligned): non-temporal stores, on AVX-512, of
+// 256 normals at a time staged in L1 (3 KB), in a burst: on Zen 5, 10 M
+// codes, `OnTarget/Decode/barycentric_covering34_24/AVX3` went from 560 to
+// 582 M/s (means of eight alternated runs; best 596 to 642), where streaming
+// each vector as it is made waits on its square root and division, and
+// interleaving the previous stage's stores with the next one's arithmetic
+// was slower than either (on AVX2, Zen 3, staging moved nothing beyond the
+// noise).
 template <bool kTwoPasses, class PointFn>
 HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::uint32_t* deferred, bool stream,
                                            const PointFn& point) {
@@ -976,9 +995,9 @@ HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::u
   stream = stream && HWY_TARGET <= HWY_AVX3 && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
   HWY_ALIGN float buffer[4][kPass];
   const VF one = hn::Set(df, 1.0f);
-  const auto store = [&](VF x, VF y, VF z, VF len2, float* out) {
+  const auto store = [&](VF x, VF y, VF z, VF len2, float* out, bool nt = false) {
     const VF inv = hn::Div(one, hn::Sqrt(len2));
-    StoreXyz(hn::Mul(x, inv), hn::Mul(y, inv), hn::Mul(z, inv), out, stream);
+    StoreXyz(hn::Mul(x, inv), hn::Mul(y, inv), hn::Mul(z, inv), out, nt);
   };
   std::size_t k = 0, i = 0;
   for (; kTwoPasses && i + kPass <= count; i += kPass) {
@@ -991,12 +1010,27 @@ HWY_INLINE std::size_t DecodeLatticePoints(std::size_t count, float* xyz, std::u
     }
     for (std::size_t b = 0; b < kPass; b += N)
       store(hn::Load(df, buffer[0] + b), hn::Load(df, buffer[1] + b), hn::Load(df, buffer[2] + b),
-            hn::Load(df, buffer[3] + b), xyz + 3 * (i + b));
+            hn::Load(df, buffer[3] + b), xyz + 3 * (i + b), stream);
   }
+#if HWY_TARGET <= HWY_AVX3
+  if (stream) {
+    constexpr std::size_t kStage = 256;
+    HWY_ALIGN float stage[3 * kStage];
+    for (; i + kStage <= count; i += kStage) {
+      for (std::size_t b = 0; b < kStage; b += N) {
+        VF p[3], len2;
+        const MF ok = point(i + b, p, len2);
+        store(p[0], p[1], p[2], len2, stage + 3 * b);
+        if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = Defer(df, hn::Not(ok), i + b, deferred, k);
+      }
+      for (std::size_t q = 0; q < 3 * kStage; q += 16) _mm512_stream_ps(xyz + 3 * i + q, _mm512_load_ps(stage + q));
+    }
+  }
+#endif
   for (; i + N <= count; i += N) {
     VF p[3], len2;
     const MF ok = point(i, p, len2);
-    store(p[0], p[1], p[2], len2, xyz + 3 * i);
+    store(p[0], p[1], p[2], len2, xyz + 3 * i, stream);
     if (HWY_UNLIKELY(!hn::AllTrue(df, ok))) k = Defer(df, hn::Not(ok), i, deferred, k);
   }
   if (stream) hwy::FlushStream();
@@ -1268,8 +1302,6 @@ std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* 
                                std::uint32_t* deferred, bool stream) {
   return HWY_DYNAMIC_DISPATCH(BarycentricDecode)(t, codes, count, xyz, deferred, stream);
 }
-
-bool barycentric_decode_by_table() { return HWY_DYNAMIC_DISPATCH(Target)() > HWY_AVX3; }
 
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                          std::uint32_t* deferred, bool stream) {

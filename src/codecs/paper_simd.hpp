@@ -153,11 +153,6 @@ std::size_t barycentric_decode(const BarycentricTables& t, const std::uint32_t* 
                                std::uint32_t* deferred, bool stream);
 std::size_t dense_decode(const DenseTables& t, const std::uint32_t* codes, std::size_t count, float* xyz,
                          std::uint32_t* deferred, bool stream);
-// Whether the target in use decodes barycentric codes faster through a
-// table of them (decode_cache.hpp) than by barycentric_decode: every target
-// below AVX-512, whose two-table permutes fetch the corners of up to 64
-// faces in registers (docs/performance.md).
-bool barycentric_decode_by_table();
 
 // For tests and benchmarks: the targets this binary holds that this CPU runs,
 // their names, and forcing one (0: back to the best).
