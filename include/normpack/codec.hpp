@@ -182,12 +182,12 @@ class Codec {
   virtual Vec3 direction(std::uint32_t code) const = 0;
 
   // ---- batches: out.size() must equal in.size() (else std::invalid_argument)
-  // Memory: the barycentric (below AVX-512) and dense-barycentric codecs at
+  // Memory: the barycentric, dense-barycentric and octahedral codecs at
   // 16 bits and below keep a cache of every code's float decode (12 bytes a
   // code, at most 786 KB), made on the first batch decode of 1024 codes or
   // more and freed with the codec; it gives the same bits as the
-  // arithmetic, which smaller batches and decode(code) use. The same two
-  // codecs at 16 bits and below, where they encode nearest, build a
+  // arithmetic, which smaller batches and decode(code) use. The first two
+  // at 16 bits and below, where they encode nearest, build a
   // nearest-point grid (13 MB and 0.1 s for barycentric on covering-34)
   // once they have batch-encoded 2^22 normals, and encode batches by it
   // from then on: the same codes, faster.
