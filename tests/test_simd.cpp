@@ -807,10 +807,14 @@ TEST(BarycentricDecode, FloatDecodeWithinItsAllowanceOfTheDoubleDirection) {
 // Batches whose output reaches kStreamingDecodeBytes take the non-temporal
 // store path: the same bits as the scalar reference on every target, for
 // outputs on and off a 64-byte boundary, with invalid codes among them.
+// Deering: a comparison method decoding by a table with holes
+// (hull_bound_codec.hpp), where the AVX2 streaming and AVX-512 kernels defer
+// whole vectors and a hole among them was once counted twice.
 TEST(Streaming, LargeDecodesMatchTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"subdivision", "covering-17", 16}, Config{"barycentric", "covering-34", 16},
                          Config{"barycentric", "covering-34", 24},
-                         Config{"dense-barycentric", "lattice-115", 16}, Config{"table", "lattice-115", 16}}) {
+                         Config{"dense-barycentric", "lattice-115", 16}, Config{"table", "lattice-115", 16},
+                         Config{"deering", "", 16}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const std::size_t n = kStreamingDecodeBytes / sizeof(Float3) + 4099;
     std::mt19937_64 rng(21);

@@ -332,8 +332,13 @@ std::size_t SubdivisionEncode(const SubdivisionTables& t, const float* xyz, std:
 // Subdivision decode: on AVX-512, 16 codes at a time: their 16-byte table
 // entries loaded four to a register, packed by three two-source permutes
 // into 48 contiguous floats, written by three full stores (instead of 16
-// overlapping ones); on AVX2 the same with 8 codes and 24 floats. Elsewhere,
-// and for invalid codes, the caller's scalar copy loop.
+// overlapping ones); on AVX2 the same with 8 codes and 24 floats, when
+// streaming. A vector holding an invalid code (past the table, or a NaN x
+// where nan_invalid) is deferred whole, to the codec's reference
+// (decode_blocks); the rest, and other targets, go to LookupDecode's copy
+// loop. Whole vectors deferred cost little where invalid codes are rare;
+// codes at random in a 16-bit barycentric space, half of them unused,
+// would send nearly every vector to the reference (correct, slower).
 std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const std::uint32_t* codes,
                                   std::size_t count, float* xyz, std::uint32_t* deferred, bool stream,
                                   bool nan_invalid) {
@@ -349,9 +354,8 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
   // `OnTarget/Decode/subdivision_covering17_16/AVX3`, 10 M codes
   // (NORMPACK_BENCH_COUNT=10000000), means of six alternated runs: 858 to
   // 941 M/s for the codes' prefetch, then 983 to 1199 without the table's
-  // (1 M codes: 1233 to 1379; the 24-bit table, 190 MB, 106 to 118). The
-  // codes' prefetch slowed the barycentric float decode, which reads no
-  // table.
+  // (1 M codes: 1233 to 1379; the 24-bit table, 190 MB, 1 M codes, 106 to
+  // 118).
 
   // Packed float p of the 48 comes from normal p / 3, component p % 3; in
   // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
@@ -1262,10 +1266,11 @@ std::size_t barycentric_encode64(const BarycentricTables& t, const float* xyz, s
   return FilterThenDouble(t, xyz, count, out, deferred, &HWY_DYNAMIC_DISPATCH(BarycentricEncode64),
                           &HWY_DYNAMIC_DISPATCH(BarycentricEncodeDouble64));
 }
-// One load and one store per code, no SIMD needed: the padded table entry
-// (16 bytes) is copied whole, its pad overwritten by the next normal's x;
-// only the last normal copies 12 bytes, so nothing beyond xyz[3 count] is
-// written. Bound by memory, not arithmetic; the same on every target.
+// SubdivisionDecodeWide where it applies, then one load and one store per
+// code: the padded table entry (16 bytes) is copied whole, its pad
+// overwritten by the next normal's x; only the last normal copies 12 bytes,
+// so nothing beyond xyz[3 count] is written. Bound by memory, not
+// arithmetic.
 // kNanInvalid: an entry whose x is NaN is deferred as well (its copy is
 // left for the caller to overwrite).
 template <bool kNanInvalid>
