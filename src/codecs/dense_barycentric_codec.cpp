@@ -135,6 +135,12 @@ class DenseBarycentricCodec final : public Codec {
     // on an edge or a base vertex (a weight 0). Deferred lanes are numbered
     // as 0 too, and overwritten by the reference. On Zen 3 the scalar loop
     // took a ninth of the 24-bit encode.
+    const std::uint32_t cb = kernel_->tables().coord_bits;
+    const auto code_of_raw = [&](std::uint64_t raw) {  // face << 2c | w0 << c | w1
+      const std::uint64_t mask = (std::uint64_t{1} << cb) - 1;
+      const auto w0 = static_cast<std::int64_t>((raw >> cb) & mask), w1 = static_cast<std::int64_t>(raw & mask);
+      return lattice_.code_of(static_cast<std::uint32_t>(raw >> (2 * cb)), {w0, w1, std::int64_t{lattice_.d()} - w0 - w1});
+    };
     const auto number = [&](auto* raw, std::size_t n, std::size_t k, const std::uint32_t* deferred, std::uint32_t* o) {
       using Raw = std::remove_pointer_t<decltype(raw)>;
       const std::uint32_t c = kernel_->tables().coord_bits, d = lattice_.d();
@@ -151,11 +157,7 @@ class DenseBarycentricCodec final : public Codec {
       }
       for (std::size_t s = 0; s < k; ++s) boundary[deferred[s]] = 0;
       for (std::size_t i = 0; i < n; ++i)
-        if (boundary[i]) {
-          const std::int64_t w0 = static_cast<std::int64_t>((raw[i] >> c) & mask),
-                             w1 = static_cast<std::int64_t>(raw[i] & mask);
-          o[i] = lattice_.code_of(static_cast<std::uint32_t>(raw[i] >> (2 * c)), {w0, w1, std::int64_t{d} - w0 - w1});
-        }
+        if (boundary[i]) o[i] = code_of_raw(raw[i]);
     };
     if (wide_raw_) {
       // Faces and weights past 32 bits (covering-130 at 32 bits): the same
@@ -175,19 +177,13 @@ class DenseBarycentricCodec final : public Codec {
       // The kernels' interior points are numbered; the rest (a face's edges
       // and corners, and every lane of the double kernel) come marked with
       // bit 31 as raw codes.
-      const std::uint32_t c = kernel_->tables().coord_bits, mask = (1u << c) - 1;
-      const std::int64_t d = lattice_.d();
       simd::encode_blocks(
           in, stride, count, out, report,
           [&](const float* xyz, std::size_t n, std::uint32_t* o, std::uint32_t* deferred) {
             const std::size_t k = simd::barycentric_encode(kernel_->tables(), xyz, n, o, deferred);
             for (std::size_t s = 0; s < k; ++s) o[deferred[s]] = 0;  // the tail's lanes are unwritten
             for (std::size_t i = 0; i < n; ++i)
-              if (o[i] >> 31 != 0) {
-                const std::uint32_t raw = o[i] & 0x7FFFFFFFu;
-                const std::int64_t w0 = (raw >> c) & mask, w1 = raw & mask;
-                o[i] = lattice_.code_of(raw >> (2 * c), {w0, w1, d - w0 - w1});
-              }
+              if (o[i] >> 31 != 0) o[i] = code_of_raw(o[i] & 0x7FFFFFFFu);
             return k;
           },
           [&](Vec3 u) { return encode_unit(u); });

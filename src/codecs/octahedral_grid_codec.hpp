@@ -46,8 +46,8 @@ class OctahedralGridCodec : public HullBoundCodec {
     // (decode_cache.hpp) instead of the kernel, whose square root and
     // division are in double (the reference's): on Zen 3 (AVX2), 10 M
     // random codes, `normpack bench --bits 16` decodes octahedral:16 at 0.77x
-    // meshoptimizer's decoder instead of 0.57x. (Not measured on AVX-512,
-    // where the kernel has twice the lanes and the table the same one load.)
+    // meshoptimizer's decoder instead of 0.57x; on Zen 5 (AVX-512), 10 M
+    // codes, 608 to 852 M/s (docs/performance.md, 0.4.7).
     if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
       cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
                                     [&](auto... args) { direct_decode(args...); });

@@ -345,18 +345,6 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
   std::size_t i = 0, k = 0;
 #if HWY_TARGET <= HWY_AVX3
   stream = stream && reinterpret_cast<std::uintptr_t>(xyz) % 64 == 0;
-  // The codes are fetched ahead as non-temporal (prefetchnta): the cached
-  // fetch of a large batch's codes evicts the table from L2, which a
-  // 16-bit table (737 KB for subdivision:covering-17) mostly fills. The
-  // table entries are not fetched ahead (the AVX2 and scalar loops do):
-  // on Zen 5 the out-of-order window overlaps these independent loads
-  // better without the sixteen extra loads and prefetches a vector. Zen 5,
-  // `OnTarget/Decode/subdivision_covering17_16/AVX3`, 10 M codes
-  // (NORMPACK_BENCH_COUNT=10000000), means of six alternated runs: 858 to
-  // 941 M/s for the codes' prefetch, then 983 to 1199 without the table's
-  // (1 M codes: 1233 to 1379; the 24-bit table, 190 MB, 1 M codes, 106 to
-  // 118).
-
   // Packed float p of the 48 comes from normal p / 3, component p % 3; in
   // the four registers g0..g3 normal m sits at lane 4 (m % 4) of g[m / 4].
   alignas(64) std::int32_t idx[3][16];
@@ -368,6 +356,17 @@ std::size_t SubdivisionDecodeWide(const float* table, std::uint32_t size, const 
   const __m512i i0 = _mm512_load_si512(idx[0]), i1 = _mm512_load_si512(idx[1]), i2 = _mm512_load_si512(idx[2]);
   const __m512i limit = _mm512_set1_epi32(static_cast<std::int32_t>(size));
   for (; i + 16 <= count; i += 16) {
+    // The codes are fetched ahead as non-temporal (prefetchnta): the cached
+    // fetch of a large batch's codes evicts the table from L2, which a
+    // 16-bit table (737 KB for subdivision:covering-17) mostly fills. The
+    // table entries are not fetched ahead (the AVX2 and scalar loops do):
+    // on Zen 5 the out-of-order window overlaps these independent loads
+    // better without the sixteen extra loads and prefetches a vector. Zen 5,
+    // `OnTarget/Decode/subdivision_covering17_16/AVX3`, 10 M codes
+    // (NORMPACK_BENCH_COUNT=10000000), means of six alternated runs: 858 to
+    // 941 M/s for the codes' prefetch, then 983 to 1199 without the table's
+    // (1 M codes: 1233 to 1379; the 24-bit table, 190 MB, 1 M codes, 106 to
+    // 118).
     __builtin_prefetch(codes + i + 512, 0, 0);
     const __m512i c = _mm512_loadu_si512(codes + i);
     if (_mm512_cmplt_epu32_mask(c, limit) != 0xFFFF) {
