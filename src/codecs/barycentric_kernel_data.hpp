@@ -14,6 +14,7 @@
 
 #include "codecs/find_face.hpp"
 #include "codecs/paper_simd.hpp"
+#include "huge_page_allocator.hpp"
 #include "normpack/refine.hpp"
 
 namespace normpack {
@@ -84,7 +85,8 @@ class BarycentricKernelData {
           columns_[(3 * s + a) * std::size_t{stride} + f] = static_cast<float>(wv[a]);
           columns_[(9 + 3 * s + a) * std::size_t{stride} + f] = static_cast<float>(vv[a]);
           rows_[(std::size_t{f} << simd::kFaceRowShift) + 4 * s + a] = static_cast<float>(wv[a]);
-          rows_[(std::size_t{f} << simd::kFaceRowShift) + 12 + 4 * s + a] = static_cast<float>(vv[a]);
+          rows_[(std::size_t{f} << simd::kFaceRowShift) + simd::kFaceCornerRows + 4 * s + a] =
+              static_cast<float>(vv[a]);
         }
       }
     }
@@ -180,7 +182,7 @@ class BarycentricKernelData {
   std::vector<std::uint32_t> owners_;
   std::vector<double> locate_, weight_table_, corner_table_;
   std::vector<float> columns_;  // the float filter's per-face columns, and decode's corners
-  std::vector<float> rows_;     // the same floats by face (BarycentricTables::face_rows)
+  HugePageVector<float> rows_;  // the same floats by face (BarycentricTables::face_rows), 64-byte aligned
   std::vector<std::uint32_t> cell_words_, filter_items_;  // the float filter's cell lists
   double plane_distance_ = 1;  // least_plane_distance(faces)
   simd::BarycentricTables tables_;

@@ -29,6 +29,7 @@
 #include "codecs/dense_lattice.hpp"
 #include "codecs/nearest_grid.hpp"
 #include "codecs/paper_simd.hpp"
+#include "huge_page_allocator.hpp"
 #include "normpack/catalogue.hpp"
 #include "normpack/certificate.hpp"
 #include "normpack/dense.hpp"
@@ -290,7 +291,10 @@ class DenseBarycentricCodec final : public Codec {
 
   Polyhedron base_;
   DenseLattice lattice_;
-  std::vector<float> records_, corners4_;  // the float decode's corners (DenseTables), two layouts
+  std::vector<float> records_;  // the float decode's corners by column (DenseTables::records)
+  // ... and by record (DenseTables::corners4), 64-byte aligned so that the
+  // AVX-512 kernel's one load a record stays in one cache line.
+  HugePageVector<float> corners4_;
   simd::DenseTables tables_;
   std::optional<BarycentricKernelData> kernel_;  // the encode kernels' tables
   bool wide_raw_ = false;  // the kernels' codes need more than 32 bits: their 64-bit forms

@@ -143,6 +143,23 @@ HWY_INLINE VI LoadCellF(const float* xyz, float resolution, VF& x, VF& y, VF& z,
 #undef NORMPACK_ROW_LOADS  // this file is compiled once per target
 #if HWY_ARCH_X86 && HWY_TARGET != HWY_SCALAR && HWY_TARGET != HWY_EMU128
 #define NORMPACK_ROW_LOADS 1
+// The 4 x 4 transpose inside each 128-bit block of g[0..3] (block m of
+// g[q] one lane's row: lane 4 m + q), leaving component a of the rows in
+// out[a], in lane order (a < kComponents).
+template <int kComponents, class DFT = DF32>
+HWY_INLINE void TransposeBlocks(const VF g[4], VF* out) {
+  const DFT df;
+  const hn::Repartition<double, DFT> dd;
+  const auto t0 = hn::BitCast(dd, hn::InterleaveLower(df, g[0], g[1]));
+  const auto t1 = hn::BitCast(dd, hn::InterleaveLower(df, g[2], g[3]));
+  const auto t2 = hn::BitCast(dd, hn::InterleaveUpper(df, g[0], g[1]));
+  const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(df, g[2], g[3]));
+  out[0] = hn::BitCast(df, hn::InterleaveLower(dd, t0, t1));
+  out[1] = hn::BitCast(df, hn::InterleaveUpper(dd, t0, t1));
+  out[2] = hn::BitCast(df, hn::InterleaveLower(dd, t2, t3));
+  if constexpr (kComponents == 4) out[3] = hn::BitCast(df, hn::InterleaveUpper(dd, t2, t3));
+}
+
 // kRows 16-byte rows per lane, at rows + 2^kShift index + 4 s (s < kRows),
 // as vectors out[kComponents s + a], a < kComponents of each row's four
 // floats (3: x, y, z, the pad dropped): each lane's row loaded whole, lane
@@ -159,12 +176,42 @@ HWY_INLINE VI LoadCellF(const float* xyz, float resolution, VF& x, VF& y, VF& z,
 template <int kShift, int kRows = 3, int kComponents = 3, class DFT = DF32>
 HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
   const DFT df;
-  const hn::Repartition<double, DFT> dd;
   constexpr std::size_t N = hn::MaxLanes(df);
   static_assert(N % 4 == 0 && N <= 16 && kShift >= 4 && kRows <= (1 << (kShift - 2)) && kComponents <= 4);
   alignas(64) std::uint32_t r[N];
   hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::ShiftLeft<kShift>(index)),
             hn::RebindToUnsigned<DI32F>(), r);
+#if HWY_TARGET <= HWY_AVX3
+  // On AVX-512 each lane's four rows are one 64-byte load (so 16 floats
+  // from a lane's first row must be readable: face_rows and corners4 have
+  // them, 64-byte aligned), and block s of lanes q, 4 + q, 8 + q, 12 + q
+  // meet in two block shuffles (rows s and s + 1 of two lanes, then row s
+  // of four): 16 loads and 28 shuffles where the rows one by one take 48
+  // loads, 36 of them inserts. On Zen 5, 10 M normals, dense-barycentric
+  // covering-130 at 24 bits (256 faces, so rows, not permutes) decodes at
+  // 386 M/s against 356 and encodes at 102 against 98 (bench/, OnTarget,
+  // means of four alternated runs).
+  if constexpr (N == 16) {
+    VF whole[16];
+    for (std::size_t l = 0; l < 16; ++l) whole[l] = hn::LoadU(df, rows + r[l]);
+    VF g[4][4];
+    for (std::size_t q = 0; q < 4; ++q) {
+      const __m512 a = whole[q].raw, b = whole[4 + q].raw, c = whole[8 + q].raw, e = whole[12 + q].raw;
+      const __m512 lo_ab = _mm512_shuffle_f32x4(a, b, _MM_SHUFFLE(1, 0, 1, 0)),
+                   lo_ce = _mm512_shuffle_f32x4(c, e, _MM_SHUFFLE(1, 0, 1, 0));
+      g[0][q] = VF{_mm512_shuffle_f32x4(lo_ab, lo_ce, _MM_SHUFFLE(2, 0, 2, 0))};
+      if constexpr (kRows > 1) g[1][q] = VF{_mm512_shuffle_f32x4(lo_ab, lo_ce, _MM_SHUFFLE(3, 1, 3, 1))};
+      if constexpr (kRows > 2) {
+        const __m512 hi_ab = _mm512_shuffle_f32x4(a, b, _MM_SHUFFLE(3, 2, 3, 2)),
+                     hi_ce = _mm512_shuffle_f32x4(c, e, _MM_SHUFFLE(3, 2, 3, 2));
+        g[2][q] = VF{_mm512_shuffle_f32x4(hi_ab, hi_ce, _MM_SHUFFLE(2, 0, 2, 0))};
+        if constexpr (kRows > 3) g[3][q] = VF{_mm512_shuffle_f32x4(hi_ab, hi_ce, _MM_SHUFFLE(3, 1, 3, 1))};
+      }
+    }
+    for (int s = 0; s < kRows; ++s) TransposeBlocks<kComponents>(g[s], out + kComponents * s);
+    return;
+  }
+#endif
   for (int s = 0; s < kRows; ++s) {
     VF g[4];
     for (std::size_t q = 0; q < 4; ++q) {
@@ -178,15 +225,7 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
         g[q] = hn::Combine(df, hn::Combine(dh, row(3), row(2)), hn::Combine(dh, row(1), row(0)));
       }
     }
-    const auto t0 = hn::BitCast(dd, hn::InterleaveLower(df, g[0], g[1]));
-    const auto t1 = hn::BitCast(dd, hn::InterleaveLower(df, g[2], g[3]));
-    const auto t2 = hn::BitCast(dd, hn::InterleaveUpper(df, g[0], g[1]));
-    const auto t3 = hn::BitCast(dd, hn::InterleaveUpper(df, g[2], g[3]));
-    VF* o = out + kComponents * s;
-    o[0] = hn::BitCast(df, hn::InterleaveLower(dd, t0, t1));
-    o[1] = hn::BitCast(df, hn::InterleaveUpper(dd, t0, t1));
-    o[2] = hn::BitCast(df, hn::InterleaveLower(dd, t2, t3));
-    if constexpr (kComponents == 4) o[3] = hn::BitCast(df, hn::InterleaveUpper(dd, t2, t3));
+    TransposeBlocks<kComponents, DFT>(g, out + kComponents * s);
   }
 }
 #endif
@@ -682,7 +721,7 @@ HWY_INLINE std::size_t BarycentricEncodeLoop(const BarycentricTables& t, const f
       const VF x = hn::Load(df, ux + a), y = hn::Load(df, uy + a), z = hn::Load(df, uz + a);
       const VI face = hn::Load(di, faces + a);
       VF corner[9];
-      FaceValues<kPermute>(columns + 9, t.face_rows + 12, face, corner);
+      FaceValues<kPermute>(columns + 9, t.face_rows + kFaceCornerRows, face, corner);
       const VI fl[3] = {hn::Load(di, floors[0] + a), hn::Load(di, floors[1] + a), hn::Load(di, floors[2] + a)};
       VI q[3][3];
       hn::Mask<DI32F> valid[3];
@@ -1070,7 +1109,7 @@ HWY_INLINE std::size_t BarycentricDecodeLoop(const BarycentricTables& t, const s
     const VF wi = hn::ConvertTo(df, ci), wj = hn::ConvertTo(df, cj),
              wk = hn::ConvertTo(df, hn::IfThenElseZero(valid, hn::Sub(hn::Sub(dd, ci), cj)));
     VF corner[9];
-    FaceValues<kPermute>(column, t.face_rows + 12, safe, corner);
+    FaceValues<kPermute>(column, t.face_rows + kFaceCornerRows, safe, corner);
     const MF ok = hn::RebindMask(df, valid);
     LatticePoint(wi, wj, wk, corner, ok, p, len2);
     return ok;
@@ -1179,22 +1218,36 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
       code = hn::IfThenElseZero(valid, raw);
       is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
     }
-    const auto is_edge = hn::AndNot(is_vertex, hn::Not(is_face));
-    // One division for both: a face code's face and rank (by the interior
-    // count), an edge code's edge and t - 1 (by d - 1).
-    const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
-    VI rem;
-    const VF rf = kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r);
-    const VI q = DivideSmall(r, rf, hn::IfThenElse(is_face, interior, edge_len),
-                             hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
-    const VI record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
-    VI j, kk;
-    UnrankInterior<kWide>(hn::IfThenElseZero(is_face, rem), j, kk);
-    const VI te = hn::Add(rem, hn::Set(di, 1));
-    const VI wa = hn::IfThenElse(is_face, hn::Sub(hn::Sub(dd, j), kk), hn::IfThenElse(is_vertex, dd, hn::Sub(dd, te)));
-    const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
-    const VI wc = hn::IfThenElseZero(is_face, kk);
-    const VF fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
+    VI record;
+    VF fa, fb, fc;
+    if (hn::AllTrue(di, is_face)) {
+      // Every lane a face's interior point (about seven vectors in eight at
+      // 24 bits, where edges and vertices hold 0.8% of the codes): the same
+      // operations on the lanes' values, without the selects.
+      const VI r = hn::Sub(code, ffc);
+      VI rem, j, kk;
+      record = DivideSmall(r, kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r), interior,
+                           inv_interior, rem);
+      UnrankInterior<kWide>(rem, j, kk);
+      fa = hn::ConvertTo(df, hn::Sub(hn::Sub(dd, j), kk)), fb = hn::ConvertTo(df, j), fc = hn::ConvertTo(df, kk);
+    } else {
+      const auto is_edge = hn::AndNot(is_vertex, hn::Not(is_face));
+      // One division for both: a face code's face and rank (by the interior
+      // count), an edge code's edge and t - 1 (by d - 1).
+      const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
+      VI rem;
+      const VF rf = kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r);
+      const VI q = DivideSmall(r, rf, hn::IfThenElse(is_face, interior, edge_len),
+                               hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
+      record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
+      VI j, kk;
+      UnrankInterior<kWide>(hn::IfThenElseZero(is_face, rem), j, kk);
+      const VI te = hn::Add(rem, hn::Set(di, 1));
+      const VI wa = hn::IfThenElse(is_face, hn::Sub(hn::Sub(dd, j), kk), hn::IfThenElse(is_vertex, dd, hn::Sub(dd, te)));
+      const VI wb = hn::IfThenElse(is_face, j, hn::IfThenElseZero(is_edge, te));
+      const VI wc = hn::IfThenElseZero(is_face, kk);
+      fa = hn::ConvertTo(df, wa), fb = hn::ConvertTo(df, wb), fc = hn::ConvertTo(df, wc);
+    }
     VF corner[9];
 #ifdef NORMPACK_ROW_LOADS
     LoadRows<kCornerRowShift>(t.corners4, record, corner);

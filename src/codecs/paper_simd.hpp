@@ -52,8 +52,11 @@ constexpr int kSlots = 4;
 // 17.9 -> 28.7 M/s); finer lattices are unmeasured.
 constexpr std::uint32_t kFloatFilterMaxD = 1u << 13;
 // Strides, as powers of two floats, of the per-face and per-record rows the
-// kernels load whole (BarycentricTables::face_rows, DenseTables::corners4).
+// kernels load whole (BarycentricTables::face_rows, DenseTables::corners4),
+// and where a face's corner rows start in its face rows: each group of three
+// rows at the start of a 64-byte line, which AVX-512 loads at once.
 constexpr int kFaceRowShift = 5, kCornerRowShift = 4;
+constexpr std::size_t kFaceCornerRows = 16;
 
 struct BarycentricTables {
   std::int32_t resolution = 0;  // CubeGrid
@@ -86,8 +89,9 @@ struct BarycentricTables {
   const float* float_corners = nullptr;
   // The same per-face floats as 16-byte rows (x, y, z, 0), for targets that
   // load a lane's rows whole instead of gathering: face f's weight vector s
-  // at face_rows + 2^kFaceRowShift f + 4 s, its corner s 12 floats further
-  // (the last 8 of the 32 are padding).
+  // at face_rows + 2^kFaceRowShift f + 4 s, its corner s kFaceCornerRows
+  // floats further (floats 12 to 15 and 28 to 31 are padding; 64-byte
+  // aligned).
   const float* face_rows = nullptr;
   float weight_norm_max = 0;
   // The encoder's nearest-point test compares squared sines |n x p|^2 /
