@@ -189,9 +189,11 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
   // of four): 16 loads and 28 shuffles where the rows one by one take 48
   // loads, 36 of them inserts. On Zen 5, 10 M normals, dense-barycentric
   // covering-130 at 24 bits (256 faces, so rows, not permutes) decodes at
-  // 386 M/s against 356 and encodes at 102 against 98 (bench/, OnTarget,
-  // means of four alternated runs).
+  // 386 M/s against 356 and encodes at 102 against 98 with this change
+  // alone (bench/, OnTarget, means of four alternated runs; the aligned
+  // rows gave 2 to 4% more).
   if constexpr (N == 16) {
+    static_assert(kRows <= 4, "one 64-byte load holds four rows");
     VF whole[16];
     for (std::size_t l = 0; l < 16; ++l) whole[l] = hn::LoadU(df, rows + r[l]);
     VF g[4][4];
@@ -208,7 +210,7 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
         if constexpr (kRows > 3) g[3][q] = VF{_mm512_shuffle_f32x4(hi_ab, hi_ce, _MM_SHUFFLE(3, 1, 3, 1))};
       }
     }
-    for (int s = 0; s < kRows; ++s) TransposeBlocks<kComponents>(g[s], out + kComponents * s);
+    for (int s = 0; s < kRows; ++s) TransposeBlocks<kComponents, DFT>(g[s], out + kComponents * s);
     return;
   }
 #endif
@@ -1222,8 +1224,10 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
     VF fa, fb, fc;
     if (hn::AllTrue(di, is_face)) {
       // Every lane a face's interior point (about seven vectors in eight at
-      // 24 bits, where edges and vertices hold 0.8% of the codes): the same
-      // operations on the lanes' values, without the selects.
+      // 24 bits, where edges and vertices hold 0.8% of the codes): the
+      // general path's selects all pick the face operands then, and cost
+      // the loop a twentieth (Zen 5, covering-130 at 24 bits, OnTarget:
+      // 386 -> 407 M/s, means of four alternated runs).
       const VI r = hn::Sub(code, ffc);
       VI rem, j, kk;
       record = DivideSmall(r, kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r), interior,

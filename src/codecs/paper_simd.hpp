@@ -57,6 +57,8 @@ constexpr std::uint32_t kFloatFilterMaxD = 1u << 13;
 // rows at the start of a 64-byte line, which AVX-512 loads at once.
 constexpr int kFaceRowShift = 5, kCornerRowShift = 4;
 constexpr std::size_t kFaceCornerRows = 16;
+static_assert(kFaceCornerRows % 16 == 0 && kFaceCornerRows + 16 <= (std::size_t{1} << kFaceRowShift),
+              "each group of rows must start a 64-byte line and have 16 floats of its record after it");
 
 struct BarycentricTables {
   std::int32_t resolution = 0;  // CubeGrid
@@ -90,8 +92,9 @@ struct BarycentricTables {
   // The same per-face floats as 16-byte rows (x, y, z, 0), for targets that
   // load a lane's rows whole instead of gathering: face f's weight vector s
   // at face_rows + 2^kFaceRowShift f + 4 s, its corner s kFaceCornerRows
-  // floats further (floats 12 to 15 and 28 to 31 are padding; 64-byte
-  // aligned).
+  // floats further (floats 12 to 15 and 28 to 31 are padding, which the
+  // AVX-512 kernels read too: each group of three rows is one 64-byte
+  // load; 64-byte aligned).
   const float* face_rows = nullptr;
   float weight_norm_max = 0;
   // The encoder's nearest-point test compares squared sines |n x p|^2 /
@@ -129,7 +132,8 @@ struct DenseTables {
   std::uint32_t record_stride = 0;
   // The same corners as 16-byte entries: record r's corner s at
   // corners4 + 2^kCornerRowShift r + 4 s, (x, y, z, 0) (loaded whole, as
-  // face_rows are; the last 4 of the 16 floats are padding).
+  // face_rows are; the last 4 of the 16 floats are padding, read by the
+  // AVX-512 kernel's one 64-byte load a record; 64-byte aligned).
   const float* corners4 = nullptr;
   bool kernel = false, wide = false;
 };
