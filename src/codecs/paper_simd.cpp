@@ -1151,14 +1151,26 @@ HWY_INLINE VI DivideSmall(VI r, VF rf, VI m, VF inv_m, VI& rem) {
 }
 
 // dense_interior_unrank of each lane's rank (DenseTables::kernel): n =
-// floor((sqrt(8 rank + 1) - 1) / 2) in float, its floor off by at most one,
-// which one exact correction each way removes; then k - 1 = rank - n (n +
-// 1) / 2 and j = n - (k - 1) + 1. Narrow (ranks below 2^21): 8 rank + 1 is
-// below 2^24 and so exact, the estimate within 2^-12. kWide (ranks below
-// 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is rounded twice, the
-// square root once, the subtraction once, so the estimate is within 1.5
-// 2^-24 sqrt(2^32 + 1) < 0.01, and n < 2^15 (n (n + 1) / 2 <= rank < 2^29)
-// keeps the largest product, (n + 1)(n + 2), in a signed lane. On Zen 3 a
+// floor((sqrt(8 rank + 1) - 1) / 2) in float; then k - 1 = rank - n (n + 1)
+// / 2 and j = n - (k - 1) + 1.
+// Narrow (ranks below 2^21): the float floor is n exactly, with no
+// correction. x = 8 rank + 1 < 2^24 is exact; with m = 2n + 1, m^2 <= x, so
+// s = fl(sqrt(x)) >= m (rounding is monotonic and m is a float), and x <=
+// (m + 2)^2 - 8 (x and odd squares are 1 mod 8), so sqrt(x) <= M - 4 / M
+// for M = m + 2 <= 4097, a gap of more than 2^-11 below the float M, and s's
+// half ulp is at most 2^-12: s < M. s - 1 and the halving are exact, so
+// (s - 1) / 2 lies in [n, n + 1). (The DenseDecode test decodes
+// either side of every row boundary of three faces of octahedron at 24
+// bits, whose ranks reach 2^21, and fails with 2^-9 added to or taken
+// from s.) Dropping the two corrections, two 32-bit multiplications among
+// them, took the 24-bit decode of covering-130 on Zen 5 from 405 to 427
+// M/s (OnTarget AVX3, 10 M codes, means of six alternated runs).
+// kWide (ranks below 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is
+// rounded twice, the square root once, the subtraction once, so the
+// estimate is within 1.5 2^-24 sqrt(2^32 + 1) < 0.01, its floor off by at
+// most one, which one exact correction each way removes; n < 2^15 (n (n +
+// 1) / 2 <= rank < 2^29) keeps the largest product, (n + 1)(n + 2), in a
+// signed lane. On Zen 3 a
 // gather from a 256 KB table of the pairs (covering-130 at 24 bits, which
 // the table limited to 2^16 ranks) left the decode waiting on L2 a quarter
 // of its time; with this and DivideSmall's single correction and single
@@ -1175,8 +1187,10 @@ HWY_INLINE void UnrankInterior(VI rank, VI& j, VI& k) {
   const VF s = hn::Sqrt(arg);
   VI n = hn::Max(hn::ConvertTo(di, hn::Floor(hn::Mul(hn::Sub(s, hn::Set(df, 1.0f)), hn::Set(df, 0.5f)))), hn::Zero(di));
   const auto triangle = [&](VI m) { return hn::ShiftRight<1>(hn::Mul(m, hn::Add(m, one))); };
-  n = hn::Sub(n, hn::IfThenElseZero(hn::Gt(triangle(n), rank), one));
-  n = hn::Add(n, hn::IfThenElseZero(hn::Not(hn::Gt(triangle(hn::Add(n, one)), rank)), one));
+  if constexpr (kWide) {
+    n = hn::Sub(n, hn::IfThenElseZero(hn::Gt(triangle(n), rank), one));
+    n = hn::Add(n, hn::IfThenElseZero(hn::Not(hn::Gt(triangle(hn::Add(n, one)), rank)), one));
+  }
   const VI k1 = hn::Sub(rank, triangle(n));
   j = hn::Add(hn::Sub(n, k1), one);
   k = hn::Add(k1, one);
