@@ -438,7 +438,8 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 // icosahedron 836,571 and octahedron 2,092,035 (the narrow limit is 2^21),
 // covering-130 64,980; past 2^24 codes (the wide kernel, up to 2^29)
 // covering-130 at 32 bits has 16,764,945, octahedron at 32 bits 536,788,995
-// (2^29 is 536,870,912), icosahedron at 30 bits 53,669,980.
+// (2^29 is 536,870,912), icosahedron at 30 bits 53,669,980. Octahedron's
+// first face at 24 bits is decoded whole: every narrow rank.
 TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"dense-barycentric", "covering-65", 24}, Config{"dense-barycentric", "icosahedron", 24},
                          Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24},
@@ -460,6 +461,11 @@ TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
     };
     span(0, kRange);
     span(first_face, first_face + (1 << 16));
+    // Every rank of the narrow kernel, whose unrank takes the float floor
+    // without correction (paper_simd.cpp, UnrankInterior): the whole first
+    // face of octahedron at 24 bits, whose 2,092,035 ranks come within
+    // 0.3% of the narrow limit, 2^21.
+    if (total <= (std::uint64_t{1} << 24) && interior > (std::uint64_t{1} << 20)) span(first_face, first_face + interior);
     span(total - kRange, total + 16);
     for (const std::uint64_t f : {std::uint64_t{0}, faces / 2, faces - 1})
       for (std::uint64_t n = 0; n + 1 < d - 1; ++n) {
