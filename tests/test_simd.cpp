@@ -425,8 +425,8 @@ TEST(IrregularBases, ABaseNotAroundTheOriginIsRefused) {
 INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](const auto& info) { return test_name(info.param); });
 
 // The dense-barycentric decode kernel's code arithmetic (paper_simd.cpp,
-// DivideSmall and UnrankInterior: a float division and a float square root,
-// each corrected by one step), on every target, bit for bit as the scalar
+// DivideSmall and UnrankInterior: a float division corrected by one step,
+// and a float square root, corrected in the wide kernel), on every target, bit for bit as the scalar
 // reference, at the codes where an off-by-one would show: the first 2^18
 // (every base vertex, the first edges' points, at 24 bits the first faces'
 // interiors), the first 2^16 face codes, the last 2^18 (the last faces'
@@ -439,7 +439,8 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 // covering-130 64,980; past 2^24 codes (the wide kernel, up to 2^29)
 // covering-130 at 32 bits has 16,764,945, octahedron at 32 bits 536,788,995
 // (2^29 is 536,870,912), icosahedron at 30 bits 53,669,980. Octahedron's
-// first face at 24 bits is decoded whole: every narrow rank.
+// first face at 24 bits is decoded whole: 2,092,035 of the narrow kernel's
+// 2^21 ranks.
 TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
   for (const Config c : {Config{"dense-barycentric", "covering-65", 24}, Config{"dense-barycentric", "icosahedron", 24},
                          Config{"dense-barycentric", "octahedron", 24}, Config{"dense-barycentric", "covering-130", 24},
@@ -461,11 +462,11 @@ TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
     };
     span(0, kRange);
     span(first_face, first_face + (1 << 16));
-    // Every rank of the narrow kernel, whose unrank takes the float floor
-    // without correction (paper_simd.cpp, UnrankInterior): the whole first
-    // face of octahedron at 24 bits, whose 2,092,035 ranks come within
-    // 0.3% of the narrow limit, 2^21.
-    if (total <= (std::uint64_t{1} << 24) && interior > (std::uint64_t{1} << 20)) span(first_face, first_face + interior);
+    // The narrow kernel's unrank takes the float floor without correction
+    // (paper_simd.cpp, UnrankInterior): the whole first face of octahedron
+    // at 24 bits, whose 2,092,035 ranks come within 0.3% of the narrow
+    // limit, 2^21.
+    if (total < (std::uint64_t{1} << 24) && interior > (std::uint64_t{1} << 20)) span(first_face, first_face + interior);
     span(total - kRange, total + 16);
     for (const std::uint64_t f : {std::uint64_t{0}, faces / 2, faces - 1})
       for (std::uint64_t n = 0; n + 1 < d - 1; ++n) {

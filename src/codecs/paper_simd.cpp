@@ -1158,12 +1158,13 @@ HWY_INLINE VI DivideSmall(VI r, VF rf, VI m, VF inv_m, VI& rem) {
 // s = fl(sqrt(x)) >= m (rounding is monotonic and m is a float), and x <=
 // (m + 2)^2 - 8 (x and odd squares are 1 mod 8), so sqrt(x) <= M - 4 / M
 // for M = m + 2 <= 4097, a gap of more than 2^-11 below the float M, and s's
-// half ulp is at most 2^-12: s < M. s - 1 and the halving are exact, so
-// (s - 1) / 2 lies in [n, n + 1). (The DenseDecode test decodes every
-// rank of octahedron's first face at 24 bits, 2,092,035 of the 2^21, and
-// fails with 2^-9 added to or taken from s.) Dropping the two corrections, two 32-bit multiplications among
-// them, took the 24-bit decode of covering-130 on Zen 5 from 405 to 427
-// M/s (OnTarget AVX3, 10 M codes, means of six alternated runs).
+// rounding error is at most 2^-13 (s < 4096): s < M. s - 1 and the halving
+// are exact, so (s - 1) / 2 lies in [n, n + 1). (The DenseDecode test
+// decodes every rank of octahedron's first face at 24 bits, 2,092,035 of the
+// 2^21, and fails with 2^-9 added to or taken from s.) Dropping the two
+// corrections, two 32-bit multiplications among them, took the 24-bit
+// decode of covering-130 on Zen 5 from 405 to 427 M/s (OnTarget AVX3, 10 M
+// codes, means of six alternated runs).
 // kWide (ranks below 2^29, for codes of up to 32 bits): 8 fl(rank) + 1 is
 // rounded twice, the square root once, the subtraction once, so the
 // estimate is within 1.5 2^-24 sqrt(2^32 + 1) < 0.01, its floor off by at

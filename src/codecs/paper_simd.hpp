@@ -123,8 +123,9 @@ struct BarycentricTables {
 // 2^24 and at most 2^21 interior points a face, or (`wide`, a rounded
 // conversion more for each division and square root) any 32-bit codes and
 // at most 2^29 interior points: its divisions and square root are float
-// ones, corrected (paper_simd.cpp, DivideSmall, UnrankInterior). The codec
-// sets `kernel` only then.
+// ones, the divisions corrected, the square root's floor exact below 2^21
+// and corrected above (paper_simd.cpp, DivideSmall, UnrankInterior). The
+// codec sets `kernel` only then.
 struct DenseTables {
   std::uint32_t vertices = 0, edges = 0, faces = 0, d = 0, interior = 0, first_face_code = 0, codes = 0;
   // Corner s, axis a of record r, rounded to float: records[(3 s + a) * record_stride + r].
