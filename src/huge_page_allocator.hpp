@@ -6,7 +6,9 @@
 // touches it, so that the kernel can back it with 2 MiB pages (transparent
 // huge pages, where the system enables them; "madvise" is the common
 // default). Elsewhere, or if the kernel declines, the memory is ordinary:
-// only speed depends on it.
+// only speed depends on it. Every block, small ones too, is 64-byte
+// aligned, which the AVX-512 kernels' whole-line row loads rely on for
+// speed (BarycentricTables::face_rows, DenseTables::corners4).
 #pragma once
 
 #include <cstddef>

@@ -426,8 +426,9 @@ INSTANTIATE_TEST_SUITE_P(Codecs, SimdTargets, ::testing::ValuesIn(kConfigs), [](
 
 // The dense-barycentric decode kernel's code arithmetic (paper_simd.cpp,
 // DivideSmall and UnrankInterior: a float division corrected by one step,
-// and a float square root, corrected in the wide kernel), on every target, bit for bit as the scalar
-// reference, at the codes where an off-by-one would show: the first 2^18
+// and a float square root, corrected in the wide kernel), on every target,
+// bit for bit as the scalar reference, at the codes where an off-by-one
+// would show: the first 2^18
 // (every base vertex, the first edges' points, at 24 bits the first faces'
 // interiors), the first 2^16 face codes, the last 2^18 (the last faces'
 // highest ranks), 16 past the end, each interior row's first and last rank

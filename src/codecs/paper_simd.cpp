@@ -181,18 +181,18 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
   alignas(64) std::uint32_t r[N];
   hn::Store(hn::BitCast(hn::RebindToUnsigned<DI32F>(), hn::ShiftLeft<kShift>(index)),
             hn::RebindToUnsigned<DI32F>(), r);
+  if constexpr (N == 16) {  // AVX-512 only
 #if HWY_TARGET <= HWY_AVX3
-  // On AVX-512 each lane's four rows are one 64-byte load (so 16 floats
-  // from a lane's first row must be readable: face_rows and corners4 have
-  // them, 64-byte aligned), and block s of lanes q, 4 + q, 8 + q, 12 + q
-  // meet in two block shuffles (rows s and s + 1 of two lanes, then row s
-  // of four): 16 loads and 28 shuffles where the rows one by one take 48
-  // loads, 36 of them inserts. On Zen 5, 10 M normals, dense-barycentric
-  // covering-130 at 24 bits (256 faces, so rows, not permutes) decodes at
-  // 386 M/s against 356 and encodes at 102 against 98 with this change
-  // alone (bench/, OnTarget, means of four alternated runs; the aligned
-  // rows gave 2 to 4% more).
-  if constexpr (N == 16) {
+    // On AVX-512 each lane's four rows are one 64-byte load (so 16 floats
+    // from a lane's first row must be readable: face_rows and corners4 have
+    // them, 64-byte aligned), and block s of lanes q, 4 + q, 8 + q, 12 + q
+    // meet in two block shuffles (rows s and s + 1 of two lanes, then row s
+    // of four): 16 loads and 28 shuffles where the rows one by one take 48
+    // loads, 36 of them inserts. On Zen 5, 10 M normals, dense-barycentric
+    // covering-130 at 24 bits (256 faces, so rows, not permutes) decodes at
+    // 386 M/s against 356 and encodes at 102 against 98 with this change
+    // alone (bench/, OnTarget, means of four alternated runs; the aligned
+    // rows gave 2 to 4% more).
     static_assert(kRows <= 4, "one 64-byte load holds four rows");
     VF whole[16];
     for (std::size_t l = 0; l < 16; ++l) whole[l] = hn::LoadU(df, rows + r[l]);
@@ -211,23 +211,22 @@ HWY_INLINE void LoadRows(const float* rows, VI index, VF* out) {
       }
     }
     for (int s = 0; s < kRows; ++s) TransposeBlocks<kComponents, DFT>(g[s], out + kComponents * s);
-    return;
-  }
+#else
+    static_assert(N != 16, "16 float lanes are AVX-512's");
 #endif
-  for (int s = 0; s < kRows; ++s) {
-    VF g[4];
-    for (std::size_t q = 0; q < 4; ++q) {
-      const auto row = [&](std::size_t m) { return hn::LoadU(hn::Full128<float>(), rows + r[4 * m + q] + 4 * s); };
-      if constexpr (N == 4) {
-        g[q] = row(0);
-      } else if constexpr (N == 8) {
-        g[q] = hn::Combine(df, row(1), row(0));
-      } else {
-        const hn::Half<DFT> dh;
-        g[q] = hn::Combine(df, hn::Combine(dh, row(3), row(2)), hn::Combine(dh, row(1), row(0)));
+  } else {
+    for (int s = 0; s < kRows; ++s) {
+      VF g[4];
+      for (std::size_t q = 0; q < 4; ++q) {
+        const auto row = [&](std::size_t m) { return hn::LoadU(hn::Full128<float>(), rows + r[4 * m + q] + 4 * s); };
+        if constexpr (N == 4) {
+          g[q] = row(0);
+        } else {
+          g[q] = hn::Combine(df, row(1), row(0));
+        }
       }
+      TransposeBlocks<kComponents, DFT>(g, out + kComponents * s);
     }
-    TransposeBlocks<kComponents, DFT>(g, out + kComponents * s);
   }
 }
 #endif
@@ -1234,6 +1233,8 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
       code = hn::IfThenElseZero(valid, raw);
       is_vertex = hn::Lt(code, v0), is_face = hn::Not(hn::Lt(code, ffc));
     }
+    // r as a float (DivideSmall): the wide kernel's r may pass 2^31.
+    const auto to_float = [&](VI r) { return kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r); };
     VI record;
     VF fa, fb, fc;
     if (hn::AllTrue(di, is_face)) {
@@ -1244,8 +1245,7 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
       // 386 -> 407 M/s, means of four alternated runs).
       const VI r = hn::Sub(code, ffc);
       VI rem, j, kk;
-      record = DivideSmall(r, kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r), interior,
-                           inv_interior, rem);
+      record = DivideSmall(r, to_float(r), interior, inv_interior, rem);
       UnrankInterior<kWide>(rem, j, kk);
       fa = hn::ConvertTo(df, hn::Sub(hn::Sub(dd, j), kk)), fb = hn::ConvertTo(df, j), fc = hn::ConvertTo(df, kk);
     } else {
@@ -1254,8 +1254,7 @@ HWY_NOINLINE std::size_t DenseDecodeLoop(const DenseTables& t, const std::uint32
       // count), an edge code's edge and t - 1 (by d - 1).
       const VI r = hn::IfThenElse(is_face, hn::Sub(code, ffc), hn::IfThenElseZero(is_edge, hn::Sub(code, v0)));
       VI rem;
-      const VF rf = kWide ? hn::ConvertTo(df, hn::BitCast(du, r)) : hn::ConvertTo(df, r);
-      const VI q = DivideSmall(r, rf, hn::IfThenElse(is_face, interior, edge_len),
+      const VI q = DivideSmall(r, to_float(r), hn::IfThenElse(is_face, interior, edge_len),
                                hn::IfThenElse(hn::RebindMask(df, is_face), inv_interior, inv_edge), rem);
       record = hn::IfThenElse(is_face, q, hn::IfThenElse(is_vertex, hn::Add(vertex_records, code), hn::Add(faces, q)));
       VI j, kk;
