@@ -5,7 +5,7 @@ find_package(draco CONFIG)
 add_executable(normpack_bench bench_codecs.cpp bench_lookup_ceiling.cpp)
 target_link_libraries(normpack_bench PRIVATE normpack::normpack benchmark::benchmark)
 # The OnTarget benchmarks force SIMD targets through the library's own
-# (src/codecs/paper_simd.hpp) compiled_targets and force_target.
+# (src/kernels/) compiled_targets and force_target.
 target_include_directories(normpack_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)
 if(meshoptimizer_FOUND)
   target_link_libraries(normpack_bench PRIVATE meshoptimizer::meshoptimizer)

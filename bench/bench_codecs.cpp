@@ -31,8 +31,8 @@
 #include <string>
 #include <vector>
 
-#include "codecs/nearest_grid.hpp"
-#include "codecs/paper_simd.hpp"
+#include "codecs/common/nearest_grid.hpp"
+#include "kernels/paper_simd.hpp"
 #include "normpack/codec.hpp"
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER

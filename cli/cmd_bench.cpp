@@ -14,7 +14,7 @@
 #include <random>
 #include <string>
 
-#include "codecs/paper_simd.hpp"
+#include "kernels/paper_simd.hpp"
 #include "command.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"

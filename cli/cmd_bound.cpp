@@ -2,9 +2,9 @@
 #include <cstdio>
 
 #include "command.hpp"
-#include "normpack/catalogue.hpp"
+#include "normpack/research/catalogue.hpp"
 #include "normpack/codec.hpp"
-#include "normpack/refine.hpp"
+#include "normpack/research/refine.hpp"
 
 namespace normpack::cli {
 

@@ -5,9 +5,9 @@
 
 #include "command.hpp"
 #include "io_util.hpp"
-#include "normpack/covering.hpp"
-#include "normpack/criteria.hpp"
-#include "normpack/hull.hpp"
+#include "normpack/research/covering.hpp"
+#include "normpack/research/criteria.hpp"
+#include "normpack/research/hull.hpp"
 #include "normpack/version.hpp"
 
 namespace normpack::cli {

@@ -13,14 +13,14 @@
 #include <random>
 
 #include "command.hpp"
-#include "normpack/catalogue.hpp"
+#include "normpack/research/catalogue.hpp"
 #include "normpack/codec.hpp"
-#include "normpack/certificate.hpp"
-#include "normpack/covering.hpp"
-#include "normpack/dense.hpp"
-#include "normpack/hull.hpp"
+#include "normpack/research/certificate.hpp"
+#include "normpack/research/covering.hpp"
+#include "normpack/research/dense.hpp"
+#include "normpack/research/hull.hpp"
 #include "normpack/frontier.hpp"
-#include "normpack/hull_certificate.hpp"
+#include "normpack/research/hull_certificate.hpp"
 
 namespace normpack::cli {
 namespace {

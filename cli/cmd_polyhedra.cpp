@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "command.hpp"
-#include "normpack/catalogue.hpp"
-#include "normpack/criteria.hpp"
+#include "normpack/research/catalogue.hpp"
+#include "normpack/research/criteria.hpp"
 
 namespace normpack::cli {
 

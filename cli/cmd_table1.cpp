@@ -4,9 +4,9 @@
 #include <optional>
 
 #include "command.hpp"
-#include "normpack/catalogue.hpp"
-#include "normpack/certificate.hpp"
-#include "normpack/refine.hpp"
+#include "normpack/research/catalogue.hpp"
+#include "normpack/research/certificate.hpp"
+#include "normpack/research/refine.hpp"
 
 namespace normpack::cli {
 namespace {

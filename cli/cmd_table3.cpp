@@ -14,8 +14,8 @@
 
 #include "command.hpp"
 #include "normpack/codec.hpp"
-#include "normpack/encoder_error.hpp"
-#include "normpack/hull_certificate.hpp"
+#include "normpack/research/encoder_error.hpp"
+#include "normpack/research/hull_certificate.hpp"
 
 namespace normpack::cli {
 namespace {

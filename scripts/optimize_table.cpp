@@ -29,8 +29,8 @@
 #include <vector>
 #include <chrono>
 #include "normpack/codec.hpp"
-#include "normpack/hull.hpp"
-#include "normpack/hull_certificate.hpp"
+#include "normpack/research/hull.hpp"
+#include "normpack/research/hull_certificate.hpp"
 using namespace normpack;
 using Tri = std::array<std::uint32_t, 3>;
 static double now() { return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count(); }

@@ -17,7 +17,7 @@ target_include_directories(normpack
 target_compile_features(normpack PUBLIC cxx_std_20)
 target_compile_options(normpack PRIVATE -Wall -Wextra -Wpedantic)
 target_link_libraries(normpack PRIVATE Qhull::qhull_r TBB::tbb)
-# SIMD batch paths (src/codecs/paper_simd.cpp, octahedral_simd.cpp): Highway, one binary for every
+# SIMD batch paths (src/kernels/): Highway, one binary for every
 # x86 target (dynamic dispatch). No FMA contraction anywhere in the library:
 # every target and the scalar reference must round identically.
 find_package(hwy CONFIG REQUIRED)
@@ -29,13 +29,13 @@ target_compile_options(normpack PRIVATE -ffp-contract=off)
 # the kernels is most of its build time; the Release stage tests them all.
 set(NORMPACK_SIMD_DISABLED_TARGETS "" CACHE STRING "Highway targets not to compile into the SIMD kernels")
 if(NORMPACK_SIMD_DISABLED_TARGETS)
-  set_source_files_properties(codecs/paper_simd.cpp codecs/octahedral_simd.cpp PROPERTIES
+  set_source_files_properties(kernels/paper_simd.cpp kernels/octahedral_simd.cpp PROPERTIES
     COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${NORMPACK_SIMD_DISABLED_TARGETS})")
 endif()
 # OBJ input (src/mesh/obj_reader.cpp); the float64 build, for exact coordinates.
 find_package(tinyobjloader CONFIG REQUIRED)
 target_link_libraries(normpack PRIVATE tinyobjloader::tinyobjloader_double)
-# HEALPix (src/codecs/healpix_codec.cpp): Debian's healpix_cxx, through pkg-config.
+# HEALPix (src/codecs/comparison/healpix_codec.cpp): Debian's healpix_cxx, through pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(healpix_cxx REQUIRED IMPORTED_TARGET healpix_cxx)
 target_link_libraries(normpack PRIVATE PkgConfig::healpix_cxx)

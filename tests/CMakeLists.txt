@@ -10,8 +10,8 @@ else()
   set(test_scale 1)
 endif()
 
-# One executable per tests/test_*.cpp, each test registered with CTest.
-file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+# One executable per tests/<layer>/test_*.cpp, each test registered with CTest.
+file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src IN LISTS test_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})

@@ -10,7 +10,7 @@
 #include <zstd.h>
 
 #include "container/container_internal.hpp"
-#include "normpack/catalogue.hpp"
+#include "normpack/research/catalogue.hpp"
 
 namespace normpack {
 

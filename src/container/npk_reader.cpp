@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "container/container_internal.hpp"
-#include "normpack/catalogue.hpp"
+#include "normpack/research/catalogue.hpp"
 
 namespace normpack {
 namespace {

@@ -1,0 +1,99 @@
+// Hull certification (include/normpack/hull_certificate.hpp): the paper's
+// Table 3 procedure, Theorem 1 on the Qhull hull of a codec's directions.
+#include "normpack/research/hull_certificate.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+#include <tbb/parallel_reduce.h>
+#include <tbb/parallel_sort.h>
+
+#include "normpack/research/certificate.hpp"
+#include "normpack/research/hull.hpp"
+
+namespace normpack {
+namespace {
+
+bool less_xyz(const Vec3& a, const Vec3& b) {
+  if (a.x != b.x) return a.x < b.x;
+  if (a.y != b.y) return a.y < b.y;
+  return a.z < b.z;
+}
+
+}  // namespace
+
+HullCertificate certify_directions(std::vector<Vec3> directions) {
+  HullCertificate c;
+  // -0.0 and +0.0 are the same direction: canonicalise before comparing bits.
+  for (Vec3& v : directions) v = Vec3{v.x + 0.0, v.y + 0.0, v.z + 0.0};
+  tbb::parallel_sort(directions.begin(), directions.end(), less_xyz);
+  directions.erase(std::unique(directions.begin(), directions.end()), directions.end());
+  c.unique = directions.size();
+  const auto loops = convex_hull(directions, HullFacets::triangulated);
+  c.facets = loops.size();
+  std::vector<char> used(directions.size(), 0);
+  for (const auto& l : loops)
+    for (std::uint32_t i : l) used[i] = 1;
+  c.hull_vertices = static_cast<std::uint64_t>(std::count(used.begin(), used.end(), 1));
+
+  struct Partial {
+    double s2 = 0;
+    bool inside = true;
+  };
+  const Partial p = tbb::parallel_reduce(
+      tbb::blocked_range<std::size_t>(0, loops.size()), Partial{},
+      [&](const tbb::blocked_range<std::size_t>& r, Partial part) {
+        for (std::size_t f = r.begin(); f != r.end(); ++f) {
+          const auto& l = loops[f];
+          const Vec3 a = directions[l[0]], b = directions[l[1]], cc = directions[l[2]];
+          const Vec3 n = cross(b - a, cc - a);
+          if (dot(n, n) == 0) continue;  // a degenerate sliver of Qhull's triangulation
+          // Counter-clockwise seen from outside: the plane's offset n.a is
+          // positive exactly when the origin lies strictly inside.
+          if (!(dot(n, a) > 0)) part.inside = false;
+          part.s2 = std::max(part.s2, sin2_circumradius(a, b, cc));
+        }
+        return part;
+      },
+      [](Partial x, const Partial& y) {
+        x.s2 = std::max(x.s2, y.s2);
+        x.inside = x.inside && y.inside;
+        return x;
+      });
+  c.origin_inside = p.inside;
+  c.eps_max = p.inside ? certified_angle_from_sin2(p.s2) : kPi;
+  return c;
+}
+
+HullCertificate certify_codec(const Codec& codec) {
+  const unsigned bits = codec.bits();
+  if (bits > kMaxHullBits)
+    throw std::invalid_argument("hull certification takes up to " + std::to_string(kMaxHullBits) +
+                                " bits (2^24 directions), not " + std::to_string(bits));
+  const std::uint64_t codes = std::uint64_t{1} << bits;
+  std::vector<char> valid(codes);
+  std::vector<Vec3> dirs(codes);
+  tbb::parallel_for(tbb::blocked_range<std::uint64_t>(0, codes), [&](const tbb::blocked_range<std::uint64_t>& r) {
+    for (std::uint64_t i = r.begin(); i != r.end(); ++i) {
+      const auto code = static_cast<std::uint32_t>(i);
+      valid[i] = codec.is_valid(code);
+      if (valid[i]) dirs[i] = codec.direction(code);
+    }
+  });
+  std::vector<Vec3> kept;
+  kept.reserve(codes);
+  for (std::uint64_t i = 0; i < codes; ++i)
+    if (valid[i]) kept.push_back(dirs[i]);
+  std::vector<Vec3>().swap(dirs);
+  const std::uint64_t valid_count = kept.size();
+  HullCertificate c = certify_directions(std::move(kept));
+  c.codes = codes;
+  c.valid_codes = valid_count;
+  return c;
+}
+
+}  // namespace normpack
