@@ -102,7 +102,7 @@ class BarycentricKernelData {
     // face is FaceLocator::find's.
     // Each list's first face also rides in its word when the offsets and
     // faces fit (BarycentricTables::first_face_in_word), which spares the
-    // kernel a gather that waits on the word's (docs/performance.md has the
+    // kernel a gather that waits on the word's (docs/performance-log.md has the
     // measurement). Every offset is below the item count, so 16 bits hold it.
     const bool first_in_word = lists.items.size() < (1u << 16) && F <= (1u << 12);
     filter_items_.assign(lists.items.begin(), lists.items.end());
@@ -146,8 +146,8 @@ class BarycentricKernelData {
     // orders them as the reference's chords do only while the nearest is
     // within 90 degrees of the input: so it runs only where every candidate
     // is within 80 (coarse lattices on large faces, such as d below 13 on
-    // the tetrahedron, take the double kernel; a review found random hulls
-    // at d = 1 to 3 encoding a seventh of their inputs wrongly otherwise).
+    // the tetrahedron, take the double kernel; without this check random
+    // hulls at d = 1 to 3 encode about a seventh of their inputs wrongly).
     const bool candidates_near = largest_edge_to_plane_ratio(faces) <= 0.4 * d;
     if (planes_match && lists_fit && weight_norm <= 1 && candidates_near) {
       tables_.columns = columns_.data();

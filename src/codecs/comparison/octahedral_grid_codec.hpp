@@ -44,10 +44,8 @@ class OctahedralGridCodec : public HullBoundCodec {
                       DecodeReport& report, bool streaming) const override {
     // At 16 bits and below, one lookup in a table of every code's decode
     // (decode_cache.hpp) instead of the kernel, whose square root and
-    // division are in double (the reference's): on Zen 3 (AVX2), 10 M
-    // random codes, `normpack bench --bits 16` decodes octahedral:16 at 0.77x
-    // meshoptimizer's decoder instead of 0.57x; on Zen 5 (AVX-512), 10 M
-    // codes, 608 to 852 M/s (docs/performance.md, 0.4.7).
+    // division are in double (the reference's): the lookup is the faster
+    // on AVX2 and on AVX-512 (docs/performance.md).
     if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
       cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
                                     [&](auto... args) { direct_decode(args...); });

@@ -134,8 +134,8 @@ class DenseBarycentricCodec final : public Codec {
     // number them densely: every lane as a face's interior point (code_of's
     // last case) in a loop the compiler vectorises, then code_of for the few
     // on an edge or a base vertex (a weight 0). Deferred lanes are numbered
-    // as 0 too, and overwritten by the reference. On Zen 3 the scalar loop
-    // took a ninth of the 24-bit encode.
+    // as 0 too, and overwritten by the reference. code_of on every lane is
+    // scalar, and was a large share of the 24-bit encode.
     const std::uint32_t cb = kernel_->tables().coord_bits;
     const auto code_of_raw = [&](std::uint64_t raw) {  // face << 2c | w0 << c | w1
       const std::uint64_t mask = (std::uint64_t{1} << cb) - 1;

@@ -50,9 +50,9 @@ namespace normpack {
 namespace {
 
 // The nearest grid (nearest_grid.hpp) as the batch encoder, at 16 bits and
-// below, where it is certified that the reference encodes nearest: on Zen
-// 3 it encodes covering-34 at 16 bits twice as fast as the float filter
-// (docs/performance.md); it gives the reference's codes (kLatticeTieSlack).
+// below, where it is certified that the reference encodes nearest: there it
+// is faster than the float filter (docs/performance.md), and it gives the
+// reference's codes (kLatticeTieSlack).
 constexpr unsigned kNearestGridMaxBits = 16;
 
 class BarycentricCodec final : public Codec {
@@ -194,10 +194,9 @@ class BarycentricCodec final : public Codec {
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
     // Small code spaces through the cache (decode_cache.hpp), on every
-    // target: on Zen 3 (AVX2) the float kernel was the slower, and on Zen 5
-    // (AVX-512) as well, since the lookup kernel also reads NaN-marked tables
-    // there: 575 to 841 M/s at 16 bits, 10 M codes (docs/performance.md).
-    // Invalid codes: i + j > d, or no such face.
+    // target: one lookup beats the float kernel on AVX2 and on AVX-512 alike,
+    // where the lookup kernel reads NaN-marked tables too
+    // (docs/performance.md). Invalid codes: i + j > d, or no such face.
     if (bits() <= 16 && count >= kDecodeCacheMinBatch) {
       cache_.decode_marking_invalid(*this, std::size_t{1} << bits(), in, count, out, stride, report, streaming,
                                     [&](auto... args) { float_decode(args...); });
