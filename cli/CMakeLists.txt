@@ -2,7 +2,8 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(PNG REQUIRED)  # normpack frontier --png
 
-# Every cli/*.cpp is one subcommand (or main.cpp / shared helpers).
+# Every cli/*.cpp: main.cpp, the subcommand table (subcommands.cpp), one
+# subcommand (cmd_*.cpp), or one helper module of the file commands.
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(normpack_cli ${cli_sources})
 set_target_properties(normpack_cli PROPERTIES OUTPUT_NAME normpack)

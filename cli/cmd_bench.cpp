@@ -14,8 +14,10 @@
 #include <random>
 #include <string>
 
+#include <CLI/CLI.hpp>
+
+#include "json_output.hpp"
 #include "kernels/paper_simd.hpp"
-#include "command.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"
 
@@ -176,9 +178,7 @@ Row bench_draco(unsigned bits, const std::vector<Float3>& normals, unsigned thre
 
 }  // namespace
 
-void add_bench_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "bench", "Encode/decode throughput (M normals/s) of every codec at one budget, beside meshoptimizer and Draco");
+void setup_bench(CLI::App* cmd) {
   static unsigned bits = 16, threads = 1;
   static std::size_t count = 10'000'000;
   static int reps = 3;

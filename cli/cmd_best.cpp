@@ -2,7 +2,10 @@
 // from the compiled frontier (include/normpack/frontier.hpp).
 #include <cstdio>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "json_output.hpp"
 #include "normpack/frontier.hpp"
 #include "normpack/vec3.hpp"
 
@@ -16,8 +19,7 @@ std::vector<std::string> codec_arguments(const CodecSpec& spec) {
   return a;
 }
 
-void add_best_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("best", "The codec with the smallest certified maximum error at a bit budget");
+void setup_best(CLI::App* cmd) {
   static unsigned bits = 16;
   static bool table_free = false, json = false;
   cmd->add_option("--bits", bits, "Bits per code (8 to 32)")->required();

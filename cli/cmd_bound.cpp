@@ -1,15 +1,17 @@
 // normpack bound: the certified bound of one (base, method, bits).
 #include <cstdio>
 
-#include "command.hpp"
-#include "normpack/research/catalogue.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
+#include "normpack/research/catalogue.hpp"
 #include "normpack/research/refine.hpp"
 
 namespace normpack::cli {
 
-void add_bound_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bound", "Certified maximum error of a base polyhedron, method and bit budget");
+void setup_bound(CLI::App* cmd) {
   static std::string base, method = "subdivision";
   static unsigned bits = 16;
   static bool json = false;

@@ -12,10 +12,16 @@
 #include <cstring>
 #include <sstream>
 
-#include "command.hpp"
-#include "io_util.hpp"
+#include <CLI/CLI.hpp>
+
+#include "codec_choice.hpp"
+#include "exit_codes.hpp"
+#include "file_io.hpp"
+#include "input_files.hpp"
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
-#include "tool_util.hpp"
+#include "npk_files.hpp"
+#include "progress.hpp"
 
 namespace normpack::cli {
 namespace {
@@ -196,87 +202,80 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
 
 }  // namespace
 
-void add_codec_commands(CLI::App& app) {
-  {
-    auto* cmd = app.add_subcommand(
-        "encode",
-        "Compress a mesh's normals (.ply .off .obj) or raw normals (.f32) into an .npk file; "
-        "or, with a .u32 output, raw normals to raw codes");
-    cmd->footer(
-        "Codec choice: --max-error DEG picks the fewest bits (and the method and base) whose certified bound is at "
-        "most DEG; --bits B picks the best codec at B bits; neither: the best codec at 16 bits. --method (and --base) "
-        "fix the method. Raw mode (.u32 output) defaults to subdivision, covering-17, 16 bits, as decode does.\n"
-        "Exit codes: 0 done, 1 usage, 2 bad input, 3 --max-error not reachable, 4 output failed.");
-    static EncodeArgs a;
-    cmd->add_option("input", a.in, "Input mesh (.ply .off .obj) or raw normals (.f32: float32 x y z)")->required();
-    cmd->add_option("-o,--output", a.out, "Output .npk file (or .u32 raw codes)")->required();
-    add_codec_request_options(cmd, a.codec);
-    cmd->add_flag("--normals-only", a.normals_only, "Store only the normals, not the rest of the mesh")
-        ->group("Contents");
-    cmd->add_flag("--angle-weighted", a.angle,
-                  "For a mesh without normals: weight face normals by corner angle (default: by area)")
-        ->group("Contents");
-    cmd->add_flag("--zstd", a.zstd, "Add a lossless zstd stage over each section (where it helps)")->group("Contents");
-    cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22 (implies --zstd)")
-        ->check(CLI::Range(1, 22))
-        ->capture_default_str()
-        ->group("Contents");
-    cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
-    cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
-    cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
-    cmd->callback([cmd] {
-      if (cmd->count("--zstd-level")) a.zstd = true;
-      if (extension_of(a.out) == ".u32") {
-        if (a.normals_only || a.zstd || a.angle)  // a.zstd: --zstd-level sets it too
-          throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");
-        // Raw codes come from raw normals only: a mesh read as floats would
-        // encode its bytes.
-        if (extension_of(a.in) != ".f32")
-          throw usage_error(a.in + ": raw codes (.u32 output) are encoded from raw float32 normals (.f32 input); "
-                            "encode a mesh to .npk");
-        encode_raw(a.in, a.out, a.codec, a.json, a.force, a.quiet);
-        return;
-      }
-      if (extension_of(a.out) != ".npk") throw usage_error(a.out + ": the output must be .npk (or .u32 raw codes)");
-      encode_npk(a);
-    });
-  }
-  {
-    auto* cmd = app.add_subcommand(
-        "decode", "Decode an .npk file to a mesh (.ply .obj) or raw normals (.f32); or raw codes (.u32) to .f32");
-    cmd->footer(
-        "A .u32 input (raw codes) needs the --method, --base and --bits it was encoded with (defaults subdivision, "
-        "covering-17, 16); an .npk file names its codec itself.\n"
-        "Exit codes: 0 done, 1 usage, 2 bad input, 4 output failed.");
-    static DecodeArgs a;
-    static CodecRequest req;
-    cmd->add_option("input", a.in, "Input .npk file (or .u32 raw codes)")->required();
-    cmd->add_option("-o,--output", a.out, "Output .ply, .obj or .f32 file")->required();
-    add_codec_request_options(cmd, req);
-    cmd->add_option("--ply-encoding", a.ply_encoding, "PLY output: ascii, binary or binary_big_endian (default: as the input mesh)")
-        ->check(CLI::IsMember({"ascii", "binary", "binary_little_endian", "binary_big_endian"}))
-        ->group("Output");
-    cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
-    cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
-    cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
-    cmd->callback([] {
-      const auto bytes = read_file(a.in);
-      const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));
-      if (!container) {
-        // Raw codes decode to raw normals only, and nothing else is read as
-        // codes: a file that is neither is refused, not decoded as bytes.
-        if (extension_of(a.in) != ".u32")
-          throw input_error(a.in + ": not an .npk file (its first bytes are not the .npk signature) nor raw codes (.u32)");
-        if (extension_of(a.out) != ".f32")
-          throw usage_error(a.out + ": raw codes (.u32 input) decode to raw float32 normals: the output must be .f32");
-        decode_raw(a.in, a.out, req, a.json, a.force, a.quiet);
-        return;
-      }
-      if (req.bits || req.max_error_deg || req.method || req.base || req.table_free)
-        throw usage_error("an .npk file names its own codec: --bits, --max-error, --method, --base are for .u32 input");
-      decode_npk(a, bytes);
-    });
-  }
+void setup_encode(CLI::App* cmd) {
+  cmd->footer(
+      "Codec choice: --max-error DEG picks the fewest bits (and the method and base) whose certified bound is at "
+      "most DEG; --bits B picks the best codec at B bits; neither: the best codec at 16 bits. --method (and --base) "
+      "fix the method. Raw mode (.u32 output) defaults to subdivision, covering-17, 16 bits, as decode does.\n"
+      "Exit codes: 0 done, 1 usage, 2 bad input, 3 --max-error not reachable, 4 output failed.");
+  static EncodeArgs a;
+  cmd->add_option("input", a.in, "Input mesh (.ply .off .obj) or raw normals (.f32: float32 x y z)")->required();
+  cmd->add_option("-o,--output", a.out, "Output .npk file (or .u32 raw codes)")->required();
+  add_codec_request_options(cmd, a.codec);
+  cmd->add_flag("--normals-only", a.normals_only, "Store only the normals, not the rest of the mesh")
+      ->group("Contents");
+  cmd->add_flag("--angle-weighted", a.angle,
+                "For a mesh without normals: weight face normals by corner angle (default: by area)")
+      ->group("Contents");
+  cmd->add_flag("--zstd", a.zstd, "Add a lossless zstd stage over each section (where it helps)")->group("Contents");
+  cmd->add_option("--zstd-level", a.zstd_level, "zstd level, 1..22 (implies --zstd)")
+      ->check(CLI::Range(1, 22))
+      ->capture_default_str()
+      ->group("Contents");
+  cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
+  cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
+  cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
+  cmd->callback([cmd] {
+    if (cmd->count("--zstd-level")) a.zstd = true;
+    if (extension_of(a.out) == ".u32") {
+      if (a.normals_only || a.zstd || a.angle)  // a.zstd: --zstd-level sets it too
+        throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");
+      // Raw codes come from raw normals only: a mesh read as floats would
+      // encode its bytes.
+      if (extension_of(a.in) != ".f32")
+        throw usage_error(a.in + ": raw codes (.u32 output) are encoded from raw float32 normals (.f32 input); "
+                          "encode a mesh to .npk");
+      encode_raw(a.in, a.out, a.codec, a.json, a.force, a.quiet);
+      return;
+    }
+    if (extension_of(a.out) != ".npk") throw usage_error(a.out + ": the output must be .npk (or .u32 raw codes)");
+    encode_npk(a);
+  });
+}
+
+void setup_decode(CLI::App* cmd) {
+  cmd->footer(
+      "A .u32 input (raw codes) needs the --method, --base and --bits it was encoded with (defaults subdivision, "
+      "covering-17, 16); an .npk file names its codec itself.\n"
+      "Exit codes: 0 done, 1 usage, 2 bad input, 4 output failed.");
+  static DecodeArgs a;
+  static CodecRequest req;
+  cmd->add_option("input", a.in, "Input .npk file (or .u32 raw codes)")->required();
+  cmd->add_option("-o,--output", a.out, "Output .ply, .obj or .f32 file")->required();
+  add_codec_request_options(cmd, req);
+  cmd->add_option("--ply-encoding", a.ply_encoding, "PLY output: ascii, binary or binary_big_endian (default: as the input mesh)")
+      ->check(CLI::IsMember({"ascii", "binary", "binary_little_endian", "binary_big_endian"}))
+      ->group("Output");
+  cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
+  cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
+  cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
+  cmd->callback([] {
+    const auto bytes = read_file(a.in);
+    const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));
+    if (!container) {
+      // Raw codes decode to raw normals only, and nothing else is read as
+      // codes: a file that is neither is refused, not decoded as bytes.
+      if (extension_of(a.in) != ".u32")
+        throw input_error(a.in + ": not an .npk file (its first bytes are not the .npk signature) nor raw codes (.u32)");
+      if (extension_of(a.out) != ".f32")
+        throw usage_error(a.out + ": raw codes (.u32 input) decode to raw float32 normals: the output must be .f32");
+      decode_raw(a.in, a.out, req, a.json, a.force, a.quiet);
+      return;
+    }
+    if (req.bits || req.max_error_deg || req.method || req.base || req.table_free)
+      throw usage_error("an .npk file names its own codec: --bits, --max-error, --method, --base are for .u32 input");
+    decode_npk(a, bytes);
+  });
 }
 
 }  // namespace normpack::cli

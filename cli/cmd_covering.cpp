@@ -3,8 +3,11 @@
 #include <cstdio>
 #include <string>
 
-#include "command.hpp"
-#include "io_util.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "file_io.hpp"
+#include "json_output.hpp"
 #include "normpack/research/covering.hpp"
 #include "normpack/research/criteria.hpp"
 #include "normpack/research/hull.hpp"
@@ -50,9 +53,7 @@ std::string points_text(std::size_t n, const CoveringOptions& o, const CoveringR
 
 }  // namespace
 
-void add_covering_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("covering", "Search for N points covering the sphere with a small radius (a base "
-                                             "polyhedron); print its radius beside Fejes Toth's bound");
+void setup_covering(CLI::App* cmd) {
   static std::size_t n = 0;
   static CoveringOptions options;
   static std::string output;

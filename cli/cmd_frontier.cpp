@@ -12,14 +12,17 @@
 #include <map>
 #include <random>
 
-#include "command.hpp"
-#include "normpack/research/catalogue.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
+#include "normpack/frontier.hpp"
+#include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
 #include "normpack/research/covering.hpp"
 #include "normpack/research/dense.hpp"
 #include "normpack/research/hull.hpp"
-#include "normpack/frontier.hpp"
 #include "normpack/research/hull_certificate.hpp"
 
 namespace normpack::cli {
@@ -258,11 +261,7 @@ void write_png(const std::string& path, const std::vector<Series>& series, unsig
 
 }  // namespace
 
-void add_frontier_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "frontier",
-      "For every bit budget: normpack's best certified bound (table-free and table), Fejes Toth's floor, and the "
-      "bounds of spherical Fibonacci, precise octahedral and octahedral codes");
+void setup_frontier(CLI::App* cmd) {
   static unsigned from = kFrontierMinBits, to = kFrontierMaxBits, full_to = 20, keep = 3, reference_to = 20;
   static bool json = false, redo = false;
   static std::string png_path, write, save;

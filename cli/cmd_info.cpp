@@ -2,14 +2,16 @@
 // sections and sizes), from its header and section table; decodes nothing.
 #include <cstdio>
 
-#include "command.hpp"
-#include "io_util.hpp"
-#include "tool_util.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "file_io.hpp"
+#include "json_output.hpp"
+#include "npk_files.hpp"
 
 namespace normpack::cli {
 
-void add_info_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("info", "Show what an .npk file holds: codec, certified bound, counts and sizes");
+void setup_info(CLI::App* cmd) {
   cmd->footer("Checks the header and every section checksum; `normpack verify FILE.npk` decodes it fully.\n"
               "Exit codes: 0 done, 1 usage, 2 bad input.");
   static std::vector<std::string> files;

@@ -1,13 +1,14 @@
 // normpack methods: every codec method, with a one-line summary.
 #include <cstdio>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
 
 namespace normpack::cli {
 
-void add_methods_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("methods", "List the codec methods (for --method)");
+void setup_methods(CLI::App* cmd) {
   static bool json = false;
   cmd->add_flag("--json", json, "One JSON object per method");
   cmd->callback([] {

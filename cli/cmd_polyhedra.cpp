@@ -1,14 +1,15 @@
 // normpack polyhedra: the catalogue with sizes, bounds and the criteria.
 #include <cstdio>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "json_output.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/criteria.hpp"
 
 namespace normpack::cli {
 
-void add_polyhedra_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("polyhedra", "List the base polyhedra: faces, vertices, bound, the paper's criteria");
+void setup_polyhedra(CLI::App* cmd) {
   static bool json = false;
   cmd->add_flag("--json", json, "One JSON object per polyhedron");
   cmd->callback([] {

@@ -3,7 +3,9 @@
 #include <cstdio>
 #include <optional>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "json_output.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
 #include "normpack/research/refine.hpp"
@@ -58,8 +60,7 @@ nlohmann::json cell(std::uint64_t unique, double eps_deg, const PaperCell& paper
 
 }  // namespace
 
-void add_table1_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("table1", "Recompute the paper's Table 1 (base polyhedra) beside its figures");
+void setup_table1(CLI::App* cmd) {
   static bool json = false;
   cmd->add_flag("--json", json, "One JSON object per row");
   cmd->callback([] {

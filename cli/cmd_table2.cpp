@@ -6,7 +6,10 @@
 #include <random>
 #include <string>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "exit_codes.hpp"
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/mesh.hpp"
 
@@ -70,9 +73,7 @@ Measured measure(const Codec& codec, const std::vector<Float3>& normals) {
 
 }  // namespace
 
-void add_table2_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "table2", "The paper's Table 2: compression and decompression time, max and mean error on meshes");
+void setup_table2(CLI::App* cmd) {
   static std::vector<std::string> meshes;
   static bool json = false, no_synthetic = false;
   static std::size_t synthetic = 14'027'872;

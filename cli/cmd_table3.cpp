@@ -12,7 +12,9 @@
 #include <cstdio>
 #include <optional>
 
-#include "command.hpp"
+#include <CLI/CLI.hpp>
+
+#include "json_output.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/research/encoder_error.hpp"
 #include "normpack/research/hull_certificate.hpp"
@@ -52,9 +54,7 @@ std::string opt_text(const std::optional<std::uint64_t>& v) { return v ? std::to
 
 }  // namespace
 
-void add_table3_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "table3", "Recompute the paper's Table 3 (other methods) and measure each method's own encoder");
+void setup_table3(CLI::App* cmd) {
   static unsigned bits = 16;
   static std::uint64_t samples = 10'000'000;
   static bool json = false;

@@ -10,9 +10,15 @@
 #include <cstring>
 #include <optional>
 
-#include "command.hpp"
-#include "io_util.hpp"
-#include "tool_util.hpp"
+#include <CLI/CLI.hpp>
+
+#include "codec_choice.hpp"
+#include "exit_codes.hpp"
+#include "file_io.hpp"
+#include "input_files.hpp"
+#include "json_output.hpp"
+#include "npk_files.hpp"
+#include "progress.hpp"
 
 namespace normpack::cli {
 namespace {
@@ -175,9 +181,7 @@ nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progres
 
 }  // namespace
 
-void add_verify_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand(
-      "verify", "Round-trip meshes or raw normals in memory and check the result; or check .npk files decode");
+void setup_verify(CLI::App* cmd) {
   cmd->footer(
       "For each mesh (.ply .off .obj) or .f32 input: encodes it as `normpack encode` would with the same options, "
       "decodes it, and checks every normal is within the certified bound, normals without a direction come back "

@@ -2,20 +2,10 @@
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
-#include <iostream>
 
-#include "command.hpp"
+#include "exit_codes.hpp"
 #include "normpack/version.hpp"
-
-namespace normpack::cli {
-
-// Bytes that are not UTF-8 (a file name, text quoted from a file) become
-// U+FFFD rather than an exception after the work is done.
-void print_json(const nlohmann::json& j) {
-  std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << '\n';
-}
-
-}  // namespace normpack::cli
+#include "subcommands.hpp"
 
 int main(int argc, char** argv) {
   using namespace normpack::cli;
@@ -23,10 +13,7 @@ int main(int argc, char** argv) {
                ": compress unit vectors (normals) into b-bit codes with a certified maximum angular error"};
   app.require_subcommand(1);
   app.set_version_flag("--version", NORMPACK_VERSION_STRING);
-  for (CommandSetup setup : {add_polyhedra_command, add_bound_command, add_table1_command, add_codec_commands, add_info_command, add_verify_command, add_table2_command,
-                             add_covering_command, add_methods_command, add_table3_command, add_best_command,
-                             add_frontier_command, add_bench_command})
-    setup(app);
+  add_subcommands(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,6 +1,8 @@
-// File helpers of the command line.
-#include "io_util.hpp"
+// Files as the command line reads and writes them.
+#include "file_io.hpp"
 
+#include <algorithm>
+#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -8,9 +10,15 @@
 #include <fstream>
 #include <unistd.h>
 
-#include "command.hpp"
+#include "exit_codes.hpp"
 
 namespace normpack::cli {
+
+std::string extension_of(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::error_code ec;

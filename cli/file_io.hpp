@@ -1,4 +1,5 @@
-// File helpers of the command line: whole-file reads and atomic writes.
+// Files as the command line reads and writes them: whole-file reads, atomic
+// writes, and the extension that decides a file's kind.
 #pragma once
 
 #include <cstdint>
@@ -6,6 +7,9 @@
 #include <vector>
 
 namespace normpack::cli {
+
+// Lower-case extension of a path, with its dot (".ply").
+std::string extension_of(const std::string& path);
 
 // The whole file; throws input_error naming the file when it cannot be read.
 std::vector<std::uint8_t> read_file(const std::string& path);

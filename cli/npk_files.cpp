@@ -1,0 +1,72 @@
+// .npk files as the commands read and report them.
+#include "npk_files.hpp"
+
+#include <cstdio>
+#include <span>
+
+#include "exit_codes.hpp"
+#include "file_io.hpp"
+
+namespace normpack::cli {
+
+nlohmann::json sizes_json(const NpkInfo& info, std::size_t input_bytes) {
+  nlohmann::json sections = nlohmann::json::array();
+  for (const NpkSection& s : info.sections)
+    sections.push_back({{"tag", s.tag}, {"offset", s.offset}, {"stored_bytes", s.stored_bytes},
+                        {"raw_bytes", s.raw_bytes}, {"zstd", s.zstd}});
+  const double n = static_cast<double>(info.normal_count);
+  std::uint64_t codes_stored = info.sections.empty() ? 0 : info.sections[0].stored_bytes;
+  nlohmann::json j{{"file_bytes", info.file_bytes},
+                   {"sections", sections},
+                   {"raw_normals_bytes", 12 * info.normal_count},
+                   {"code_bits_per_normal", n > 0 ? 8.0 * static_cast<double>(codes_stored) / n : 0.0}};
+  if (input_bytes) j["input_bytes"] = input_bytes;
+  return j;
+}
+
+std::string describe_sizes(const NpkInfo& info, std::size_t input_bytes) {
+  char b[256];
+  std::string s;
+  std::snprintf(b, sizeof b, "  %-6s %12s %12s\n", "", "stored", "raw");
+  s += b;
+  for (const NpkSection& sec : info.sections) {
+    std::snprintf(b, sizeof b, "  %-6s %12llu %12llu%s\n", sec.tag.c_str(),
+                  static_cast<unsigned long long>(sec.stored_bytes), static_cast<unsigned long long>(sec.raw_bytes),
+                  sec.zstd ? "  (zstd)" : "");
+    s += b;
+  }
+  const unsigned long long raw = 12 * info.normal_count;
+  std::snprintf(b, sizeof b, "  file   %12zu bytes", info.file_bytes);
+  s += b;
+  if (input_bytes) {
+    std::snprintf(b, sizeof b, " (input %zu bytes, %.1f%%)", input_bytes,
+                  100.0 * static_cast<double>(info.file_bytes) / static_cast<double>(input_bytes));
+    s += b;
+  }
+  if (info.normal_count) {
+    const double code_bytes = info.sections.empty() ? 0 : static_cast<double>(info.sections[0].stored_bytes);
+    std::snprintf(b, sizeof b, "; normals %.2f bits each, %.1f%% of float32 xyz (%llu bytes)",
+                  8.0 * code_bytes / static_cast<double>(info.normal_count),
+                  100.0 * code_bytes / static_cast<double>(raw), raw);
+    s += b;
+  }
+  return s + "\n";
+}
+
+std::string npk_error_message(const std::string& path, const NpkError& e) {
+  std::string m = path + ": " + e.what();
+  const std::string ext = extension_of(path);
+  if (e.byte_offset() == 0 && (ext == ".ply" || ext == ".off" || ext == ".obj" || ext == ".f32"))
+    m += " (a mesh or raw normals: `normpack encode` makes an .npk of it, `normpack verify` round-trips it)";
+  return m;
+}
+
+NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  try {
+    return read_npk(std::as_bytes(std::span(bytes)));
+  } catch (const NpkError& e) {
+    throw input_error(npk_error_message(path, e));
+  }
+}
+
+}  // namespace normpack::cli
