@@ -40,7 +40,14 @@ include(CMakePackageConfigHelpers)
 find_package(Qhull CONFIG REQUIRED)
 find_package(TBB CONFIG REQUIRED)
 
+# normpack/version.hpp, from project()'s version: generated into the build
+# tree, found there by everything that links normpack, installed with the
+# other public headers.
+set(NORMPACK_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
+configure_file(cmake/version.hpp.in ${NORMPACK_GENERATED_INCLUDE_DIR}/normpack/version.hpp @ONLY)
+
 add_subdirectory(src)
+target_include_directories(normpack PUBLIC $<BUILD_INTERFACE:${NORMPACK_GENERATED_INCLUDE_DIR}>)
 if(NORMPACK_BUILD_CLI)
   add_subdirectory(cli)
 endif()
@@ -57,6 +64,7 @@ endif()
 
 # ---- install and package config ---------------------------------------------
 install(DIRECTORY include/normpack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(FILES ${NORMPACK_GENERATED_INCLUDE_DIR}/normpack/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/normpack)
 install(EXPORT normpackTargets NAMESPACE normpack:: FILE normpackTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)
 configure_package_config_file(cmake/normpackConfig.cmake.in
