@@ -1,0 +1,15 @@
+# The example programs (README.md): each includes only <normpack/normpack.hpp>
+# and links only normpack::normpack, as an application would. CTest runs
+# every one (example_*); an example checks its own result and exits non-zero
+# when it is wrong.
+set(normpack_examples encode_mesh_normals decode_vertex_buffer pick_codec_by_error)
+foreach(name IN LISTS normpack_examples)
+  add_executable(example_${name} ${name}.cpp)
+  target_link_libraries(example_${name} PRIVATE normpack::normpack)
+  target_compile_options(example_${name} PRIVATE -Wall -Wextra)
+endforeach()
+
+add_test(NAME example_encode_mesh_normals
+         COMMAND example_encode_mesh_normals ${CMAKE_CURRENT_SOURCE_DIR}/bun_zipper_res4.ply)
+add_test(NAME example_decode_vertex_buffer COMMAND example_decode_vertex_buffer)
+add_test(NAME example_pick_codec_by_error COMMAND example_pick_codec_by_error 0.6)
