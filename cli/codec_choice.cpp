@@ -10,6 +10,16 @@
 
 namespace normpack::cli {
 
+namespace {
+
+std::string fmt(const char* f, double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, f, v);
+  return b;
+}
+
+}  // namespace
+
 void add_codec_request_options(CLI::App* cmd, CodecRequest& r) {
   auto* bits = cmd->add_option("--bits", r.bits, "Bits per code, 1..32 (default " + std::to_string(kDefaultBits) +
                                                      "; without --method: the frontier's best codec at these bits, 8..32)")
@@ -37,16 +47,6 @@ std::unique_ptr<Codec> build_spec(CodecSpec spec) {
   }
 }
 
-namespace {
-
-std::string fmt(const char* f, double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, f, v);
-  return b;
-}
-
-}  // namespace
-
 void check_base_request(const CodecRequest& r) {
   if (!r.base || !r.method) return;
   for (const auto& m : codec_methods())
@@ -68,7 +68,7 @@ ChosenCodec choose_codec(const CodecRequest& r) {
         unsigned top = kFrontierMinBits;
         for (const FrontierEntry& e : frontier_table()) top = std::max(top, e.bits);
         const auto best = best_codec(top, r.table_free);
- throw unreachable_error("no codec of up to " + std::to_string(kFrontierMaxBits) + " bits reaches " +
+        throw unreachable_error("no codec of up to " + std::to_string(kFrontierMaxBits) + " bits reaches " +
                                 fmt("%g", *r.max_error_deg) + " degrees" +
                                 (best ? "; for scale, " + best->spec.method + ":" + best->spec.base + ":" +
                                             std::to_string(best->spec.bits) + ", is certified to " +

@@ -22,7 +22,7 @@ void setup_bench(CLI::App* cmd);
 
 namespace {
 
-// The paper's figures first, then the file commands, then the research tools.
+// The order is that of `normpack --help`.
 constexpr Subcommand kSubcommands[] = {
     {"polyhedra", "List the base polyhedra: faces, vertices, bound, the paper's criteria", setup_polyhedra},
     {"bound", "Certified maximum error of a base polyhedron, method and bit budget", setup_bound},
