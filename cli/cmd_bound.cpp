@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "normpack/research/bounds.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/research/refine.hpp"
@@ -29,7 +30,7 @@ void add_bound_command(CLI::App& app) {
     if (method == "subdivision") {
       const auto level = subdivision_level_for_bits(p.faces.size(), bits);
       if (!level) throw input_error("no subdivision level of " + base + " fits " + std::to_string(bits) + " bits");
-      bound = subdivision_bound(p, *level);
+      bound = subdivision_error_bound(p, *level);
       unique = codes = subdivision_vertex_count(p.faces.size(), *level);
       j["level"] = *level;
       // Checking convexity and acuteness needs the explicit mesh: done up to

@@ -53,7 +53,7 @@ std::optional<Certified> certify(const CodecSpec& s) {
       // (tests/test_dense.cpp); computed here directly for the worst face.
       const Polyhedron base = make_polyhedron(s.base);
       const Certificate cert = certify_barycentric(base, *dense_frequency_for_bits(base.faces.size(), s.bits));
-      return Certified{s, cert.eps_max, true, cert.worst_face};
+      return Certified{s, cert.error_bound, true, cert.worst_face};
     }
     return Certified{s, c->error_bound(), s.method != "geodesic" && s.method != "subdivision" && s.method != "table"};
   } catch (const std::exception&) {
@@ -176,7 +176,7 @@ Found search_base(std::size_t n, unsigned bits, std::uint64_t seed, unsigned ste
   auto score = [&](const std::vector<Vec3>& p) {
     try {
       const Certificate c = certify_barycentric(hull_polyhedron("search", p), *d);
-      return c.convex ? c.eps_max : 10.0;
+      return c.convex ? c.error_bound : 10.0;
     } catch (const std::exception&) {
       return 10.0;
     }

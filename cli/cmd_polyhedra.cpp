@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "command.hpp"
+#include "normpack/research/bounds.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/criteria.hpp"
 
@@ -19,7 +20,7 @@ void add_polyhedra_command(CLI::App& app) {
     for (const auto& entry : catalogue()) {
       const Polyhedron p = make_polyhedron(entry.name);
       const CriteriaReport report = check_criteria(p);
-      const double bound = degrees(bound_radians(p));
+      const double bound = degrees(error_bound(p));
       if (json) {
         nlohmann::json criteria = nlohmann::json::object();
         for (const auto& v : report.verdicts)

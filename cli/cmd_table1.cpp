@@ -80,11 +80,11 @@ void add_table1_command(CLI::App& app) {
       struct Computed { std::uint64_t unique; double eps_deg; };
       auto sub = [&](unsigned bits) {
         const int level = *subdivision_level_for_bits(F, bits);
-        return Computed{subdivision_vertex_count(F, level), degrees(subdivision_bound(p, level))};
+        return Computed{subdivision_vertex_count(F, level), degrees(subdivision_error_bound(p, level))};
       };
       auto bary = [&](unsigned bits) {
         const auto layout = *barycentric_layout_for_bits(F, bits);
-        return Computed{barycentric_vertex_count(F, layout.d), degrees(certify_barycentric(p, layout.d).eps_max)};
+        return Computed{barycentric_vertex_count(F, layout.d), degrees(certify_barycentric(p, layout.d).error_bound)};
       };
       const Computed s12 = sub(12), s16 = sub(16), b16 = bary(16), b24 = bary(24);
       if (json) {

@@ -88,7 +88,7 @@ void add_table3_command(CLI::App& app) {
       }
       const HullCertificate h = certify_codec(*codec);
       const EncoderError e = measure_encoder_error(*codec, samples);
-      const double hull_deg = degrees(h.eps_max), enc_deg = degrees(e.max());
+      const double hull_deg = degrees(h.error_bound), enc_deg = degrees(e.max());
       if (json) {
         out.push_back({{"method", codec->method()},
                        {"base", codec->base()},

@@ -26,6 +26,22 @@ foreach(src IN LISTS test_sources)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
 endforeach()
 
+# The layers include only from below (cmake/check_layering.cmake), and the
+# check fails on a planted include from above and on a planted pair of files
+# that include each other.
+add_test(NAME layering COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+add_test(NAME layering_catches_include_from_above COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  "-DPLANT=src/geometry/planted.cpp=normpack/research/certificate.hpp"
+  -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+set_tests_properties(layering_catches_include_from_above PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/geometry/planted.cpp \\(geometry\\) includes include/normpack/research/certificate.hpp \\(bounds\\): a layer above it")
+add_test(NAME layering_catches_mutual_include COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+  "-DPLANT=src/bounds/planted_a.hpp=bounds/planted_b.hpp,src/bounds/planted_b.hpp=bounds/planted_a.hpp"
+  -P ${PROJECT_SOURCE_DIR}/cmake/check_layering.cmake)
+set_tests_properties(layering_catches_mutual_include PROPERTIES PASS_REGULAR_EXPRESSION
+  "src/bounds/planted_a.hpp and src/bounds/planted_b.hpp include each other")
+
 # An outside project finds the installed package and links it.
 add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}

@@ -14,26 +14,6 @@
 
 namespace normpack {
 
-double sin2_circumradius(Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 ab = b - a, bc = c - b, ca = a - c;
-  const double area2 = dot(cross(ab, -ca), cross(ab, -ca));  // (2 area)^2
-  return dot(ab, ab) * dot(bc, bc) * dot(ca, ca) / (4 * area2);
-}
-
-double certified_radius(double computed) {
-  // Rounding of the computation itself: about 1e-15 relative. Vertices are
-  // unit only to about 2e-16, which tilts a face's plane by about 2e-16 over
-  // its size: an absolute error near 4e-16 / R, which dominates for the tiny
-  // faces of 32-bit budgets (6e-12 rad at R = 1.7e-5, measured in 50-digit
-  // arithmetic). Both are covered with a factor of two or more.
-  if (!(computed > 0)) return computed;
-  return computed * (1 + 1e-12) + 1e-15 + 1e-15 / computed;
-}
-
-double certified_angle_from_sin2(double s2) {
-  return certified_radius(std::asin(std::min(1.0, std::sqrt(s2))));
-}
-
 namespace {
 
 bool acute(Vec3 a, Vec3 b, Vec3 c) {
@@ -69,7 +49,7 @@ struct Partial {
 
 Certificate finish(const Partial& p) {
   Certificate c;
-  c.eps_max = certified_angle_from_sin2(p.s2);
+  c.error_bound = certified_angle_from_sin2(p.s2);
   c.all_acute = p.acute;
   c.convex = p.convex;
   c.faces = p.faces;

@@ -65,7 +65,7 @@ HullCertificate certify_directions(std::vector<Vec3> directions) {
         return x;
       });
   c.origin_inside = p.inside;
-  c.eps_max = p.inside ? certified_angle_from_sin2(p.s2) : kPi;
+  c.error_bound = p.inside ? certified_angle_from_sin2(p.s2) : kPi;
   return c;
 }
 

@@ -1,5 +1,7 @@
 // A certificate of any point set in the dense numbering of a lattice
-// (dense_lattice.hpp): the refined polyhedron whose faces are the F d^2
+// (a DenseLattice, codecs/own/dense_lattice.hpp; any type with its d(),
+// faces(), code_of and representations, so that this layer needs nothing from
+// the codecs above it): the refined polyhedron whose faces are the F d^2
 // lattice triangles, with each lattice point at the direction `point(code)`
 // gives (a table of warped or relaxed points, say). Visits every triangle
 // (bound, acuteness) and every lattice edge, inside faces and across base
@@ -13,14 +15,19 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
-#include "codecs/own/dense_lattice.hpp"
 #include "normpack/research/certificate.hpp"
 
 namespace normpack {
 
-template <class PointOfCode>
-Certificate certify_lattice(const DenseLattice& lattice, PointOfCode&& point) {
+template <class Lattice, class PointOfCode>
+Certificate certify_lattice(const Lattice& lattice, PointOfCode&& point) {
+  // A lattice point's weights (i, j, k), i + j + k = d: DenseLattice's LatticeWeights.
+  using LatticeWeights = std::array<std::int64_t, 3>;
   struct Part {
     double s2 = 0;
     bool acute = true, convex = true;
@@ -92,7 +99,7 @@ Certificate certify_lattice(const DenseLattice& lattice, PointOfCode&& point) {
         return x;
       });
   Certificate c;
-  c.eps_max = certified_angle_from_sin2(total.s2);
+  c.error_bound = certified_angle_from_sin2(total.s2);
   c.all_acute = total.acute;
   c.convex = total.convex;
   c.faces = total.faces;

@@ -432,7 +432,7 @@ double covering_radius(const std::vector<Vec3>& points) {
       throw std::invalid_argument("covering_radius: the points leave a hemisphere empty (hull face " +
                                   std::to_string(f) + " does not face away from the origin)");
   }
-  return bound_radians(p);
+  return max_spherical_circumradius(p);
 }
 
 double general_position_margin(const std::vector<Vec3>& points) {

@@ -1,4 +1,4 @@
-// Triangulation through centroids, face normals, eps_max and validation.
+// Triangulation through centroids, face normals and angles, validation.
 #include "normpack/research/polyhedron.hpp"
 
 #include <algorithm>
@@ -22,7 +22,7 @@ double spherical_circumradius(Vec3 a, Vec3 b, Vec3 c) {
   return std::max({angle_between(n, a), angle_between(n, b), angle_between(n, c)});
 }
 
-double bound_radians(const Polyhedron& p) {
+double max_spherical_circumradius(const Polyhedron& p) {
   double worst = 0;
   for (const Triangle& t : p.faces)
     worst = std::max(worst, spherical_circumradius(p.vertices[t[0]], p.vertices[t[1]],

@@ -1,7 +1,5 @@
-// Subdivision and barycentric refinements and their bounds.
+// Subdivision and barycentric refinements (their bounds: src/bounds/bounds.cpp).
 #include "normpack/research/refine.hpp"
-
-#include "normpack/research/certificate.hpp"
 
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
@@ -112,51 +110,6 @@ SubdivisionMesh subdivide(const Polyhedron& base, int level) {
   return mesh;
 }
 
-namespace {
-
-double subdivision_bound_rec(Vec3 a, Vec3 b, Vec3 c, int level) {
-  if (level == 0) return spherical_circumradius(a, b, c);
-  const Vec3 ab = subdivision_midpoint(a, b), bc = subdivision_midpoint(b, c),
-             ca = subdivision_midpoint(c, a);
-  return std::max({subdivision_bound_rec(a, ab, ca, level - 1), subdivision_bound_rec(ab, b, bc, level - 1),
-                   subdivision_bound_rec(ca, bc, c, level - 1), subdivision_bound_rec(ab, bc, ca, level - 1)});
-}
-
-}  // namespace
-
-double subdivision_bound(const Polyhedron& base, int level) {
-  // A negative level would silently bound the base polyhedron itself.
-  if (level < 0) throw std::invalid_argument("subdivision level must be at least 0");
-  // Split the work at the first two levels too, so that bases with few faces
-  // keep every core busy.
-  struct Task { Vec3 a, b, c; };
-  std::vector<Task> tasks;
-  const int pre = std::min(level, 2);
-  std::vector<Task> current;
-  for (const Triangle& t : base.faces) current.push_back({base.vertices[t[0]], base.vertices[t[1]], base.vertices[t[2]]});
-  for (int l = 0; l < pre; ++l) {
-    std::vector<Task> next;
-    for (const Task& t : current) {
-      const Vec3 ab = subdivision_midpoint(t.a, t.b), bc = subdivision_midpoint(t.b, t.c),
-                 ca = subdivision_midpoint(t.c, t.a);
-      next.push_back({t.a, ab, ca});
-      next.push_back({ab, t.b, bc});
-      next.push_back({ca, bc, t.c});
-      next.push_back({ab, bc, ca});
-    }
-    current = std::move(next);
-  }
-  tasks = std::move(current);
-  return certified_radius(tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, tasks.size()), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& r, double worst) {
-        for (std::size_t i = r.begin(); i != r.end(); ++i)
-          worst = std::max(worst, subdivision_bound_rec(tasks[i].a, tasks[i].b, tasks[i].c, level - pre));
-        return worst;
-      },
-      [](double x, double y) { return std::max(x, y); }));
-}
-
 // ---- Barycentric -----------------------------------------------------------
 
 std::optional<BarycentricLayout> barycentric_layout_for_bits(std::uint64_t base_faces, unsigned bits) {
@@ -190,46 +143,11 @@ std::vector<CanonicalFace> canonical_faces(const Polyhedron& base) {
   return out;
 }
 
-namespace {
-
-// Lattice index of (i, j), i weighting v0 and j weighting v1, i + j <= d:
-// rows of decreasing length d+1, d, ..., 1.
-inline std::size_t lattice_index(std::size_t i, std::size_t j, std::size_t d) {
-  return i * (d + 1) - i * (i - 1) / 2 + j;
-}
-
-void lattice_points(const CanonicalFace& f, std::uint32_t d, std::vector<Vec3>& out) {
+void barycentric_lattice_points(const CanonicalFace& f, std::uint32_t d, std::vector<Vec3>& out) {
   out.resize(static_cast<std::size_t>(d + 1) * (d + 2) / 2);
   for (std::uint32_t i = 0; i <= d; ++i)
     for (std::uint32_t j = 0; i + j <= d; ++j)
-      out[lattice_index(i, j, d)] = barycentric_point(f, i, j, d - i - j);
-}
-
-}  // namespace
-
-double barycentric_bound(const Polyhedron& base, std::uint32_t d) {
-  if (d == 0) throw std::invalid_argument("barycentric frequency d must be at least 1");
-  const auto faces = canonical_faces(base);
-  return certified_radius(tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, faces.size(), 1), 0.0,
-      [&](const tbb::blocked_range<std::size_t>& r, double worst) {
-        std::vector<Vec3> p;
-        for (std::size_t f = r.begin(); f != r.end(); ++f) {
-          lattice_points(faces[f], d, p);
-          for (std::uint32_t i = 0; i < d; ++i)
-            for (std::uint32_t j = 0; i + j < d; ++j) {
-              worst = std::max(worst, spherical_circumradius(p[lattice_index(i + 1, j, d)],
-                                                             p[lattice_index(i, j + 1, d)],
-                                                             p[lattice_index(i, j, d)]));
-              if (i + j + 1 < d)
-                worst = std::max(worst, spherical_circumradius(p[lattice_index(i + 1, j + 1, d)],
-                                                               p[lattice_index(i + 1, j, d)],
-                                                               p[lattice_index(i, j + 1, d)]));
-            }
-        }
-        return worst;
-      },
-      [](double x, double y) { return std::max(x, y); }));
+      out[barycentric_lattice_index(i, j, d)] = barycentric_point(f, i, j, d - i - j);
 }
 
 Polyhedron barycentric_mesh(const Polyhedron& base, std::uint32_t d) {
@@ -245,7 +163,7 @@ Polyhedron barycentric_mesh(const Polyhedron& base, std::uint32_t d) {
   std::vector<Vec3> p;
   std::vector<std::uint32_t> id;
   for (const CanonicalFace& f : canonical_faces(base)) {
-    lattice_points(f, d, p);
+    barycentric_lattice_points(f, d, p);
     id.resize(p.size());
     for (std::size_t n = 0; n < p.size(); ++n) {
       const std::array<std::uint64_t, 3> key{std::bit_cast<std::uint64_t>(p[n].x),
@@ -263,9 +181,9 @@ Polyhedron barycentric_mesh(const Polyhedron& base, std::uint32_t d) {
     for (std::uint32_t i = 0; i < d; ++i)
       for (std::uint32_t j = 0; i + j < d; ++j) {
         // (i+1, j), (i, j+1), (i, j) runs counter-clockwise when v0 v1 v2 does.
-        add(id[lattice_index(i + 1, j, d)], id[lattice_index(i, j + 1, d)], id[lattice_index(i, j, d)]);
+        add(id[barycentric_lattice_index(i + 1, j, d)], id[barycentric_lattice_index(i, j + 1, d)], id[barycentric_lattice_index(i, j, d)]);
         if (i + j + 1 < d)
-          add(id[lattice_index(i + 1, j + 1, d)], id[lattice_index(i, j + 1, d)], id[lattice_index(i + 1, j, d)]);
+          add(id[barycentric_lattice_index(i + 1, j + 1, d)], id[barycentric_lattice_index(i, j + 1, d)], id[barycentric_lattice_index(i + 1, j, d)]);
       }
   }
   return mesh;

@@ -104,7 +104,7 @@ class NearestGrid {
 struct Refined {
   std::vector<Vec3> vertices;
   std::vector<Triangle> faces;
-  double library_bound;  // subdivision_bound or certify_barycentric
+  double library_bound;  // subdivision_error_bound or certify_barycentric
 };
 
 Refined refine_for_bits(const Polyhedron& base, const std::string& method, unsigned bits) {
@@ -114,13 +114,13 @@ Refined refine_for_bits(const Polyhedron& base, const std::string& method, unsig
     SubdivisionMesh m = subdivide(base, level);
     r.vertices = std::move(m.vertices);
     r.faces = std::move(m.faces.back());
-    r.library_bound = subdivision_bound(base, level);
+    r.library_bound = subdivision_error_bound(base, level);
   } else {
     const std::uint32_t d = barycentric_layout_for_bits(base.faces.size(), bits)->d;
     Polyhedron m = barycentric_mesh(base, d);
     r.vertices = std::move(m.vertices);
     r.faces = std::move(m.faces);
-    r.library_bound = certify_barycentric(base, d).eps_max;
+    r.library_bound = certify_barycentric(base, d).error_bound;
   }
   return r;
 }
@@ -164,21 +164,21 @@ TEST(ClosedForms, PlatonicBoundsAreExact) {
   for (const Case& c : cases) {
     SCOPED_TRACE(c.name);
     const Polyhedron p = make_polyhedron(c.name);
-    EXPECT_NEAR(bound_radians(p), c.expected, 1e-14);
-    EXPECT_NEAR(certify_mesh(p.vertices, p.faces).eps_max, c.expected, 1e-11);
-    EXPECT_GE(certify_mesh(p.vertices, p.faces).eps_max, c.expected - 1e-15) << "a certificate rounds up";
+    EXPECT_NEAR(error_bound(p), c.expected, 1e-14);
+    EXPECT_NEAR(certify_mesh(p.vertices, p.faces).error_bound, c.expected, 1e-11);
+    EXPECT_GE(certify_mesh(p.vertices, p.faces).error_bound, c.expected - 1e-15) << "a certificate rounds up";
     // The streamed bounds are certified: rounded up by certified_radius.
-    EXPECT_NEAR(subdivision_bound(p, 0), c.expected, circumradius_noise(c.expected));
-    EXPECT_GE(subdivision_bound(p, 0), c.expected);
-    EXPECT_NEAR(barycentric_bound(p, 1), c.expected, circumradius_noise(c.expected));
-    EXPECT_NEAR(certify_barycentric(p, 1).eps_max, c.expected, 1e-11);
+    EXPECT_NEAR(subdivision_error_bound(p, 0), c.expected, circumradius_noise(c.expected));
+    EXPECT_GE(subdivision_error_bound(p, 0), c.expected);
+    EXPECT_NEAR(barycentric_error_bound(p, 1), c.expected, circumradius_noise(c.expected));
+    EXPECT_NEAR(certify_barycentric(p, 1).error_bound, c.expected, 1e-11);
   }
   // The printed figures.
-  EXPECT_NEAR(degrees(bound_radians(make_polyhedron("tetrahedron"))), 70.5288, 5e-5);
-  EXPECT_NEAR(degrees(bound_radians(make_polyhedron("octahedron"))), 54.7356, 5e-5);
-  EXPECT_NEAR(degrees(bound_radians(make_polyhedron("icosahedron"))), 37.3774, 5e-5);
-  EXPECT_NEAR(degrees(bound_radians(make_polyhedron("cube"))), 36.2060, 5e-5);
-  EXPECT_NEAR(degrees(bound_radians(make_polyhedron("dodecahedron"))), 22.6905, 5e-5);
+  EXPECT_NEAR(degrees(error_bound(make_polyhedron("tetrahedron"))), 70.5288, 5e-5);
+  EXPECT_NEAR(degrees(error_bound(make_polyhedron("octahedron"))), 54.7356, 5e-5);
+  EXPECT_NEAR(degrees(error_bound(make_polyhedron("icosahedron"))), 37.3774, 5e-5);
+  EXPECT_NEAR(degrees(error_bound(make_polyhedron("cube"))), 36.2060, 5e-5);
+  EXPECT_NEAR(degrees(error_bound(make_polyhedron("dodecahedron"))), 22.6905, 5e-5);
 }
 
 // Different recipes that give the same point set on the sphere (a solid
@@ -193,7 +193,7 @@ TEST(ClosedForms, SolidsWithTheSameProjectedVerticesHaveTheSameBound) {
   for (auto [a, b] : pairs) {
     const Polyhedron p = make_polyhedron(a), q = make_polyhedron(b);
     EXPECT_EQ(p.faces.size(), q.faces.size()) << a << " " << b;
-    EXPECT_NEAR(bound_radians(p), bound_radians(q), 1e-13) << a << " " << b;
+    EXPECT_NEAR(error_bound(p), error_bound(q), 1e-13) << a << " " << b;
   }
 }
 
@@ -202,7 +202,7 @@ TEST(ClosedForms, FirstSubdivisionIsTheSecondBarycentricFrequency) {
   // on the edges: the same mesh, so the same bound, bit for bit.
   for (const char* name : {"octahedron", "icosahedron", "cube", "covering-17", "covering-34"}) {
     const Polyhedron p = make_polyhedron(name);
-    EXPECT_NEAR(subdivision_bound(p, 1), barycentric_bound(p, 2), 1e-15) << name;
+    EXPECT_NEAR(subdivision_error_bound(p, 1), barycentric_error_bound(p, 2), 1e-15) << name;
     EXPECT_EQ(subdivide(p, 1).vertices.size(), barycentric_mesh(p, 2).vertices.size());
   }
 }
@@ -214,7 +214,7 @@ TEST(Bounds, SubdivisionBoundAgreesThreeWays) {
     const Polyhedron base = make_polyhedron(name);
     for (int level = 0; level <= 5; ++level) {
       SCOPED_TRACE(::testing::Message() << name << " level " << level);
-      const double streamed = subdivision_bound(base, level);
+      const double streamed = subdivision_error_bound(base, level);
       const SubdivisionMesh mesh = subdivide(base, level);
       const Certificate cert = certify_mesh(mesh.vertices, mesh.faces.back());
       double by_faces = 0, independent = 0;
@@ -226,13 +226,13 @@ TEST(Bounds, SubdivisionBoundAgreesThreeWays) {
       EXPECT_EQ(cert.faces, base.faces.size() << (2 * level));
       EXPECT_NEAR(streamed, by_faces, circumradius_noise(by_faces));
       EXPECT_GE(streamed, by_faces) << "the streamed bound rounds up";
-      EXPECT_NEAR(cert.eps_max, streamed, 1e-11 * streamed + circumradius_noise(streamed));
-      EXPECT_GE(cert.eps_max, streamed - circumradius_noise(streamed)) << "the certificate rounds up";
+      EXPECT_NEAR(cert.error_bound, streamed, 1e-11 * streamed + circumradius_noise(streamed));
+      EXPECT_GE(cert.error_bound, streamed - circumradius_noise(streamed)) << "the certificate rounds up";
       EXPECT_NEAR(independent, streamed, 1e-9 * streamed);  // acos: about 1e-8 relative at worst
       EXPECT_TRUE(cert.convex);
       // The refined bound shrinks with every level, roughly by half.
       if (level > 0) {
-        const double coarser = subdivision_bound(base, level - 1);
+        const double coarser = subdivision_error_bound(base, level - 1);
         EXPECT_LT(streamed, 0.7 * coarser);
         EXPECT_GT(streamed, 0.4 * coarser);
       }
@@ -246,7 +246,7 @@ TEST(Bounds, BarycentricBoundAgreesThreeWays) {
     const Polyhedron base = make_polyhedron(name);
     for (std::uint32_t d : {1u, 2u, 3u, 7u, 15u, 32u}) {
       SCOPED_TRACE(::testing::Message() << name << " d " << d);
-      const double streamed = barycentric_bound(base, d);
+      const double streamed = barycentric_error_bound(base, d);
       const Certificate cert = certify_barycentric(base, d);
       const Polyhedron mesh = barycentric_mesh(base, d);
       const Certificate mesh_cert = certify_mesh(mesh.vertices, mesh.faces);
@@ -256,9 +256,9 @@ TEST(Bounds, BarycentricBoundAgreesThreeWays) {
                                                                      mesh.vertices[t[2]]));
       EXPECT_EQ(cert.faces, base.faces.size() * d * d);
       EXPECT_EQ(mesh_cert.faces, cert.faces);
-      EXPECT_NEAR(cert.eps_max, mesh_cert.eps_max, 1e-14 * cert.eps_max);
-      EXPECT_NEAR(cert.eps_max, streamed, 1e-11 * streamed + circumradius_noise(streamed));
-      EXPECT_GE(cert.eps_max, streamed - circumradius_noise(streamed));
+      EXPECT_NEAR(cert.error_bound, mesh_cert.error_bound, 1e-14 * cert.error_bound);
+      EXPECT_NEAR(cert.error_bound, streamed, 1e-11 * streamed + circumradius_noise(streamed));
+      EXPECT_GE(cert.error_bound, streamed - circumradius_noise(streamed));
       EXPECT_NEAR(independent, streamed, 1e-9 * streamed);
       EXPECT_EQ(cert.all_acute, mesh_cert.all_acute);
       EXPECT_EQ(cert.convex, mesh_cert.convex);
@@ -310,11 +310,11 @@ TEST(Bounds, ADentAnywhereBreaksConvexity) {
 
 TEST(Bounds, DegenerateArgumentsAreRejected) {
   const Polyhedron p = make_polyhedron("cube");
-  EXPECT_THROW(barycentric_bound(p, 0), std::invalid_argument);
+  EXPECT_THROW(barycentric_error_bound(p, 0), std::invalid_argument);
   EXPECT_THROW(barycentric_mesh(p, 0), std::invalid_argument);
   // A frequency of 0 has no triangles: a bound of 0 would be a false certificate.
   EXPECT_THROW(certify_barycentric(p, 0), std::invalid_argument);
-  EXPECT_THROW(subdivision_bound(p, -1), std::invalid_argument);
+  EXPECT_THROW(subdivision_error_bound(p, -1), std::invalid_argument);
 }
 
 TEST(Bounds, CircumradiusOfTinyTriangles) {
@@ -346,7 +346,7 @@ TEST(Bounds, CertificateCoversTheVertexLengthError) {
   const Vec3 n = face_normal(a, b, c);
   const double largest = std::max({angle_between(n, a), angle_between(n, b), angle_between(n, c)});
   EXPECT_GE(certified_angle_from_sin2(sin2_circumradius(a, b, c)), largest);
-  EXPECT_GE(certify_mesh({a, b, c}, {Triangle{0, 1, 2}}).eps_max, largest);
+  EXPECT_GE(certify_mesh({a, b, c}, {Triangle{0, 1, 2}}).error_bound, largest);
 }
 
 // ---- the paper's printed rhombicuboctahedron 24-bit entry --------------------------
@@ -362,12 +362,12 @@ TEST(Bounds, BarycentricBoundScalesLikeOneOverD) {
     const Polyhedron p = make_polyhedron(name);
     const auto d16 = barycentric_layout_for_bits(p.faces.size(), 16)->d;
     const auto d24 = barycentric_layout_for_bits(p.faces.size(), 24)->d;
-    const double k16 = certify_barycentric(p, d16).eps_max * d16, k24 = certify_barycentric(p, d24).eps_max * d24;
+    const double k16 = certify_barycentric(p, d16).error_bound * d16, k24 = certify_barycentric(p, d24).error_bound * d24;
     EXPECT_NEAR(k24 / k16, 1.0, 0.01) << name;
   }
   const Polyhedron r = make_polyhedron("rhombicuboctahedron");
-  EXPECT_NEAR(degrees(certify_barycentric(r, 255).eps_max), 0.1018, 0.0001);
-  EXPECT_NEAR(degrees(certify_barycentric(r, 127).eps_max), 0.204, 0.001);
+  EXPECT_NEAR(degrees(certify_barycentric(r, 255).error_bound), 0.1018, 0.0001);
+  EXPECT_NEAR(degrees(certify_barycentric(r, 127).error_bound), 0.204, 0.001);
 }
 
 // ---- brute force on the sphere ------------------------------------------------------
@@ -385,7 +385,7 @@ TEST(BruteForce, NoDirectionIsFartherThanTheCertificate) {
         SCOPED_TRACE(::testing::Message() << method << "/" << name << "/" << bits);
         const Refined refined = refine_for_bits(base, method, bits);
         const Certificate cert = certify_mesh(refined.vertices, refined.faces);
-        const double eps = cert.eps_max;
+        const double eps = cert.error_bound;
         EXPECT_NEAR(refined.library_bound, eps, 1e-11 * eps);
         ASSERT_TRUE(cert.convex);
         const NearestGrid grid(refined.vertices, 1.05 * eps + 1e-9);

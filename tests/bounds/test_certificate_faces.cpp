@@ -33,20 +33,20 @@ TEST(CertificateFaces, WorstFaceAloneGivesTheFullBoundAndNoFaceExceedsIt) {
       const Certificate full = certify_barycentric(p, d);
       ASSERT_LT(full.worst_face, p.faces.size()) << name;
       const std::uint32_t worst[] = {full.worst_face};
-      EXPECT_EQ(certify_barycentric_faces(p, d, worst).eps_max, full.eps_max) << name << " d " << d;
+      EXPECT_EQ(certify_barycentric_faces(p, d, worst).error_bound, full.error_bound) << name << " d " << d;
       std::uint64_t triangles = 0;
       double largest = 0;
       for (std::uint32_t f = 0; f < p.faces.size(); ++f) {
         const std::uint32_t one[] = {f};
         const Certificate c = certify_barycentric_faces(p, d, one);
-        EXPECT_LE(c.eps_max, full.eps_max) << name << " face " << f;
+        EXPECT_LE(c.error_bound, full.error_bound) << name << " face " << f;
         EXPECT_EQ(c.worst_face, f);
         EXPECT_EQ(c.faces, std::uint64_t{d} * d);
         triangles += c.faces;
-        largest = std::max(largest, c.eps_max);
+        largest = std::max(largest, c.error_bound);
       }
       EXPECT_EQ(triangles, full.faces);
-      EXPECT_EQ(largest, full.eps_max);
+      EXPECT_EQ(largest, full.error_bound);
     }
   }
 }
@@ -55,7 +55,7 @@ TEST(CertificateFaces, AllFacesTogetherAreTheFullCertificateButTheBaseEdges) {
   const Polyhedron p = make_polyhedron("lattice-70");
   const Certificate full = certify_barycentric(p, 25);
   const Certificate parts = certify_barycentric_faces(p, 25, all_faces(p));
-  EXPECT_EQ(parts.eps_max, full.eps_max);
+  EXPECT_EQ(parts.error_bound, full.error_bound);
   EXPECT_EQ(parts.worst_face, full.worst_face);
   EXPECT_EQ(parts.faces, full.faces);
   EXPECT_EQ(parts.all_acute, full.all_acute);
@@ -70,7 +70,7 @@ TEST(CertificateFaces, FacesDiffer) {
   bool some_lower = false;
   for (std::uint32_t f = 0; f < p.faces.size(); ++f) {
     const std::uint32_t one[] = {f};
-    some_lower = some_lower || certify_barycentric_faces(p, 12, one).eps_max < full.eps_max * (1 - 1e-3);
+    some_lower = some_lower || certify_barycentric_faces(p, 12, one).error_bound < full.error_bound * (1 - 1e-3);
   }
   EXPECT_TRUE(some_lower);
 }
@@ -81,5 +81,5 @@ TEST(CertificateFaces, RejectsBadArguments) {
   const std::uint32_t zero[] = {0};
   EXPECT_THROW(certify_barycentric_faces(p, 4, out_of_range), std::invalid_argument);
   EXPECT_THROW(certify_barycentric_faces(p, 0, zero), std::invalid_argument);
-  EXPECT_EQ(certify_barycentric_faces(p, 4, {}).eps_max, 0.0);  // nothing certified, nothing claimed
+  EXPECT_EQ(certify_barycentric_faces(p, 4, {}).error_bound, 0.0);  // nothing certified, nothing claimed
 }

@@ -21,7 +21,7 @@ TEST(HullCertificate, EqualsTheCodecBoundOfThePapersMethods) {
         const HullCertificate h = certify_codec(*c);
         EXPECT_TRUE(h.origin_inside);
         EXPECT_EQ(h.unique, c->unique_normals()) << c->name();
-        EXPECT_NEAR(h.eps_max, c->error_bound(), 1e-9 * c->error_bound()) << c->name();
+        EXPECT_NEAR(h.error_bound, c->error_bound(), 1e-9 * c->error_bound()) << c->name();
       }
 }
 
@@ -30,7 +30,7 @@ TEST(HullCertificate, TheOctahedron) {
   const HullCertificate h = certify_directions(p.vertices);
   EXPECT_EQ(h.unique, 6u);
   EXPECT_EQ(h.facets, 8u);
-  EXPECT_NEAR(h.eps_max, std::acos(1 / std::sqrt(3.0)), 1e-12);
+  EXPECT_NEAR(h.error_bound, std::acos(1 / std::sqrt(3.0)), 1e-12);
 }
 
 TEST(HullCertificate, MergesExactDuplicatesAndSignedZeros) {
@@ -51,7 +51,7 @@ TEST(HullCertificate, OriginOutside) {
   }
   const HullCertificate h = certify_directions(v);
   EXPECT_FALSE(h.origin_inside);
-  EXPECT_EQ(h.eps_max, kPi);
+  EXPECT_EQ(h.error_bound, kPi);
 }
 
 TEST(HullCertificate, RefusesMoreThan24Bits) {

@@ -205,8 +205,8 @@ TEST(Table1, FiguresAreTheLibrarys) {
   const json* j = table1_row("icosahedron");
   ASSERT_NE(j, nullptr);
   const Polyhedron p = make_polyhedron("icosahedron");
-  EXPECT_DOUBLE_EQ(j->at("sub16").at("eps_max_deg").get<double>(), degrees(subdivision_bound(p, 6)));
-  EXPECT_DOUBLE_EQ(j->at("bary24").at("eps_max_deg").get<double>(), degrees(certify_barycentric(p, 511).eps_max));
+  EXPECT_DOUBLE_EQ(j->at("sub16").at("eps_max_deg").get<double>(), degrees(subdivision_error_bound(p, 6)));
+  EXPECT_DOUBLE_EQ(j->at("bary24").at("eps_max_deg").get<double>(), degrees(certify_barycentric(p, 511).error_bound));
 }
 
 TEST(Table1, TextOutputHasEveryRow) {
@@ -231,7 +231,7 @@ TEST(BoundCommand, BarycentricCovering34At24Bits) {
   EXPECT_EQ(j.at("unique_normals").get<std::uint64_t>(), 8355874u);
   EXPECT_EQ(j.at("codes_used").get<std::uint64_t>(), 64u * 512 * 513 / 2);
   EXPECT_TRUE(j.at("encodes_nearest").get<bool>());
-  const double eps = degrees(certify_barycentric(make_polyhedron("covering-34"), 511).eps_max);
+  const double eps = degrees(certify_barycentric(make_polyhedron("covering-34"), 511).error_bound);
   EXPECT_NEAR(j.at("eps_max_deg").get<double>(), eps, 1e-12);
   EXPECT_NEAR(eps, 0.0461, 1e-4);
   const CliRun text = run_cli("bound --base covering-34 --method barycentric --bits 24");
@@ -246,7 +246,7 @@ TEST(BoundCommand, SubdivisionIcosahedronAt12Bits) {
   const json j = json::parse(r.out);
   EXPECT_EQ(j.at("level").get<int>(), 4);
   EXPECT_EQ(j.at("unique_normals").get<std::uint64_t>(), 2562u);
-  EXPECT_DOUBLE_EQ(j.at("eps_max_deg").get<double>(), degrees(subdivision_bound(make_polyhedron("icosahedron"), 4)));
+  EXPECT_DOUBLE_EQ(j.at("eps_max_deg").get<double>(), degrees(subdivision_error_bound(make_polyhedron("icosahedron"), 4)));
   EXPECT_TRUE(j.at("encodes_nearest").get<bool>());
 }
 
@@ -264,7 +264,7 @@ TEST(PolyhedraCommand, ListsTheCatalogueWithBoundsAndCriteria) {
     const Polyhedron p = make_polyhedron(name);
     EXPECT_EQ(row.at("F").get<std::size_t>(), p.faces.size());
     EXPECT_EQ(row.at("V").get<std::size_t>(), p.vertices.size());
-    EXPECT_DOUBLE_EQ(row.at("eps_max_deg").get<double>(), degrees(bound_radians(p)));
+    EXPECT_DOUBLE_EQ(row.at("eps_max_deg").get<double>(), degrees(error_bound(p)));
     EXPECT_EQ(row.at("criteria").size(), 5u);
   }
   auto find = [&](const std::string& name) -> const json& {

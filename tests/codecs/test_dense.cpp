@@ -114,7 +114,7 @@ TEST_P(Dense, HullBoundEqualsLatticeBound) {
   if (!codec->encodes_nearest()) GTEST_SKIP() << "refinement not certified convex and acute";
   const HullCertificate h = certify_codec(*codec);
   EXPECT_EQ(h.unique, codec->unique_normals());
-  EXPECT_NEAR(h.eps_max, codec->error_bound(), 1e-9 * codec->error_bound());
+  EXPECT_NEAR(h.error_bound, codec->error_bound(), 1e-9 * codec->error_bound());
 }
 
 TEST_P(Dense, NearestCodeAgainstBruteForce) {
@@ -192,7 +192,7 @@ TEST(DenseNumbering, AnyFrequencyRoundTripsAndMatchesTheCertificate) {
     const auto codec = make_dense_barycentric_codec(base, 16, d);
     ASSERT_EQ(codec->unique_normals(), 32ull * d * d + 2);
     for (std::uint32_t k = 0; k < codec->unique_normals(); ++k) ASSERT_EQ(codec->encode_unit(codec->direction(k)), k);
-    EXPECT_EQ(codec->error_bound(), certify_barycentric(base, d).eps_max);
+    EXPECT_EQ(codec->error_bound(), certify_barycentric(base, d).error_bound);
   }
   EXPECT_THROW(make_dense_barycentric_codec(base, 16, 46), std::invalid_argument);
 }

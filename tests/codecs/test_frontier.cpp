@@ -58,7 +58,7 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
     const auto d = dense_frequency_for_bits(base.faces.size(), e.bits);
     ASSERT_TRUE(d.has_value());
     const std::uint32_t worst[] = {e.worst_face};
-    EXPECT_NEAR(certify_barycentric_faces(base, *d, worst).eps_max, e.eps_max_rad, 1e-11 * e.eps_max_rad)
+    EXPECT_NEAR(certify_barycentric_faces(base, *d, worst).error_bound, e.eps_max_rad, 1e-11 * e.eps_max_rad)
         << e.base << " " << e.bits << ": stale row, rerun `normpack frontier --recompute` (docs/bounds.md)";
     auto& ranked = ranked_at_24[e.base];
     if (ranked.empty()) {
@@ -66,7 +66,7 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
       std::vector<std::pair<double, std::uint32_t>> by_bound;
       for (std::uint32_t f = 0; f < base.faces.size(); ++f) {
         const std::uint32_t one[] = {f};
-        by_bound.push_back({-certify_barycentric_faces(base, d24, one).eps_max, f});
+        by_bound.push_back({-certify_barycentric_faces(base, d24, one).error_bound, f});
       }
       std::sort(by_bound.begin(), by_bound.end());
       for (const auto& [neg, f] : by_bound) ranked.push_back(f);
@@ -80,7 +80,7 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
     sample.erase(e.worst_face);
     for (std::uint32_t f : sample) {
       const std::uint32_t one[] = {f};
-      EXPECT_LE(certify_barycentric_faces(base, *d, one).eps_max, e.eps_max_rad * (1 + 1e-11))
+      EXPECT_LE(certify_barycentric_faces(base, *d, one).error_bound, e.eps_max_rad * (1 + 1e-11))
           << e.base << " " << e.bits << ": face " << f << " is worse than the row's bound";
     }
     ++checked;

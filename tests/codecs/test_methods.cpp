@@ -121,7 +121,7 @@ TEST(Methods, Table3At16Bits) {
     const auto c = make_codec({r.method, "", 16});
     const HullCertificate h = certify_codec(*c);
     EXPECT_EQ(h.unique, r.unique) << r.method;
-    EXPECT_NEAR(degrees(h.eps_max), r.eps_deg, 0.02 * r.eps_deg) << r.method;
+    EXPECT_NEAR(degrees(h.error_bound), r.eps_deg, 0.02 * r.eps_deg) << r.method;
   }
 }
 

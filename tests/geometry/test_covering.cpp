@@ -61,7 +61,7 @@ TEST(Covering, FejesTothIsExactForTheRegularSolids) {
 
 TEST(Covering, RadiusMatchesTheHullBound) {
   const Polyhedron ico = make_polyhedron("icosahedron");
-  EXPECT_NEAR(covering_radius(ico.vertices), bound_radians(ico), 1e-15);
+  EXPECT_NEAR(covering_radius(ico.vertices), max_spherical_circumradius(ico), 1e-15);
   EXPECT_THROW(covering_radius({{1, 0, 0}, {0, 1, 0}, {0, 0, 1}}), std::invalid_argument);
   // All in one hemisphere: the hull does not surround the origin.
   EXPECT_THROW(covering_radius({normalized({1, 0, 1}), normalized({0, 1, 1}), normalized({-1, -1, 1}),
@@ -138,7 +138,7 @@ TEST(Covering, ShippedCoveringsAreSoundAndDocumented) {
     for (const auto& v : report.verdicts) EXPECT_TRUE(v.passed) << v.name << ": " << v.where;
     const double r = covering_radius(p.vertices);
     EXPECT_GE(r, fejes_toth_bound(n));
-    EXPECT_NEAR(r, bound_radians(p), 1e-15);
+    EXPECT_NEAR(r, max_spherical_circumradius(p), 1e-15);
     // The figure in docs/coverings.md (printed to 4 decimals) is this file's.
     ASSERT_TRUE(documented.count(name)) << "no row for " << name << " in docs/coverings.md";
     EXPECT_NEAR(degrees(r), documented.at(name), 0.6e-4);

@@ -516,7 +516,7 @@ TEST(PointsFile, ReadsAGoodFileWithCommentsAndBlankLines) {
   EXPECT_EQ(p.vertices.size(), 6u);
   EXPECT_EQ(p.faces.size(), 8u);
   EXPECT_EQ(p.vertices, octahedron_points()) << "points keep their order";
-  EXPECT_NEAR(degrees(bound_radians(p)), degrees(bound_radians(make_polyhedron("octahedron"))), 1e-12);
+  EXPECT_NEAR(degrees(max_spherical_circumradius(p)), degrees(max_spherical_circumradius(make_polyhedron("octahedron"))), 1e-12);
   EXPECT_EQ(p.name.find('/'), std::string::npos) << "the name is the file's stem: " << p.name;
 }
 
@@ -527,7 +527,7 @@ TEST(PointsFile, TheSharedCoveringFilesGiveTheCatalogueEntries) {
     const Polyhedron p = polyhedron_from_points_file(path);
     const Polyhedron q = make_polyhedron(name);
     EXPECT_EQ(p.faces.size(), q.faces.size());
-    EXPECT_NEAR(bound_radians(p), bound_radians(q), 1e-14);
+    EXPECT_NEAR(max_spherical_circumradius(p), max_spherical_circumradius(q), 1e-14);
   }
 }
 

@@ -256,7 +256,7 @@ TEST(Barycentric, MeshAtDOneIsTheBase) {
       for (const Vec3& w : mesh.vertices) best = std::min(best, norm(v - w));
       EXPECT_LE(best, 1e-15) << name;
     }
-    EXPECT_NEAR(certify_mesh(mesh.vertices, mesh.faces).eps_max, bound_radians(base), 1e-11) << name;
+    EXPECT_NEAR(certify_mesh(mesh.vertices, mesh.faces).error_bound, error_bound(base), 1e-11) << name;
   }
 }
 

@@ -7,7 +7,7 @@
 // any direction on the sphere to its nearest point of X: the radius of the
 // largest empty spherical cap. When X is not inside a closed hemisphere the
 // farthest directions are the circumcentres of the faces of X's convex hull
-// (the Delaunay triangles), so it equals bound_radians(hull of X), the
+// (the Delaunay triangles), so it equals error_bound(hull of X) (bounds.hpp), the
 // paper's eps_max of the unrefined base polyhedron.
 #pragma once
 

@@ -26,9 +26,9 @@ struct HullCertificate {
                                     // leave a point within its tolerance of a facet out)
   // True when the origin is strictly inside the hull (every facet plane
   // passes on the far side of it). When false, some direction has no hull
-  // facet in front of it and the bound is meaningless: eps_max is then pi.
+  // facet in front of it and the bound is meaningless: error_bound is then pi.
   bool origin_inside = true;
-  double eps_max = 0;  // radians, Theorem 1 over all facets, rounded up by 1e-12 relative
+  double error_bound = 0;  // radians, Theorem 1 over all facets, rounded up by 1e-12 relative
 };
 
 // Largest budget certify_codec accepts: 2^24 directions take Qhull about

@@ -4,7 +4,8 @@
 // Error" (SGP 2007), section 3: a convex triangulated polyhedron P with
 // vertices on the unit sphere quantizes a normal to a vertex, and the worst
 // error is eps_max(P), the largest angle between a face's unit normal (the
-// circumcentre of its spherical triangle) and the face's vertices.
+// circumcentre of its spherical triangle) and the face's vertices
+// (bounds.hpp).
 #pragma once
 
 #include <array>
@@ -43,9 +44,10 @@ Vec3 face_normal(Vec3 a, Vec3 b, Vec3 c);
 // in exact arithmetic). Complexity O(1).
 double spherical_circumradius(Vec3 a, Vec3 b, Vec3 c);
 
-// eps_max(P) in radians (Theorems 1 and 2): max over faces f and vertices v of
-// f of angle(n_f, v). Exact up to double rounding. O(F).
-double bound_radians(const Polyhedron& p);
+// Largest spherical_circumradius of any face (radians). For a convex P this
+// is its error bound eps_max(P) (Theorems 1 and 2: error_bound in
+// bounds.hpp). Exact up to double rounding. O(F).
+double max_spherical_circumradius(const Polyhedron& p);
 
 // Largest angle (radians) of any spherical triangle of P's faces: the
 // paper's practical test for criteria 4 and 5 (at most 90 degrees).

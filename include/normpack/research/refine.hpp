@@ -1,5 +1,5 @@
-// Refinements of a base polyhedron for the paper's two methods, their sizes
-// (Eq. 8, 9, 10) and their certified bounds.
+// Refinements of a base polyhedron for the paper's two methods and their
+// sizes (Eq. 8, 9, 10). Their certified bounds: bounds.hpp.
 //
 // Subdivision (section 4.2): every face split 4-to-1 at its edge midpoints,
 // which are projected onto the sphere, `level` times.
@@ -8,6 +8,7 @@
 // point projected onto the sphere.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <vector>
@@ -48,11 +49,6 @@ SubdivisionMesh subdivide(const Polyhedron& base, int level);
 // reached from either face yields the same bits.
 inline Vec3 subdivision_midpoint(Vec3 a, Vec3 b) { return normalized(a + b); }
 
-// eps_max of the level-`level` refinement (radians), by visiting every leaf
-// triangle without storing the mesh: O(4^level F) time, O(level) memory per
-// thread. Uses every core.
-double subdivision_bound(const Polyhedron& base, int level);
-
 // ---- Barycentric -----------------------------------------------------------
 
 // The paper's split of b bits: face id ceil(log2 F) bits, u and v c bits
@@ -88,9 +84,16 @@ inline Vec3 barycentric_point(const CanonicalFace& f, double i, double j, double
   return normalized(s);
 }
 
-// eps_max of the frequency-d refinement (radians), visiting all F d^2
-// triangles. O(F d^2) time, O(d^2) memory per thread; uses every core.
-double barycentric_bound(const Polyhedron& base, std::uint32_t d);
+// Index of the lattice point (i, j), i weighting v0 and j weighting v1,
+// i + j <= d, in barycentric_lattice_points: rows of decreasing length
+// d+1, d, ..., 1.
+inline std::size_t barycentric_lattice_index(std::size_t i, std::size_t j, std::size_t d) {
+  return i * (d + 1) - i * (i - 1) / 2 + j;
+}
+
+// Every lattice point of face f, (d + 1)(d + 2) / 2 of them, at
+// barycentric_lattice_index(i, j, d). O(d^2).
+void barycentric_lattice_points(const CanonicalFace& f, std::uint32_t d, std::vector<Vec3>& out);
 
 // The refined polyhedron as an explicit mesh, shared lattice points merged
 // (for criteria checks, counts and tests). O(F d^2) memory.

@@ -36,7 +36,7 @@ class HullBoundCodec : public Codec {
     if (bits() > kMaxHullBits)
       throw std::domain_error(name() + ": the code-set bound is computed up to " + std::to_string(kMaxHullBits) +
                               " bits");
-    call_once_isolated(once_, [&] { bound_ = certify_codec(*this).eps_max; });
+    call_once_isolated(once_, [&] { bound_ = certify_codec(*this).error_bound; });
     return bound_;
   }
   bool encodes_nearest() const override { return false; }

@@ -80,7 +80,7 @@ class DenseBarycentricCodec final : public Codec {
       });
   }
 
-  double error_bound() const override { return certificate().eps_max; }
+  double error_bound() const override { return certificate().error_bound; }
   double float_allowance() const override { return float_allowance_; }
 
   // The float decode the SIMD kernel repeats lane by lane (records and

@@ -22,6 +22,7 @@
 #include "codecs/factories.hpp"
 #include "bounds/lattice_certificate.hpp"
 #include "codecs/common/nearest_grid.hpp"
+#include "codecs/own/dense_lattice.hpp"
 #include "kernels/paper_simd.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/dense.hpp"
@@ -46,7 +47,7 @@ class GeodesicCodec final : public Codec {
       : Codec("geodesic", base.name, bits, dense_code_count(base.faces.size(), d)),
         lattice_(base, d),
         nearest_(table_, floats_,
-                 [this] { return NearestVertexGrid::Source{certificate().eps_max, bucketed_near_query(table_)}; }) {
+                 [this] { return NearestVertexGrid::Source{certificate().error_bound, bucketed_near_query(table_)}; }) {
     table_.resize(unique_normals());
     tbb::parallel_for(std::uint64_t{0}, unique_normals(),
                       [&](std::uint64_t c) { table_[c] = lattice_.direction(static_cast<std::uint32_t>(c)); });
@@ -54,7 +55,7 @@ class GeodesicCodec final : public Codec {
     floats_ = simd::lookup_table(table_);
   }
 
-  double error_bound() const override { return certificate().eps_max; }
+  double error_bound() const override { return certificate().error_bound; }
   bool encodes_nearest() const override { return true; }
   bool is_valid(std::uint32_t code) const override { return code < unique_normals(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }

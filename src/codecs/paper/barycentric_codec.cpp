@@ -90,7 +90,7 @@ class BarycentricCodec final : public Codec {
     build_tables();
   }
 
-  double error_bound() const override { return certificate().eps_max; }
+  double error_bound() const override { return certificate().error_bound; }
   bool encodes_nearest() const override { return certificate().nearest(); }
 
   bool is_valid(std::uint32_t code) const override {

@@ -119,7 +119,7 @@ class SubdivisionCodec final : public Codec {
 
   int level() const { return mesh_.level(); }
 
-  double error_bound() const override { return certificate().eps_max; }
+  double error_bound() const override { return certificate().error_bound; }
   // The grid search returns the nearest vertex whatever the faces' shapes.
   bool encodes_nearest() const override { return true; }
   bool is_valid(std::uint32_t code) const override { return code < mesh_.vertices.size(); }
