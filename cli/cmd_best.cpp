@@ -17,7 +17,7 @@ std::vector<std::string> codec_arguments(const CodecSpec& spec) {
 }
 
 void add_best_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("best", "The codec with the smallest certified maximum error at a bit budget");
+  auto* cmd = app.add_subcommand("best", "The codec with the smallest certified bound at a bit budget");
   static unsigned bits = 16;
   static bool table_free = false, json = false;
   cmd->add_option("--bits", bits, "Bits per code (8 to 32)")->required();
@@ -33,13 +33,13 @@ void add_best_command(CLI::App& app) {
     const auto args = codec_arguments(c->spec);
     if (json) {
       print_json({{"method", c->spec.method}, {"base", c->spec.base}, {"bits", c->spec.bits},
-                  {"eps_max_deg", degrees(c->eps_max_rad)}, {"table_free", c->table_free}, {"args", args}});
+                  {"eps_max_deg", degrees(c->error_bound)}, {"table_free", c->table_free}, {"args", args}});
       return;
     }
     std::string line;
     for (const auto& a : args) line += (line.empty() ? "" : " ") + a;
     std::printf("%s %s, %u bits: %.6f degrees certified (%s)\n  select with: %s\n", c->spec.method.c_str(),
-                c->spec.base.c_str(), c->spec.bits, degrees(c->eps_max_rad), c->table_free ? "table-free" : "table",
+                c->spec.base.c_str(), c->spec.bits, degrees(c->error_bound), c->table_free ? "table-free" : "table",
                 line.c_str());
   });
 }

@@ -10,7 +10,7 @@
 namespace normpack::cli {
 
 void add_bound_command(CLI::App& app) {
-  auto* cmd = app.add_subcommand("bound", "Certified maximum error of a base polyhedron, method and bit budget");
+  auto* cmd = app.add_subcommand("bound", "Certified bound of a base polyhedron, method and bit budget");
   static std::string base, method = "subdivision";
   static unsigned bits = 16;
   static bool json = false;
@@ -69,7 +69,7 @@ void add_bound_command(CLI::App& app) {
     std::printf("  codes used       %llu of %llu\n", static_cast<unsigned long long>(codes),
                 static_cast<unsigned long long>(std::uint64_t{1} << bits));
     std::printf("  unique normals   %llu\n", static_cast<unsigned long long>(unique));
-    std::printf("  eps_max          %.6f degrees (certified)\n", degrees(bound));
+    std::printf("  certified bound  %.6f degrees\n", degrees(bound));
     std::printf("  nearest encoder  %s\n", nearest ? "yes (refined faces acute, refinement convex)"
                                           : j.contains("nearest_checked") ? "not checked above 20 bits"
                                                                           : "not guaranteed (bound still holds)");

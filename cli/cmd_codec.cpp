@@ -59,7 +59,7 @@ void encode_raw(const std::string& in, const std::string& out, const CodecReques
   write_file_atomic(out, codes.data(), codes.size() * 4, in, force);
   if (json) print_json(raw_json(*codec, n));
   else if (!quiet)
-    std::fprintf(stderr, "%zu normals -> %s (%s, certified max error %.4f degrees)\n", n, out.c_str(),
+    std::fprintf(stderr, "%zu normals -> %s (%s, certified bound %.4f degrees)\n", n, out.c_str(),
                  codec->name().c_str(), degrees(codec->error_bound()));
 }
 
@@ -126,7 +126,7 @@ void encode_npk(const EncodeArgs& a) {
   } else if (!a.quiet) {
     std::fprintf(stderr, "%s\n", describe_input(in, weighting).c_str());
     if (const std::string lost = describe_not_kept(in); !lost.empty()) std::fprintf(stderr, "%s\n", lost.c_str());
-    std::fprintf(stderr, "codec %s (%s): certified max error %.6f degrees\n", codec.name().c_str(),
+    std::fprintf(stderr, "codec %s (%s): certified bound %.6f degrees\n", codec.name().c_str(),
                  chosen.how.c_str(), degrees(codec.error_bound()));
     std::fprintf(stderr, "wrote %s%s\n%s", a.out.c_str(),
                  info.has_mesh ? "" : (in.raw ? "" : " (normals only)"), describe_sizes(info, in.file_bytes).c_str());
@@ -182,15 +182,15 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
     print_json({{"input", a.in},
                 {"output", a.out},
                 {"codec", codec_name},
-                {"eps_max_deg", degrees(c.info.eps_max_rad)},
+                {"eps_max_deg", degrees(c.info.error_bound)},
                 {"normals", c.info.normal_count},
                 {"invalid_normals", c.info.invalid_count},
                 {"mesh", c.mesh.has_value()},
                 {"output_bytes", data.size()}});
   } else if (!a.quiet) {
-    std::fprintf(stderr, "%s -> %s: %llu normals (%s, certified max error %.6f degrees)%s\n", a.in.c_str(),
+    std::fprintf(stderr, "%s -> %s: %llu normals (%s, certified bound %.6f degrees)%s\n", a.in.c_str(),
                  a.out.c_str(), static_cast<unsigned long long>(c.info.normal_count), codec_name.c_str(),
-                 degrees(c.info.eps_max_rad), c.mesh && ext != ".f32" ? ", with the mesh" : "");
+                 degrees(c.info.error_bound), c.mesh && ext != ".f32" ? ", with the mesh" : "");
   }
 }
 

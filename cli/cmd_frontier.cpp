@@ -64,10 +64,10 @@ std::optional<Certified> certify(const CodecSpec& s) {
 std::string row(const FrontierEntry& e) {
   char buf[256];
   if (e.worst_face != Certificate::kNoFace)
-    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s, %u},", e.bits, e.method, e.base, e.eps_max_rad,
+    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s, %u},", e.bits, e.method, e.base, e.error_bound,
                   e.table_free ? "true" : "false", e.worst_face);
   else
-    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s},", e.bits, e.method, e.base, e.eps_max_rad,
+    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s},", e.bits, e.method, e.base, e.error_bound,
                   e.table_free ? "true" : "false");
   return buf;
 }
@@ -137,7 +137,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
     for (const std::string& a : also) o << " --also " << a;
     o << " --write " << write << "`: " << what
       << ".\n// Do not edit by hand; tests/test_frontier.cpp re-certifies these rows.\n"
-         "// {bits, method, base, eps_max_rad, table_free[, worst_face]},\n";
+         "// {bits, method, base, error_bound, table_free[, worst_face]},\n";
     for (const auto& l : lines) o << l << '\n';
   };
   if (write.empty()) {
@@ -330,7 +330,7 @@ void add_frontier_command(CLI::App& app) {
       return;
     }
     std::map<std::pair<unsigned, std::string>, double> ref;
-    for (const auto& e : frontier_reference()) ref[{e.bits, e.method}] = e.eps_max_rad;
+    for (const auto& e : frontier_reference()) ref[{e.bits, e.method}] = e.error_bound;
     nlohmann::json rows = nlohmann::json::array();
     Series free_s{{}, {30, 80, 220}}, table_s{{}, {20, 160, 60}}, floor_s{{}, {0, 0, 0}};
     Series ref_s[3] = {{{}, {220, 40, 40}}, {{}, {240, 150, 0}}, {{}, {140, 60, 170}}};
@@ -344,14 +344,14 @@ void add_frontier_command(CLI::App& app) {
       nlohmann::json j{{"bits", b}, {"floor_deg", degrees(fl)}};
       auto describe = [](const std::optional<CodecChoice>& c) {
         return c ? nlohmann::json{{"method", c->spec.method}, {"base", c->spec.base},
-                                  {"eps_max_deg", degrees(c->eps_max_rad)}, {"table_free", c->table_free}}
+                                  {"eps_max_deg", degrees(c->error_bound)}, {"table_free", c->table_free}}
                  : nlohmann::json(nullptr);
       };
       j["table_free"] = describe(f);
       j["table"] = describe(t);
       floor_s.points.push_back({b, 1.0});
-      if (f) free_s.points.push_back({b, f->eps_max_rad / fl});
-      if (t) table_s.points.push_back({b, t->eps_max_rad / fl});
+      if (f) free_s.points.push_back({b, f->error_bound / fl});
+      if (t) table_s.points.push_back({b, t->error_bound / fl});
       double refv[3];
       for (int k = 0; k < 3; ++k) {
         const auto it = ref.find({b, kReferences[k]});
@@ -370,8 +370,8 @@ void add_frontier_command(CLI::App& app) {
         else std::snprintf(s, sizeof s, "%10.6f", degrees(v));
         return std::string(s);
       };
-      std::printf("%4u  %-44s %s  %-34s %s  %s  %s %s %s\n", b, cell(f).c_str(), num(f ? f->eps_max_rad : NAN).c_str(),
-                  cell(t).c_str(), num(t ? t->eps_max_rad : NAN).c_str(), num(fl).c_str(), num(refv[0]).c_str(),
+      std::printf("%4u  %-44s %s  %-34s %s  %s  %s %s %s\n", b, cell(f).c_str(), num(f ? f->error_bound : NAN).c_str(),
+                  cell(t).c_str(), num(t ? t->error_bound : NAN).c_str(), num(fl).c_str(), num(refv[0]).c_str(),
                   num(refv[1]).c_str(), num(refv[2]).c_str());
     }
     if (json) print_json(rows);

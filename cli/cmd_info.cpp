@@ -38,8 +38,8 @@ void add_info_command(CLI::App& app) {
                        {"base", info.spec.base},
                        {"bits", info.spec.bits},
                        {"base_fingerprint", fp},
-                       {"eps_max_deg", degrees(info.eps_max_rad)},
-                       {"eps_max_rad", info.eps_max_rad},
+                       {"eps_max_deg", degrees(info.error_bound)},
+                       {"eps_max_rad", info.error_bound},
                        {"normals", info.normal_count},
                        {"invalid_normals", info.invalid_count},
                        {"mesh_section", info.has_mesh},
@@ -48,8 +48,8 @@ void add_info_command(CLI::App& app) {
         continue;
       }
       std::printf("%s: normpack file, format version %u\n", f.c_str(), static_cast<unsigned>(info.version));
-      std::printf("  codec %s, certified max error %.6f degrees (%.3e rad)\n", codec.c_str(),
-                  degrees(info.eps_max_rad), info.eps_max_rad);
+      std::printf("  codec %s, certified bound %.6f degrees (%.3e rad)\n", codec.c_str(),
+                  degrees(info.error_bound), info.error_bound);
       std::printf("  %llu normals, %llu without a direction (stored as they were)\n",
                   static_cast<unsigned long long>(info.normal_count),
                   static_cast<unsigned long long>(info.invalid_count));

@@ -15,7 +15,7 @@ void add_polyhedra_command(CLI::App& app) {
   cmd->callback([] {
     nlohmann::json rows = nlohmann::json::array();
     if (!json)
-      std::printf("%-30s %-12s %5s %5s %10s %9s  %s\n", "name", "family", "F", "V", "eps_max", "sph.angle",
+      std::printf("%-30s %-12s %5s %5s %10s %9s  %s\n", "name", "family", "F", "V", "bound", "sph.angle",
                   "criteria (1 convex, 2 acute, 3 F<=256, 4 convex refined, 5 refined acute)");
     for (const auto& entry : catalogue()) {
       const Polyhedron p = make_polyhedron(entry.name);

@@ -13,7 +13,7 @@ namespace {
 
 struct PaperCell {
   std::uint64_t unique;
-  double eps_max_deg;
+  double error_bound_deg;
 };
 
 struct PaperRow {
@@ -53,7 +53,7 @@ bool in_catalogue(const char* name) {
 
 nlohmann::json cell(std::uint64_t unique, double eps_deg, const PaperCell& paper) {
   return {{"unique", unique}, {"eps_max_deg", eps_deg}, {"paper_unique", paper.unique},
-          {"paper_eps_max_deg", paper.eps_max_deg}};
+          {"paper_eps_max_deg", paper.error_bound_deg}};
 }
 
 }  // namespace
@@ -65,8 +65,8 @@ void add_table1_command(CLI::App& app) {
   cmd->callback([] {
     nlohmann::json rows = nlohmann::json::array();
     if (!json) {
-      std::printf("Griffith et al. 2007, Table 1: unique normals N and certified eps_max (degrees).\n");
-      std::printf("Each cell: normpack's value, then [paper's value, difference of eps_max].\n\n");
+      std::printf("Griffith et al. 2007, Table 1: unique normals N and certified bound (degrees).\n");
+      std::printf("Each cell: normpack's value, then [paper's value, difference of the bounds].\n\n");
       std::printf("%-27s %4s %4s | %-28s | %-28s | %-28s | %-32s\n", "polyhedron", "F", "V", "subdivision 12-bit",
                   "subdivision 16-bit", "barycentric 16-bit", "barycentric 24-bit");
     }
@@ -97,11 +97,11 @@ void add_table1_command(CLI::App& app) {
       }
       // The paper prints three significant digits; show ours with one more.
       auto text = [](const Computed& c, const PaperCell& paper) {
-        const int digits = paper.eps_max_deg >= 1 ? 2 : paper.eps_max_deg >= 0.1 ? 3 : 4;
+        const int digits = paper.error_bound_deg >= 1 ? 2 : paper.error_bound_deg >= 0.1 ? 3 : 4;
         char buf[96];
         std::snprintf(buf, sizeof buf, "%7llu %.*f%s[%.*f %+.*f]", static_cast<unsigned long long>(c.unique),
-                      digits + 1, c.eps_deg, c.unique == paper.unique ? " " : "!", digits, paper.eps_max_deg,
-                      digits + 1, c.eps_deg - paper.eps_max_deg);
+                      digits + 1, c.eps_deg, c.unique == paper.unique ? " " : "!", digits, paper.error_bound_deg,
+                      digits + 1, c.eps_deg - paper.error_bound_deg);
         return std::string(buf);
       };
       std::printf("%-27s %4llu %4zu | %-28s | %-28s | %-28s | %-32s\n", row.label, static_cast<unsigned long long>(F),

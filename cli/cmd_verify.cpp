@@ -90,7 +90,7 @@ nlohmann::json verify_npk(const std::string& path) {
           {"ok", true},
           {"codec", c.info.spec.method + ":" + (c.info.spec.base.empty() ? "" : c.info.spec.base + ":") +
                         std::to_string(c.info.spec.bits)},
-          {"eps_max_deg", degrees(c.info.eps_max_rad)},
+          {"eps_max_deg", degrees(c.info.error_bound)},
           {"normals", c.info.normal_count},
           {"invalid_normals", c.info.invalid_count},
           {"mesh_section", c.info.has_mesh},

@@ -84,7 +84,7 @@ ChosenCodec choose_codec(const CodecRequest& r) {
                                 fmt("%g", *r.max_error_deg) + " degrees" +
                                 (best ? "; for scale, " + best->spec.method + ":" + best->spec.base + ":" +
                                             std::to_string(best->spec.bits) + ", is certified to " +
-                                            fmt("%.6f", degrees(best->eps_max_rad)) + " degrees"
+                                            fmt("%.6f", degrees(best->error_bound)) + " degrees"
                                       : std::string()));
       }
       out.codec = build_spec(c->spec);

@@ -87,7 +87,7 @@ struct NpkInfo {
   std::uint8_t version = kNpkVersion;
   CodecSpec spec;                    // make_codec(spec) decodes it
   std::uint64_t base_fingerprint = 0;
-  double eps_max_rad = 0;            // the certified bound, as written
+  double error_bound = 0;            // radians: the codec's error_bound(), as written
   std::uint64_t normal_count = 0;    // normals, valid or not
   std::uint64_t invalid_count = 0;   // of them, zero / NaN / infinite ones
   bool has_mesh = false;             // a MESH section: the rest of the mesh

@@ -20,7 +20,7 @@ namespace normpack {
 
 struct CodecChoice {
   CodecSpec spec;      // make_codec(spec) builds exactly this codec
-  double eps_max_rad;  // its certified error_bound() (radians); a float32
+  double error_bound;  // its certified error_bound() (radians); a float32
                        // round trip adds at most its float_allowance()
   bool table_free;     // encode and decode use no table of codes
 };
@@ -47,7 +47,7 @@ struct FrontierEntry {
   unsigned bits;
   const char* method;
   const char* base;
-  double eps_max_rad;
+  double error_bound;  // radians
   bool table_free;
   // dense-barycentric rows: the base face holding the largest circumradius
   // (Certificate::worst_face), so that a row too expensive to re-certify in

@@ -54,7 +54,7 @@ std::optional<CodecChoice> certified_on_demand(unsigned bits) {
       try {
         const CodecSpec spec{"dense-barycentric", base, bits};
         const double bound = make_codec(spec)->error_bound();
-        if (!best || bound < best->eps_max_rad) best = CodecChoice{spec, bound, true};
+        if (!best || bound < best->error_bound) best = CodecChoice{spec, bound, true};
       } catch (const std::invalid_argument&) {
         // the base is not in this build, or the budget does not fit it
       }
@@ -82,11 +82,11 @@ std::optional<CodecChoice> best_codec(unsigned bits, bool table_free_only) {
   for (const FrontierEntry& e : kTable) {
     if (e.bits != bits || (table_free_only && !e.table_free)) continue;
     // Ties go to the table-free codec: same bound, no table.
-    if (!best || e.eps_max_rad < best->eps_max_rad ||
-        (e.eps_max_rad == best->eps_max_rad && e.table_free && !best->table_free))
+    if (!best || e.error_bound < best->error_bound ||
+        (e.error_bound == best->error_bound && e.table_free && !best->table_free))
       best = &e;
   }
-  if (best) return CodecChoice{{best->method, best->base, best->bits}, best->eps_max_rad, best->table_free};
+  if (best) return CodecChoice{{best->method, best->base, best->bits}, best->error_bound, best->table_free};
   return certified_on_demand(bits);
 }
 
@@ -98,7 +98,7 @@ std::optional<CodecChoice> fewest_bits_for_error(double max_error_rad, bool tabl
     // so they are skipped without certifying anything.
     if (fejes_toth_bound(std::uint64_t{1} << b) > max_error_rad) continue;
     const auto c = best_codec(b, table_free_only);
-    if (c && c->eps_max_rad <= max_error_rad) return c;
+    if (c && c->error_bound <= max_error_rad) return c;
   }
   return std::nullopt;
 }

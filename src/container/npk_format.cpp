@@ -251,7 +251,7 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   info.normal_count = r.u64("normal count");
   info.invalid_count = r.u64("invalid count");
   info.base_fingerprint = r.u64("base fingerprint");
-  info.eps_max_rad = r.f64("error bound");
+  info.error_bound = r.f64("error bound");
   info.spec.method = r.text(lm, "method name");
   info.spec.base = r.text(lb, "base name");
   info.spec.bits = bits;
@@ -268,7 +268,7 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   if (info.invalid_count > info.normal_count)
     throw NpkError(24, "invalid count " + std::to_string(info.invalid_count) + " is over the normal count " +
                            std::to_string(info.normal_count));
-  if (!(std::isfinite(info.eps_max_rad) && info.eps_max_rad >= 0 && info.eps_max_rad <= kPi))
+  if (!(std::isfinite(info.error_bound) && info.error_bound >= 0 && info.error_bound <= kPi))
     throw NpkError(40, "error bound is not a number in [0, pi]");
   if (!is_name(info.spec.method)) throw NpkError(kHeaderFixed, "method name is not printable ASCII");
   if (!is_name(info.spec.base)) throw NpkError(kHeaderFixed + lm, "base name is not printable ASCII");

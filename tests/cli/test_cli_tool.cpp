@@ -584,7 +584,7 @@ TEST(CliTool, InfoAndVerifyReportTheCodecAndSizes) {
   EXPECT_NEAR(j["eps_max_deg"].get<double>(), degrees(make_codec({"subdivision", "covering-17", 16})->error_bound()),
               1e-12);
   r = run("info " + q(npk));
-  EXPECT_NE(r.out.find("certified max error"), std::string::npos);
+  EXPECT_NE(r.out.find("certified bound"), std::string::npos);
   r = run("verify " + q(npk));
   EXPECT_EQ(r.code, 0) << r.err;
   r = run("verify " + q(mesh) + " --angle-weighted --normals-only " + kCodec);

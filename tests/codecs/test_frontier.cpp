@@ -23,7 +23,7 @@ TEST(Frontier, RowsUpTo24BitsAreTheirCodecsCertifiedBounds) {
   for (const FrontierEntry& e : frontier_table()) {
     if (e.bits > 24) continue;
     const auto codec = make_codec({e.method, e.base, e.bits});
-    EXPECT_NEAR(codec->error_bound(), e.eps_max_rad, 1e-11 * e.eps_max_rad)  // the certificate rounds up by 1e-12
+    EXPECT_NEAR(codec->error_bound(), e.error_bound, 1e-11 * e.error_bound)  // the certificate rounds up by 1e-12
         << e.method << " " << e.base << " " << e.bits << ": stale row, rerun `normpack frontier --recompute --write src`";
     ++checked;
   }
@@ -58,7 +58,7 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
     const auto d = dense_frequency_for_bits(base.faces.size(), e.bits);
     ASSERT_TRUE(d.has_value());
     const std::uint32_t worst[] = {e.worst_face};
-    EXPECT_NEAR(certify_barycentric_faces(base, *d, worst).error_bound, e.eps_max_rad, 1e-11 * e.eps_max_rad)
+    EXPECT_NEAR(certify_barycentric_faces(base, *d, worst).error_bound, e.error_bound, 1e-11 * e.error_bound)
         << e.base << " " << e.bits << ": stale row, rerun `normpack frontier --recompute` (docs/bounds.md)";
     auto& ranked = ranked_at_24[e.base];
     if (ranked.empty()) {
@@ -80,7 +80,7 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
     sample.erase(e.worst_face);
     for (std::uint32_t f : sample) {
       const std::uint32_t one[] = {f};
-      EXPECT_LE(certify_barycentric_faces(base, *d, one).error_bound, e.eps_max_rad * (1 + 1e-11))
+      EXPECT_LE(certify_barycentric_faces(base, *d, one).error_bound, e.error_bound * (1 + 1e-11))
           << e.base << " " << e.bits << ": face " << f << " is worse than the row's bound";
     }
     ++checked;
@@ -99,9 +99,9 @@ TEST(Frontier, EveryBudgetHasACompiledRowAndTheTargetsHold) {
     EXPECT_TRUE(found) << b << " bits";
   }
   const double deg = 3.14159265358979323846 / 180;
-  EXPECT_LT(best_codec(16, true)->eps_max_rad, 0.518 * deg);
-  EXPECT_LT(best_codec(24, true)->eps_max_rad, 0.0319 * deg);
-  EXPECT_LT(best_codec(32, true)->eps_max_rad, 0.00199 * deg);
+  EXPECT_LT(best_codec(16, true)->error_bound, 0.518 * deg);
+  EXPECT_LT(best_codec(24, true)->error_bound, 0.0319 * deg);
+  EXPECT_LT(best_codec(32, true)->error_bound, 0.00199 * deg);
 }
 
 TEST(Frontier, LookupsAreConsistent) {
@@ -110,7 +110,7 @@ TEST(Frontier, LookupsAreConsistent) {
     const auto t = best_codec(b, false);
     if (!f || !t) continue;
     EXPECT_TRUE(f->table_free);
-    EXPECT_LE(t->eps_max_rad, f->eps_max_rad);
+    EXPECT_LE(t->error_bound, f->error_bound);
     EXPECT_EQ(f->spec.bits, b);
   }
   EXPECT_FALSE(best_codec(7, false).has_value());
@@ -122,7 +122,7 @@ TEST(Frontier, LookupsAreConsistent) {
   const double one = 3.14159265358979323846 / 180;
   const auto c = fewest_bits_for_error(one, true);
   ASSERT_TRUE(c.has_value());
-  EXPECT_LE(c->eps_max_rad, one);
+  EXPECT_LE(c->error_bound, one);
   const auto below = best_codec(c->spec.bits - 1, true);
-  if (below) EXPECT_GT(below->eps_max_rad, one);
+  if (below) EXPECT_GT(below->error_bound, one);
 }

@@ -137,6 +137,6 @@ TEST(TableCodec, IsTheSixteenBitFrontierRow) {
   EXPECT_EQ(b->spec.method, "table");
   EXPECT_EQ(b->spec.base, "lattice-115");
   EXPECT_FALSE(b->table_free);
-  EXPECT_NEAR(b->eps_max_rad, codec().error_bound(), 1e-11 * b->eps_max_rad);
+  EXPECT_NEAR(b->error_bound, codec().error_bound(), 1e-11 * b->error_bound);
   EXPECT_EQ(best_codec(16, true)->spec.method, "dense-barycentric");
 }

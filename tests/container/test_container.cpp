@@ -120,7 +120,7 @@ TEST(Container, RawNormalsRoundTripWithinTheBoundAtManyBudgets) {
       ASSERT_EQ(c.normals.size(), normals.size());
       EXPECT_EQ(c.info.spec.bits, bits);
       EXPECT_EQ(c.info.spec.method, codec->method());
-      EXPECT_EQ(c.info.eps_max_rad, codec->error_bound());
+      EXPECT_EQ(c.info.error_bound, codec->error_bound());
       EXPECT_TRUE(c.invalid.empty());
       EXPECT_FALSE(c.mesh);
       for (std::size_t i = 0; i < normals.size(); ++i)
