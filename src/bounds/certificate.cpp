@@ -10,6 +10,7 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "geometry/convexity.hpp"
 #include "normpack/research/refine.hpp"
 
 namespace normpack {
@@ -18,15 +19,6 @@ namespace {
 
 bool acute(Vec3 a, Vec3 b, Vec3 c) {
   return dot(b - a, c - a) > 0 && dot(c - b, a - b) > 0 && dot(a - c, b - c) > 0;
-}
-
-// True when `far` lies on or below the plane of the counter-clockwise
-// triangle abc (seen from outside); the tolerance scales with the squared
-// distance, the size of a genuine fold.
-bool below(Vec3 a, Vec3 b, Vec3 c, Vec3 far) {
-  const Vec3 n = cross(b - a, c - a);
-  const Vec3 d = far - a;
-  return dot(n, d) <= 1e-12 * norm(n) * dot(d, d);
 }
 
 struct Partial {
@@ -113,8 +105,8 @@ Certificate certify_mesh(const std::vector<Vec3>& vertices, const std::vector<Tr
         const Triangle& t = faces[copies[j].face];
         const Vec3 far_t = vertices[t[(copies[j].corner + 2) % 3]];
         const Vec3 far_s = vertices[s[(copies[i].corner + 2) % 3]];
-        if (!below(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
-            !below(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s))
+        if (!on_or_below_plane(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
+            !on_or_below_plane(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s))
           total.convex = false;
         copies[j].upper = UINT32_MAX;  // paired
       }
@@ -173,14 +165,11 @@ Partial certify_lattice_faces(const std::vector<CanonicalFace>& faces, std::span
                 acute_all = acute_all && acute(ua, ub, uc);
                 // The upper triangle's three neighbours are lower triangles
                 // with far vertices (i, j), (i+2, j) and (i, j+2). One plane
-                // (outward normal n) serves all three: `below` of each.
-                const Vec3 n = ccw ? cross(uc - ua, ub - ua) : cross(ub - ua, uc - ua);
-                const double tol = 1e-12 * norm(n);
+                // (outward normal n) serves all three.
+                const OutwardPlane plane(ua, ccw ? cross(uc - ua, ub - ua) : cross(ub - ua, uc - ua));
                 const Vec3 fars[3] = {c, r2[j], r0[j + 2]};
-                for (const Vec3& far : fars) {
-                  const Vec3 dv = far - ua;
-                  if (!(dot(n, dv) <= tol * dot(dv, dv))) convex_all = false;
-                }
+                for (const Vec3& far : fars)
+                  if (!plane.has_on_or_below(far)) convex_all = false;
               }
             }
             part.faces += 2 * static_cast<std::uint64_t>(d - i) - 1;
@@ -243,9 +232,9 @@ Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
       const Vec3 far_g = point(g, edge.first, d - t - 1, edge.second, t, 1);
       // Orient f's boundary triangle counter-clockwise seen from outside.
       const bool ccw = triple(a, b, far_f) > 0;
-      if (!(ccw ? below(a, b, far_f, far_g) : below(a, far_f, b, far_g))) total.convex = false;
+      if (!(ccw ? on_or_below_plane(a, b, far_f, far_g) : on_or_below_plane(a, far_f, b, far_g))) total.convex = false;
       const bool ccw_g = triple(a, b, far_g) > 0;
-      if (!(ccw_g ? below(a, b, far_g, far_f) : below(a, far_g, b, far_f))) total.convex = false;
+      if (!(ccw_g ? on_or_below_plane(a, b, far_g, far_f) : on_or_below_plane(a, far_g, b, far_f))) total.convex = false;
     }
   }
   return finish(total);

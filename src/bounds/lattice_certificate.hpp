@@ -20,6 +20,7 @@
 #include <utility>
 #include <vector>
 
+#include "geometry/convexity.hpp"
 #include "normpack/research/certificate.hpp"
 
 namespace normpack {
@@ -67,10 +68,10 @@ Certificate certify_lattice(const Lattice& lattice, PointOfCode&& point) {
     ++p.faces;
     Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
     if (dot(n, v[0] + v[1] + v[2]) < 0) n = -n;
+    const OutwardPlane plane(v[0], n);
     for (int e = 0; e < 3; ++e) {
       const Vec3 far = far_across(f, w[(e + 1) % 3], w[(e + 2) % 3], w[e]);
-      const Vec3 dv = far - v[0];
-      if (!(dot(n, dv) <= 1e-12 * norm(n) * dot(dv, dv)) || dot(far, far) == 0) p.convex = false;
+      if (!plane.has_on_or_below(far) || dot(far, far) == 0) p.convex = false;
     }
   };
   Part total = tbb::parallel_reduce(

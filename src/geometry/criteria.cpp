@@ -4,6 +4,7 @@
 #include <map>
 #include <sstream>
 
+#include "geometry/convexity.hpp"
 #include "normpack/research/refine.hpp"
 
 namespace normpack {
@@ -25,10 +26,10 @@ std::optional<std::string> find_concave_edge(const std::vector<Vec3>& vertices,
     const auto twin = opposite.find({edge.second, edge.first});
     if (twin == opposite.end()) continue;  // not closed: validate() reports that
     const Triangle& t = faces[info.first];
-    const Vec3 n = face_normal(vertices[t[0]], vertices[t[1]], vertices[t[2]]);
     const Vec3 far = vertices[twin->second.second];
-    const double height = dot(n, far - vertices[edge.first]);
-    if (height > 1e-14) {
+    if (!on_or_below_plane(vertices[t[0]], vertices[t[1]], vertices[t[2]], far)) {
+      const Vec3 n = face_normal(vertices[t[0]], vertices[t[1]], vertices[t[2]]);
+      const double height = dot(n, far - vertices[edge.first]);
       std::ostringstream why;
       why << "edge " << edge.first << "-" << edge.second << ": vertex " << twin->second.second << " of face "
           << twin->second.first << " lies " << height << " above the plane of face " << info.first;

@@ -28,8 +28,9 @@ CriteriaReport check_criteria(const Polyhedron& p);
 
 // Local convexity of a closed triangulated surface around the origin: for
 // every edge, the far vertex of each neighbouring face lies on or below the
-// other face's plane (tolerance: relative 1e-12). Returns the first edge that
-// folds outward, as text, or nullopt when convex.
+// other face's plane, within 1e-12 of its squared distance from the plane (the
+// test of every certificate, src/geometry/convexity.hpp). Returns the first
+// edge that folds outward, as text, or nullopt when convex.
 std::optional<std::string> find_concave_edge(const std::vector<Vec3>& vertices,
                                              const std::vector<Triangle>& faces);
 
