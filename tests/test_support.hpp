@@ -1,10 +1,15 @@
 // Shared helpers for the test suite.
 #pragma once
 
+#include <gtest/gtest.h>
+
 #include <cctype>
 #include <cstddef>
+#include <exception>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <typeinfo>
 
 #include "normpack/vec3.hpp"
 
@@ -43,6 +48,22 @@ inline normpack::Vec3 random_unit(std::mt19937_64& rng) {
     const double n = normpack::norm(v);
     if (n > 1e-6) return (1.0 / n) * v;
   }
+}
+
+// The message of the std::invalid_argument `f` throws ("" and a test failure
+// when it throws nothing or something else).
+template <class F>
+std::string invalid_argument_message(F&& f) {
+  try {
+    f();
+  } catch (const std::invalid_argument& e) {
+    return e.what();
+  } catch (const std::exception& e) {
+    ADD_FAILURE() << "threw a " << typeid(e).name() << " instead of std::invalid_argument: " << e.what();
+    return "";
+  }
+  ADD_FAILURE() << "did not throw";
+  return "";
 }
 
 }  // namespace normpack_test
