@@ -1,4 +1,4 @@
-// Measured worst error of a codec's encoder (include/normpack/encoder_error.hpp).
+// Measured worst error of a codec's encoder (include/normpack/research/encoder_error.hpp).
 #include "normpack/research/encoder_error.hpp"
 
 #include <algorithm>

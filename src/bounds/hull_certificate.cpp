@@ -1,4 +1,4 @@
-// Hull certification (include/normpack/hull_certificate.hpp): the paper's
+// Hull certification (include/normpack/research/hull_certificate.hpp): the paper's
 // Table 3 procedure, Theorem 1 on the Qhull hull of a codec's directions.
 #include "normpack/research/hull_certificate.hpp"
 
@@ -39,23 +39,30 @@ HullCertificate certify_directions(std::vector<Vec3> directions) {
   for (const auto& l : loops)
     for (std::uint32_t i : l) used[i] = 1;
   c.hull_vertices = static_cast<std::uint64_t>(std::count(used.begin(), used.end(), 1));
+  const HullFacetBound b = hull_facet_bound(directions, loops);
+  c.origin_inside = b.origin_inside;
+  c.error_bound = b.origin_inside ? b.error_bound : kPi;
+  return c;
+}
 
+HullFacetBound hull_facet_bound(const std::vector<Vec3>& points, const std::vector<std::vector<std::uint32_t>>& facets) {
   struct Partial {
     double s2 = 0;
     bool inside = true;
   };
+  // The largest of exact values: the same whichever order threads merge in.
   const Partial p = tbb::parallel_reduce(
-      tbb::blocked_range<std::size_t>(0, loops.size()), Partial{},
+      tbb::blocked_range<std::size_t>(0, facets.size()), Partial{},
       [&](const tbb::blocked_range<std::size_t>& r, Partial part) {
         for (std::size_t f = r.begin(); f != r.end(); ++f) {
-          const auto& l = loops[f];
-          const Vec3 a = directions[l[0]], b = directions[l[1]], cc = directions[l[2]];
-          const Vec3 n = cross(b - a, cc - a);
+          const auto& l = facets[f];
+          const Vec3 a = points[l[0]], b = points[l[1]], c = points[l[2]];
+          const Vec3 n = cross(b - a, c - a);
           if (dot(n, n) == 0) continue;  // a degenerate sliver of Qhull's triangulation
           // Counter-clockwise seen from outside: the plane's offset n.a is
           // positive exactly when the origin lies strictly inside.
           if (!(dot(n, a) > 0)) part.inside = false;
-          part.s2 = std::max(part.s2, sin2_circumradius(a, b, cc));
+          part.s2 = std::max(part.s2, sin2_circumradius(a, b, c));
         }
         return part;
       },
@@ -64,9 +71,7 @@ HullCertificate certify_directions(std::vector<Vec3> directions) {
         x.inside = x.inside && y.inside;
         return x;
       });
-  c.origin_inside = p.inside;
-  c.error_bound = p.inside ? certified_angle_from_sin2(p.s2) : kPi;
-  return c;
+  return {certified_angle_from_sin2(p.s2), p.inside};
 }
 
 HullCertificate certify_codec(const Codec& codec) {

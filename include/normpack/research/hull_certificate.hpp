@@ -44,4 +44,16 @@ HullCertificate certify_codec(const Codec& codec);
 // The same for an explicit set of unit directions (duplicates merged first).
 HullCertificate certify_directions(std::vector<Vec3> directions);
 
+// Theorem 1 over a triangulated hull: `facets` are the triangles of
+// convex_hull(points, HullFacets::triangulated) (hull.hpp). The certified
+// largest circumradius of the facets (degenerate slivers of Qhull's
+// triangulation skipped), and whether the origin lies strictly inside (every
+// facet plane on the far side of it; the bound means nothing otherwise).
+// O(facets); parallel.
+struct HullFacetBound {
+  double error_bound = 0;  // radians, certified
+  bool origin_inside = true;
+};
+HullFacetBound hull_facet_bound(const std::vector<Vec3>& points, const std::vector<std::vector<std::uint32_t>>& facets);
+
 }  // namespace normpack

@@ -27,8 +27,8 @@
 #include "codecs/factories.hpp"
 #include "codecs/common/nearest_grid.hpp"
 #include "kernels/paper_simd.hpp"
-#include "normpack/research/certificate.hpp"
 #include "normpack/research/hull.hpp"
+#include "normpack/research/hull_certificate.hpp"
 
 namespace normpack {
 namespace {
@@ -49,21 +49,14 @@ class TableCodec final : public Codec {
     // Theorem 1 over the hull's triangles, each code a vertex of one.
     const auto loops = convex_hull(table_, HullFacets::triangulated);
     std::vector<bool> on_hull(table_.size());
-    double s2 = 0;
-    bool inside = true;
-    for (const auto& l : loops) {
+    for (const auto& l : loops)
       for (std::uint32_t i : l) on_hull[i] = true;
-      const Vec3 a = table_[l[0]], b = table_[l[1]], c = table_[l[2]];
-      const Vec3 n = cross(b - a, c - a);
-      if (dot(n, n) == 0) continue;  // a degenerate sliver of Qhull's triangulation
-      if (!(dot(n, a) > 0)) inside = false;
-      s2 = std::max(s2, sin2_circumradius(a, b, c));
-    }
     for (std::size_t i = 0; i < table_.size(); ++i)
       if (!on_hull[i])
         throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
-    if (!inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
-    bound_ = certified_angle_from_sin2(s2);
+    const HullFacetBound hull = hull_facet_bound(table_, loops);
+    if (!hull.origin_inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
+    bound_ = hull.error_bound;
   }
 
   double error_bound() const override { return bound_; }
