@@ -40,7 +40,7 @@ double floor_rad(unsigned bits) { return fejes_toth_bound(std::uint64_t{1} << bi
 
 struct Certified {
   CodecSpec spec;
-  double eps;
+  double error_bound;  // radians, certified
   bool table_free;
   std::uint32_t worst_face = Certificate::kNoFace;
 };
@@ -73,7 +73,7 @@ std::string row(const FrontierEntry& e) {
 }
 
 // Every candidate up to `full_to` bits; above it, the `keep` bases of each
-// method that did best (by eps * sqrt(codes)) at the previous budget, the
+// method that did best (by error_bound * sqrt(codes)) at the previous budget, the
 // stored tables, and the dense-barycentric bases named in `also` (bases with many faces fit only
 // large budgets, so the ranking at small ones would drop them).
 void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsigned reference_to,
@@ -110,24 +110,24 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
       if (s.method == "subdivision" && b > 24) continue;
       const auto c = certify(s);
       if (!c) continue;
-      next[s.method].push_back({c->eps * std::sqrt(std::ldexp(1.0, static_cast<int>(b))), s.base});
+      next[s.method].push_back({c->error_bound * std::sqrt(std::ldexp(1.0, static_cast<int>(b))), s.base});
       auto& slot = c->table_free ? best_free : best_table;
-      if (!slot || c->eps < slot->eps) slot = c;
+      if (!slot || c->error_bound < slot->error_bound) slot = c;
     }
     for (auto& [m, r] : next) ranking[m] = r;
     for (const auto& c : {best_free, best_table}) {
       if (!c) continue;
-      if (!c->table_free && best_free && best_free->eps <= c->eps) continue;
-      rows.push_back(row({b, c->spec.method.c_str(), c->spec.base.c_str(), c->eps, c->table_free, c->worst_face}));
+      if (!c->table_free && best_free && best_free->error_bound <= c->error_bound) continue;
+      rows.push_back(row({b, c->spec.method.c_str(), c->spec.base.c_str(), c->error_bound, c->table_free, c->worst_face}));
     }
     if (b <= reference_to)
       for (const char* m : kReferences)
         if (registered(m))
           if (const auto c = certify({m, "", b}))
-            refs.push_back(row({b, m, "", c->eps, true}));
+            refs.push_back(row({b, m, "", c->error_bound, true}));
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "%u bits: %zu candidates, %.1f s; best table-free %s %.6f deg\n", b, todo.size(), sec,
-                 best_free ? best_free->spec.base.c_str() : "-", best_free ? degrees(best_free->eps) : 0.0);
+                 best_free ? best_free->spec.base.c_str() : "-", best_free ? degrees(best_free->error_bound) : 0.0);
   }
   auto emit = [&](const std::string& path, const std::vector<std::string>& lines, const char* what) {
     std::ofstream o(path);
@@ -160,7 +160,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
 // refinement stays convex. Deterministic for (n, bits, seed, steps).
 struct Found {
   std::vector<Vec3> points;
-  double eps;
+  double error_bound;  // radians, certified
   std::uint32_t d;
 };
 
@@ -200,7 +200,7 @@ Found search_base(std::size_t n, unsigned bits, std::uint64_t seed, unsigned ste
 // ---- plot -----------------------------------------------------------------------
 
 struct Series {
-  std::vector<std::pair<unsigned, double>> points;  // (bits, eps / floor)
+  std::vector<std::pair<unsigned, double>> points;  // (bits, error bound / floor)
   unsigned char rgb[3];
 };
 
@@ -299,8 +299,8 @@ void add_frontier_command(CLI::App& app) {
         const auto t0 = std::chrono::steady_clock::now();
         const Found f = search_base(n, search_bits, seed, steps);
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("n %zu  F %zu  d %u  bits %u  eps %.6f deg  (floor %.6f)  %.1f s\n", n, 2 * n - 4, f.d, search_bits,
-                    degrees(f.eps), degrees(floor_rad(search_bits)), sec);
+        std::printf("n %zu  F %zu  d %u  bits %u  certified bound %.6f deg  (floor %.6f)  %.1f s\n", n, 2 * n - 4,
+                    f.d, search_bits, degrees(f.error_bound), degrees(floor_rad(search_bits)), sec);
         std::fflush(stdout);
         if (save.empty()) continue;
         const std::string path = save + "/lattice-" + std::to_string(n) + "-" + std::to_string(search_bits) + ".txt";
@@ -313,7 +313,7 @@ void add_frontier_command(CLI::App& app) {
           << "`:\n# optimize_covering (covering.hpp), then a hill climb on the certified bound of the refined "
              "lattice.\n";
         std::snprintf(line, sizeof line, "# refined bound at %u bits: %.6f degrees.\n# x y z, unit vectors.\n",
-                      search_bits, degrees(f.eps));
+                      search_bits, degrees(f.error_bound));
         o << line;
         for (const Vec3& p : f.points) {
           std::snprintf(line, sizeof line, "%.17f %.17f %.17f\n", p.x, p.y, p.z);

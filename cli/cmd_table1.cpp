@@ -51,8 +51,8 @@ bool in_catalogue(const char* name) {
   return false;
 }
 
-nlohmann::json cell(std::uint64_t unique, double eps_deg, const PaperCell& paper) {
-  return {{"unique", unique}, {"eps_max_deg", eps_deg}, {"paper_unique", paper.unique},
+nlohmann::json cell(std::uint64_t unique, double error_bound_deg, const PaperCell& paper) {
+  return {{"unique", unique}, {"eps_max_deg", error_bound_deg}, {"paper_unique", paper.unique},
           {"paper_eps_max_deg", paper.error_bound_deg}};
 }
 
@@ -77,7 +77,7 @@ void add_table1_command(CLI::App& app) {
       }
       const Polyhedron p = make_polyhedron(row.base);
       const std::uint64_t F = p.faces.size();
-      struct Computed { std::uint64_t unique; double eps_deg; };
+      struct Computed { std::uint64_t unique; double error_bound_deg; };
       auto sub = [&](unsigned bits) {
         const int level = *subdivision_level_for_bits(F, bits);
         return Computed{subdivision_vertex_count(F, level), degrees(subdivision_error_bound(p, level))};
@@ -89,10 +89,10 @@ void add_table1_command(CLI::App& app) {
       const Computed s12 = sub(12), s16 = sub(16), b16 = bary(16), b24 = bary(24);
       if (json) {
         rows.push_back({{"polyhedron", row.base}, {"label", row.label}, {"F", F}, {"V", p.vertices.size()},
-                        {"sub12", cell(s12.unique, s12.eps_deg, row.sub12)},
-                        {"sub16", cell(s16.unique, s16.eps_deg, row.sub16)},
-                        {"bary16", cell(b16.unique, b16.eps_deg, row.bary16)},
-                        {"bary24", cell(b24.unique, b24.eps_deg, row.bary24)}});
+                        {"sub12", cell(s12.unique, s12.error_bound_deg, row.sub12)},
+                        {"sub16", cell(s16.unique, s16.error_bound_deg, row.sub16)},
+                        {"bary16", cell(b16.unique, b16.error_bound_deg, row.bary16)},
+                        {"bary24", cell(b24.unique, b24.error_bound_deg, row.bary24)}});
         continue;
       }
       // The paper prints three significant digits; show ours with one more.
@@ -100,8 +100,8 @@ void add_table1_command(CLI::App& app) {
         const int digits = paper.error_bound_deg >= 1 ? 2 : paper.error_bound_deg >= 0.1 ? 3 : 4;
         char buf[96];
         std::snprintf(buf, sizeof buf, "%7llu %.*f%s[%.*f %+.*f]", static_cast<unsigned long long>(c.unique),
-                      digits + 1, c.eps_deg, c.unique == paper.unique ? " " : "!", digits, paper.error_bound_deg,
-                      digits + 1, c.eps_deg - paper.error_bound_deg);
+                      digits + 1, c.error_bound_deg, c.unique == paper.unique ? " " : "!", digits, paper.error_bound_deg,
+                      digits + 1, c.error_bound_deg - paper.error_bound_deg);
         return std::string(buf);
       };
       std::printf("%-27s %4llu %4zu | %-28s | %-28s | %-28s | %-32s\n", row.label, static_cast<unsigned long long>(F),
