@@ -38,7 +38,7 @@ void add_best_command(CLI::App& app) {
     }
     std::string line;
     for (const auto& a : args) line += (line.empty() ? "" : " ") + a;
-    std::printf("%s %s, %u bits: %.6f degrees certified (%s)\n  select with: %s\n", c->spec.method.c_str(),
+    std::printf("%s %s, %u bits: certified bound %.6f degrees (%s)\n  select with: %s\n", c->spec.method.c_str(),
                 c->spec.base.c_str(), c->spec.bits, degrees(c->error_bound), c->table_free ? "table-free" : "table",
                 line.c_str());
   });
