@@ -12,6 +12,7 @@
 
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
+#include "normpack/research/criteria.hpp"
 #include "normpack/research/refine.hpp"
 #include "test_support.hpp"
 
@@ -306,6 +307,27 @@ TEST(Bounds, ADentAnywhereBreaksConvexity) {
     vertices[renumber[dent]] = 0.999 * vertices[renumber[dent]];
     EXPECT_FALSE(certify_mesh(vertices, renumbered).convex) << (ring_first ? "ring first" : "ring last");
   }
+}
+
+// One convexity test (src/geometry/convexity.hpp) serves the criteria and the
+// certificates: on every base, its level-3 subdivision and its d = 15
+// barycentric refinement they decide alike, the refinements that fold (the
+// tetrahedron's among them) included.
+TEST(Bounds, CriteriaAndCertificatesDecideConvexityAlike) {
+  int folded = 0;
+  for (const auto& entry : catalogue()) {
+    const Polyhedron p = make_polyhedron(entry.name);
+    EXPECT_EQ(certify_mesh(p.vertices, p.faces).convex, !find_concave_edge(p.vertices, p.faces)) << entry.name;
+    const SubdivisionMesh sub = subdivide(p, 3);
+    const bool sub_convex = certify_mesh(sub.vertices, sub.faces.back()).convex;
+    EXPECT_EQ(sub_convex, !find_concave_edge(sub.vertices, sub.faces.back())) << entry.name;
+    const Polyhedron bary = barycentric_mesh(p, 15);
+    const bool bary_convex = certify_barycentric(p, 15).convex;
+    EXPECT_EQ(bary_convex, !find_concave_edge(bary.vertices, bary.faces)) << entry.name;
+    EXPECT_EQ(bary_convex, certify_mesh(bary.vertices, bary.faces).convex) << entry.name;
+    folded += !sub_convex + !bary_convex;
+  }
+  EXPECT_GT(folded, 0) << "some refinement folds, so both answers are exercised";
 }
 
 TEST(Bounds, DegenerateArgumentsAreRejected) {
