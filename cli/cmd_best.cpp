@@ -35,13 +35,13 @@ void setup_best(CLI::App* cmd) {
     const auto args = codec_arguments(c->spec);
     if (json) {
       print_json({{"method", c->spec.method}, {"base", c->spec.base}, {"bits", c->spec.bits},
-                  {"eps_max_deg", degrees(c->eps_max_rad)}, {"table_free", c->table_free}, {"args", args}});
+                  {"eps_max_deg", degrees(c->error_bound)}, {"table_free", c->table_free}, {"args", args}});
       return;
     }
     std::string line;
     for (const auto& a : args) line += (line.empty() ? "" : " ") + a;
-    std::printf("%s %s, %u bits: %.6f degrees certified (%s)\n  select with: %s\n", c->spec.method.c_str(),
-                c->spec.base.c_str(), c->spec.bits, degrees(c->eps_max_rad), c->table_free ? "table-free" : "table",
+    std::printf("%s %s, %u bits: certified bound %.6f degrees (%s)\n  select with: %s\n", c->spec.method.c_str(),
+                c->spec.base.c_str(), c->spec.bits, degrees(c->error_bound), c->table_free ? "table-free" : "table",
                 line.c_str());
   });
 }

@@ -5,6 +5,7 @@
 
 #include "exit_codes.hpp"
 #include "json_output.hpp"
+#include "normpack/research/bounds.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/refine.hpp"
@@ -31,7 +32,7 @@ void setup_bound(CLI::App* cmd) {
     if (method == "subdivision") {
       const auto level = subdivision_level_for_bits(p.faces.size(), bits);
       if (!level) throw input_error("no subdivision level of " + base + " fits " + std::to_string(bits) + " bits");
-      bound = subdivision_bound(p, *level);
+      bound = subdivision_error_bound(p, *level);
       unique = codes = subdivision_vertex_count(p.faces.size(), *level);
       j["level"] = *level;
       // Checking convexity and acuteness needs the explicit mesh: done up to
@@ -70,7 +71,7 @@ void setup_bound(CLI::App* cmd) {
     std::printf("  codes used       %llu of %llu\n", static_cast<unsigned long long>(codes),
                 static_cast<unsigned long long>(std::uint64_t{1} << bits));
     std::printf("  unique normals   %llu\n", static_cast<unsigned long long>(unique));
-    std::printf("  eps_max          %.6f degrees (certified)\n", degrees(bound));
+    std::printf("  certified bound  %.6f degrees\n", degrees(bound));
     std::printf("  nearest encoder  %s\n", nearest ? "yes (refined faces acute, refinement convex)"
                                           : j.contains("nearest_checked") ? "not checked above 20 bits"
                                                                           : "not guaranteed (bound still holds)");

@@ -43,7 +43,7 @@ double floor_rad(unsigned bits) { return fejes_toth_bound(std::uint64_t{1} << bi
 
 struct Certified {
   CodecSpec spec;
-  double eps;
+  double error_bound;  // radians, certified
   bool table_free;
   std::uint32_t worst_face = Certificate::kNoFace;
 };
@@ -56,7 +56,7 @@ std::optional<Certified> certify(const CodecSpec& s) {
       // (tests/test_dense.cpp); computed here directly for the worst face.
       const Polyhedron base = make_polyhedron(s.base);
       const Certificate cert = certify_barycentric(base, *dense_frequency_for_bits(base.faces.size(), s.bits));
-      return Certified{s, cert.eps_max, true, cert.worst_face};
+      return Certified{s, cert.error_bound, true, cert.worst_face};
     }
     return Certified{s, c->error_bound(), s.method != "geodesic" && s.method != "subdivision" && s.method != "table"};
   } catch (const std::exception&) {
@@ -67,16 +67,16 @@ std::optional<Certified> certify(const CodecSpec& s) {
 std::string row(const FrontierEntry& e) {
   char buf[256];
   if (e.worst_face != Certificate::kNoFace)
-    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s, %u},", e.bits, e.method, e.base, e.eps_max_rad,
+    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s, %u},", e.bits, e.method, e.base, e.error_bound,
                   e.table_free ? "true" : "false", e.worst_face);
   else
-    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s},", e.bits, e.method, e.base, e.eps_max_rad,
+    std::snprintf(buf, sizeof buf, "{%u, \"%s\", \"%s\", %.17g, %s},", e.bits, e.method, e.base, e.error_bound,
                   e.table_free ? "true" : "false");
   return buf;
 }
 
 // Every candidate up to `full_to` bits; above it, the `keep` bases of each
-// method that did best (by eps * sqrt(codes)) at the previous budget, the
+// method that did best (by error_bound * sqrt(codes)) at the previous budget, the
 // stored tables, and the dense-barycentric bases named in `also` (bases with many faces fit only
 // large budgets, so the ranking at small ones would drop them).
 void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsigned reference_to,
@@ -113,24 +113,24 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
       if (s.method == "subdivision" && b > 24) continue;
       const auto c = certify(s);
       if (!c) continue;
-      next[s.method].push_back({c->eps * std::sqrt(std::ldexp(1.0, static_cast<int>(b))), s.base});
+      next[s.method].push_back({c->error_bound * std::sqrt(std::ldexp(1.0, static_cast<int>(b))), s.base});
       auto& slot = c->table_free ? best_free : best_table;
-      if (!slot || c->eps < slot->eps) slot = c;
+      if (!slot || c->error_bound < slot->error_bound) slot = c;
     }
     for (auto& [m, r] : next) ranking[m] = r;
     for (const auto& c : {best_free, best_table}) {
       if (!c) continue;
-      if (!c->table_free && best_free && best_free->eps <= c->eps) continue;
-      rows.push_back(row({b, c->spec.method.c_str(), c->spec.base.c_str(), c->eps, c->table_free, c->worst_face}));
+      if (!c->table_free && best_free && best_free->error_bound <= c->error_bound) continue;
+      rows.push_back(row({b, c->spec.method.c_str(), c->spec.base.c_str(), c->error_bound, c->table_free, c->worst_face}));
     }
     if (b <= reference_to)
       for (const char* m : kReferences)
         if (registered(m))
           if (const auto c = certify({m, "", b}))
-            refs.push_back(row({b, m, "", c->eps, true}));
+            refs.push_back(row({b, m, "", c->error_bound, true}));
     const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     std::fprintf(stderr, "%u bits: %zu candidates, %.1f s; best table-free %s %.6f deg\n", b, todo.size(), sec,
-                 best_free ? best_free->spec.base.c_str() : "-", best_free ? degrees(best_free->eps) : 0.0);
+                 best_free ? best_free->spec.base.c_str() : "-", best_free ? degrees(best_free->error_bound) : 0.0);
   }
   auto emit = [&](const std::string& path, const std::vector<std::string>& lines, const char* what) {
     std::ofstream o(path);
@@ -140,7 +140,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
     for (const std::string& a : also) o << " --also " << a;
     o << " --write " << write << "`: " << what
       << ".\n// Do not edit by hand; tests/test_frontier.cpp re-certifies these rows.\n"
-         "// {bits, method, base, eps_max_rad, table_free[, worst_face]},\n";
+         "// {bits, method, base, error_bound, table_free[, worst_face]},\n";
     for (const auto& l : lines) o << l << '\n';
   };
   if (write.empty()) {
@@ -163,7 +163,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
 // refinement stays convex. Deterministic for (n, bits, seed, steps).
 struct Found {
   std::vector<Vec3> points;
-  double eps;
+  double error_bound;  // radians, certified
   std::uint32_t d;
 };
 
@@ -179,7 +179,7 @@ Found search_base(std::size_t n, unsigned bits, std::uint64_t seed, unsigned ste
   auto score = [&](const std::vector<Vec3>& p) {
     try {
       const Certificate c = certify_barycentric(hull_polyhedron("search", p), *d);
-      return c.convex ? c.eps_max : 10.0;
+      return c.convex ? c.error_bound : 10.0;
     } catch (const std::exception&) {
       return 10.0;
     }
@@ -203,7 +203,7 @@ Found search_base(std::size_t n, unsigned bits, std::uint64_t seed, unsigned ste
 // ---- plot -----------------------------------------------------------------------
 
 struct Series {
-  std::vector<std::pair<unsigned, double>> points;  // (bits, eps / floor)
+  std::vector<std::pair<unsigned, double>> points;  // (bits, error bound / floor)
   unsigned char rgb[3];
 };
 
@@ -298,8 +298,8 @@ void setup_frontier(CLI::App* cmd) {
         const auto t0 = std::chrono::steady_clock::now();
         const Found f = search_base(n, search_bits, seed, steps);
         const double sec = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("n %zu  F %zu  d %u  bits %u  eps %.6f deg  (floor %.6f)  %.1f s\n", n, 2 * n - 4, f.d, search_bits,
-                    degrees(f.eps), degrees(floor_rad(search_bits)), sec);
+        std::printf("n %zu  F %zu  d %u  bits %u  certified bound %.6f deg  (floor %.6f)  %.1f s\n", n, 2 * n - 4,
+                    f.d, search_bits, degrees(f.error_bound), degrees(floor_rad(search_bits)), sec);
         std::fflush(stdout);
         if (save.empty()) continue;
         const std::string path = save + "/lattice-" + std::to_string(n) + "-" + std::to_string(search_bits) + ".txt";
@@ -312,7 +312,7 @@ void setup_frontier(CLI::App* cmd) {
           << "`:\n# optimize_covering (covering.hpp), then a hill climb on the certified bound of the refined "
              "lattice.\n";
         std::snprintf(line, sizeof line, "# refined bound at %u bits: %.6f degrees.\n# x y z, unit vectors.\n",
-                      search_bits, degrees(f.eps));
+                      search_bits, degrees(f.error_bound));
         o << line;
         for (const Vec3& p : f.points) {
           std::snprintf(line, sizeof line, "%.17f %.17f %.17f\n", p.x, p.y, p.z);
@@ -329,7 +329,7 @@ void setup_frontier(CLI::App* cmd) {
       return;
     }
     std::map<std::pair<unsigned, std::string>, double> ref;
-    for (const auto& e : frontier_reference()) ref[{e.bits, e.method}] = e.eps_max_rad;
+    for (const auto& e : frontier_reference()) ref[{e.bits, e.method}] = e.error_bound;
     nlohmann::json rows = nlohmann::json::array();
     Series free_s{{}, {30, 80, 220}}, table_s{{}, {20, 160, 60}}, floor_s{{}, {0, 0, 0}};
     Series ref_s[3] = {{{}, {220, 40, 40}}, {{}, {240, 150, 0}}, {{}, {140, 60, 170}}};
@@ -343,14 +343,14 @@ void setup_frontier(CLI::App* cmd) {
       nlohmann::json j{{"bits", b}, {"floor_deg", degrees(fl)}};
       auto describe = [](const std::optional<CodecChoice>& c) {
         return c ? nlohmann::json{{"method", c->spec.method}, {"base", c->spec.base},
-                                  {"eps_max_deg", degrees(c->eps_max_rad)}, {"table_free", c->table_free}}
+                                  {"eps_max_deg", degrees(c->error_bound)}, {"table_free", c->table_free}}
                  : nlohmann::json(nullptr);
       };
       j["table_free"] = describe(f);
       j["table"] = describe(t);
       floor_s.points.push_back({b, 1.0});
-      if (f) free_s.points.push_back({b, f->eps_max_rad / fl});
-      if (t) table_s.points.push_back({b, t->eps_max_rad / fl});
+      if (f) free_s.points.push_back({b, f->error_bound / fl});
+      if (t) table_s.points.push_back({b, t->error_bound / fl});
       double refv[3];
       for (int k = 0; k < 3; ++k) {
         const auto it = ref.find({b, kReferences[k]});
@@ -369,8 +369,8 @@ void setup_frontier(CLI::App* cmd) {
         else std::snprintf(s, sizeof s, "%10.6f", degrees(v));
         return std::string(s);
       };
-      std::printf("%4u  %-44s %s  %-34s %s  %s  %s %s %s\n", b, cell(f).c_str(), num(f ? f->eps_max_rad : NAN).c_str(),
-                  cell(t).c_str(), num(t ? t->eps_max_rad : NAN).c_str(), num(fl).c_str(), num(refv[0]).c_str(),
+      std::printf("%4u  %-44s %s  %-34s %s  %s  %s %s %s\n", b, cell(f).c_str(), num(f ? f->error_bound : NAN).c_str(),
+                  cell(t).c_str(), num(t ? t->error_bound : NAN).c_str(), num(fl).c_str(), num(refv[0]).c_str(),
                   num(refv[1]).c_str(), num(refv[2]).c_str());
     }
     if (json) print_json(rows);

@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 
 #include "json_output.hpp"
+#include "normpack/research/bounds.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/criteria.hpp"
 
@@ -15,12 +16,12 @@ void setup_polyhedra(CLI::App* cmd) {
   cmd->callback([] {
     nlohmann::json rows = nlohmann::json::array();
     if (!json)
-      std::printf("%-30s %-12s %5s %5s %10s %9s  %s\n", "name", "family", "F", "V", "eps_max", "sph.angle",
+      std::printf("%-30s %-12s %5s %5s %10s %9s  %s\n", "name", "family", "F", "V", "bound", "sph.angle",
                   "criteria (1 convex, 2 acute, 3 F<=256, 4 convex refined, 5 refined acute)");
     for (const auto& entry : catalogue()) {
       const Polyhedron p = make_polyhedron(entry.name);
       const CriteriaReport report = check_criteria(p);
-      const double bound = degrees(bound_radians(p));
+      const double bound = degrees(error_bound(p));
       if (json) {
         nlohmann::json criteria = nlohmann::json::object();
         for (const auto& v : report.verdicts)

@@ -15,7 +15,7 @@ namespace {
 
 struct PaperCell {
   std::uint64_t unique;
-  double eps_max_deg;
+  double error_bound_deg;
 };
 
 struct PaperRow {
@@ -53,9 +53,9 @@ bool in_catalogue(const char* name) {
   return false;
 }
 
-nlohmann::json cell(std::uint64_t unique, double eps_deg, const PaperCell& paper) {
-  return {{"unique", unique}, {"eps_max_deg", eps_deg}, {"paper_unique", paper.unique},
-          {"paper_eps_max_deg", paper.eps_max_deg}};
+nlohmann::json cell(std::uint64_t unique, double error_bound_deg, const PaperCell& paper) {
+  return {{"unique", unique}, {"eps_max_deg", error_bound_deg}, {"paper_unique", paper.unique},
+          {"paper_eps_max_deg", paper.error_bound_deg}};
 }
 
 }  // namespace
@@ -66,8 +66,8 @@ void setup_table1(CLI::App* cmd) {
   cmd->callback([] {
     nlohmann::json rows = nlohmann::json::array();
     if (!json) {
-      std::printf("Griffith et al. 2007, Table 1: unique normals N and certified eps_max (degrees).\n");
-      std::printf("Each cell: normpack's value, then [paper's value, difference of eps_max].\n\n");
+      std::printf("Griffith et al. 2007, Table 1: unique normals N and certified bound (degrees).\n");
+      std::printf("Each cell: normpack's value, then [paper's value, difference of the bounds].\n\n");
       std::printf("%-27s %4s %4s | %-28s | %-28s | %-28s | %-32s\n", "polyhedron", "F", "V", "subdivision 12-bit",
                   "subdivision 16-bit", "barycentric 16-bit", "barycentric 24-bit");
     }
@@ -78,31 +78,31 @@ void setup_table1(CLI::App* cmd) {
       }
       const Polyhedron p = make_polyhedron(row.base);
       const std::uint64_t F = p.faces.size();
-      struct Computed { std::uint64_t unique; double eps_deg; };
+      struct Computed { std::uint64_t unique; double error_bound_deg; };
       auto sub = [&](unsigned bits) {
         const int level = *subdivision_level_for_bits(F, bits);
-        return Computed{subdivision_vertex_count(F, level), degrees(subdivision_bound(p, level))};
+        return Computed{subdivision_vertex_count(F, level), degrees(subdivision_error_bound(p, level))};
       };
       auto bary = [&](unsigned bits) {
         const auto layout = *barycentric_layout_for_bits(F, bits);
-        return Computed{barycentric_vertex_count(F, layout.d), degrees(certify_barycentric(p, layout.d).eps_max)};
+        return Computed{barycentric_vertex_count(F, layout.d), degrees(certify_barycentric(p, layout.d).error_bound)};
       };
       const Computed s12 = sub(12), s16 = sub(16), b16 = bary(16), b24 = bary(24);
       if (json) {
         rows.push_back({{"polyhedron", row.base}, {"label", row.label}, {"F", F}, {"V", p.vertices.size()},
-                        {"sub12", cell(s12.unique, s12.eps_deg, row.sub12)},
-                        {"sub16", cell(s16.unique, s16.eps_deg, row.sub16)},
-                        {"bary16", cell(b16.unique, b16.eps_deg, row.bary16)},
-                        {"bary24", cell(b24.unique, b24.eps_deg, row.bary24)}});
+                        {"sub12", cell(s12.unique, s12.error_bound_deg, row.sub12)},
+                        {"sub16", cell(s16.unique, s16.error_bound_deg, row.sub16)},
+                        {"bary16", cell(b16.unique, b16.error_bound_deg, row.bary16)},
+                        {"bary24", cell(b24.unique, b24.error_bound_deg, row.bary24)}});
         continue;
       }
       // The paper prints three significant digits; show ours with one more.
       auto text = [](const Computed& c, const PaperCell& paper) {
-        const int digits = paper.eps_max_deg >= 1 ? 2 : paper.eps_max_deg >= 0.1 ? 3 : 4;
+        const int digits = paper.error_bound_deg >= 1 ? 2 : paper.error_bound_deg >= 0.1 ? 3 : 4;
         char buf[96];
         std::snprintf(buf, sizeof buf, "%7llu %.*f%s[%.*f %+.*f]", static_cast<unsigned long long>(c.unique),
-                      digits + 1, c.eps_deg, c.unique == paper.unique ? " " : "!", digits, paper.eps_max_deg,
-                      digits + 1, c.eps_deg - paper.eps_max_deg);
+                      digits + 1, c.error_bound_deg, c.unique == paper.unique ? " " : "!", digits, paper.error_bound_deg,
+                      digits + 1, c.error_bound_deg - paper.error_bound_deg);
         return std::string(buf);
       };
       std::printf("%-27s %4llu %4zu | %-28s | %-28s | %-28s | %-32s\n", row.label, static_cast<unsigned long long>(F),

@@ -25,7 +25,7 @@ namespace {
 // The order is that of `normpack --help`.
 constexpr Subcommand kSubcommands[] = {
     {"polyhedra", "List the base polyhedra: faces, vertices, bound, the paper's criteria", setup_polyhedra},
-    {"bound", "Certified maximum error of a base polyhedron, method and bit budget", setup_bound},
+    {"bound", "Certified bound of a base polyhedron, method and bit budget", setup_bound},
     {"table1", "Recompute the paper's Table 1 (base polyhedra) beside its figures", setup_table1},
     {"encode",
      "Compress a mesh's normals (.ply .off .obj) or raw normals (.f32) into an .npk file; "
@@ -43,7 +43,7 @@ constexpr Subcommand kSubcommands[] = {
      setup_covering},
     {"methods", "List the codec methods (for --method)", setup_methods},
     {"table3", "Recompute the paper's Table 3 (other methods) and measure each method's own encoder", setup_table3},
-    {"best", "The codec with the smallest certified maximum error at a bit budget", setup_best},
+    {"best", "The codec with the smallest certified bound at a bit budget", setup_best},
     {"frontier",
      "For every bit budget: normpack's best certified bound (table-free and table), Fejes Toth's floor, and the "
      "bounds of spherical Fibonacci, precise octahedral and octahedral codes",

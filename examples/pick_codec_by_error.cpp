@@ -29,7 +29,7 @@ bool pick(double target_deg, bool table_free) {
   // does not.
   const auto fewer = normpack::best_codec(choice->spec.bits - 1, table_free);
   return normpack::degrees(codec->error_bound()) <= target_deg &&
-         (!fewer || normpack::degrees(fewer->eps_max_rad) > target_deg);
+         (!fewer || normpack::degrees(fewer->error_bound) > target_deg);
 }
 
 }  // namespace

@@ -10,43 +10,15 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "geometry/convexity.hpp"
 #include "normpack/research/refine.hpp"
 
 namespace normpack {
-
-double sin2_circumradius(Vec3 a, Vec3 b, Vec3 c) {
-  const Vec3 ab = b - a, bc = c - b, ca = a - c;
-  const double area2 = dot(cross(ab, -ca), cross(ab, -ca));  // (2 area)^2
-  return dot(ab, ab) * dot(bc, bc) * dot(ca, ca) / (4 * area2);
-}
-
-double certified_radius(double computed) {
-  // Rounding of the computation itself: about 1e-15 relative. Vertices are
-  // unit only to about 2e-16, which tilts a face's plane by about 2e-16 over
-  // its size: an absolute error near 4e-16 / R, which dominates for the tiny
-  // faces of 32-bit budgets (6e-12 rad at R = 1.7e-5, measured in 50-digit
-  // arithmetic). Both are covered with a factor of two or more.
-  if (!(computed > 0)) return computed;
-  return computed * (1 + 1e-12) + 1e-15 + 1e-15 / computed;
-}
-
-double certified_angle_from_sin2(double s2) {
-  return certified_radius(std::asin(std::min(1.0, std::sqrt(s2))));
-}
 
 namespace {
 
 bool acute(Vec3 a, Vec3 b, Vec3 c) {
   return dot(b - a, c - a) > 0 && dot(c - b, a - b) > 0 && dot(a - c, b - c) > 0;
-}
-
-// True when `far` lies on or below the plane of the counter-clockwise
-// triangle abc (seen from outside); the tolerance scales with the squared
-// distance, the size of a genuine fold.
-bool below(Vec3 a, Vec3 b, Vec3 c, Vec3 far) {
-  const Vec3 n = cross(b - a, c - a);
-  const Vec3 d = far - a;
-  return dot(n, d) <= 1e-12 * norm(n) * dot(d, d);
 }
 
 struct Partial {
@@ -69,7 +41,7 @@ struct Partial {
 
 Certificate finish(const Partial& p) {
   Certificate c;
-  c.eps_max = certified_angle_from_sin2(p.s2);
+  c.error_bound = certified_angle_from_sin2(p.s2);
   c.all_acute = p.acute;
   c.convex = p.convex;
   c.faces = p.faces;
@@ -133,8 +105,8 @@ Certificate certify_mesh(const std::vector<Vec3>& vertices, const std::vector<Tr
         const Triangle& t = faces[copies[j].face];
         const Vec3 far_t = vertices[t[(copies[j].corner + 2) % 3]];
         const Vec3 far_s = vertices[s[(copies[i].corner + 2) % 3]];
-        if (!below(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
-            !below(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s))
+        if (!on_or_below_plane(vertices[s[0]], vertices[s[1]], vertices[s[2]], far_t) ||
+            !on_or_below_plane(vertices[t[0]], vertices[t[1]], vertices[t[2]], far_s))
           total.convex = false;
         copies[j].upper = UINT32_MAX;  // paired
       }
@@ -193,14 +165,11 @@ Partial certify_lattice_faces(const std::vector<CanonicalFace>& faces, std::span
                 acute_all = acute_all && acute(ua, ub, uc);
                 // The upper triangle's three neighbours are lower triangles
                 // with far vertices (i, j), (i+2, j) and (i, j+2). One plane
-                // (outward normal n) serves all three: `below` of each.
-                const Vec3 n = ccw ? cross(uc - ua, ub - ua) : cross(ub - ua, uc - ua);
-                const double tol = 1e-12 * norm(n);
+                // (outward normal n) serves all three.
+                const OutwardPlane plane(ua, ccw ? cross(uc - ua, ub - ua) : cross(ub - ua, uc - ua));
                 const Vec3 fars[3] = {c, r2[j], r0[j + 2]};
-                for (const Vec3& far : fars) {
-                  const Vec3 dv = far - ua;
-                  if (!(dot(n, dv) <= tol * dot(dv, dv))) convex_all = false;
-                }
+                for (const Vec3& far : fars)
+                  if (!plane.has_on_or_below(far)) convex_all = false;
               }
             }
             part.faces += 2 * static_cast<std::uint64_t>(d - i) - 1;
@@ -263,9 +232,9 @@ Certificate certify_barycentric(const Polyhedron& base, std::uint32_t d) {
       const Vec3 far_g = point(g, edge.first, d - t - 1, edge.second, t, 1);
       // Orient f's boundary triangle counter-clockwise seen from outside.
       const bool ccw = triple(a, b, far_f) > 0;
-      if (!(ccw ? below(a, b, far_f, far_g) : below(a, far_f, b, far_g))) total.convex = false;
+      if (!(ccw ? on_or_below_plane(a, b, far_f, far_g) : on_or_below_plane(a, far_f, b, far_g))) total.convex = false;
       const bool ccw_g = triple(a, b, far_g) > 0;
-      if (!(ccw_g ? below(a, b, far_g, far_f) : below(a, far_g, b, far_f))) total.convex = false;
+      if (!(ccw_g ? on_or_below_plane(a, b, far_g, far_f) : on_or_below_plane(a, far_g, b, far_f))) total.convex = false;
     }
   }
   return finish(total);

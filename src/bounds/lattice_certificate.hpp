@@ -1,5 +1,7 @@
 // A certificate of any point set in the dense numbering of a lattice
-// (dense_lattice.hpp): the refined polyhedron whose faces are the F d^2
+// (a DenseLattice, codecs/own/dense_lattice.hpp; any type with its d(),
+// faces(), code_of and representations, so that this layer needs nothing from
+// the codecs above it): the refined polyhedron whose faces are the F d^2
 // lattice triangles, with each lattice point at the direction `point(code)`
 // gives (a table of warped or relaxed points, say). Visits every triangle
 // (bound, acuteness) and every lattice edge, inside faces and across base
@@ -13,14 +15,20 @@
 #include <tbb/parallel_reduce.h>
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
 
-#include "codecs/own/dense_lattice.hpp"
+#include "geometry/convexity.hpp"
 #include "normpack/research/certificate.hpp"
 
 namespace normpack {
 
-template <class PointOfCode>
-Certificate certify_lattice(const DenseLattice& lattice, PointOfCode&& point) {
+template <class Lattice, class PointOfCode>
+Certificate certify_lattice(const Lattice& lattice, PointOfCode&& point) {
+  // A lattice point's weights (i, j, k), i + j + k = d: DenseLattice's LatticeWeights.
+  using LatticeWeights = std::array<std::int64_t, 3>;
   struct Part {
     double s2 = 0;
     bool acute = true, convex = true;
@@ -60,10 +68,10 @@ Certificate certify_lattice(const DenseLattice& lattice, PointOfCode&& point) {
     ++p.faces;
     Vec3 n = cross(v[1] - v[0], v[2] - v[0]);
     if (dot(n, v[0] + v[1] + v[2]) < 0) n = -n;
+    const OutwardPlane plane(v[0], n);
     for (int e = 0; e < 3; ++e) {
       const Vec3 far = far_across(f, w[(e + 1) % 3], w[(e + 2) % 3], w[e]);
-      const Vec3 dv = far - v[0];
-      if (!(dot(n, dv) <= 1e-12 * norm(n) * dot(dv, dv)) || dot(far, far) == 0) p.convex = false;
+      if (!plane.has_on_or_below(far) || dot(far, far) == 0) p.convex = false;
     }
   };
   Part total = tbb::parallel_reduce(
@@ -92,7 +100,7 @@ Certificate certify_lattice(const DenseLattice& lattice, PointOfCode&& point) {
         return x;
       });
   Certificate c;
-  c.eps_max = certified_angle_from_sin2(total.s2);
+  c.error_bound = certified_angle_from_sin2(total.s2);
   c.all_acute = total.acute;
   c.convex = total.convex;
   c.faces = total.faces;

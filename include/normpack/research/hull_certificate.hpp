@@ -26,9 +26,9 @@ struct HullCertificate {
                                     // leave a point within its tolerance of a facet out)
   // True when the origin is strictly inside the hull (every facet plane
   // passes on the far side of it). When false, some direction has no hull
-  // facet in front of it and the bound is meaningless: eps_max is then pi.
+  // facet in front of it and the bound is meaningless: error_bound is then pi.
   bool origin_inside = true;
-  double eps_max = 0;  // radians, Theorem 1 over all facets, rounded up by 1e-12 relative
+  double error_bound = 0;  // radians, Theorem 1 over all facets, rounded up by 1e-12 relative
 };
 
 // Largest budget certify_codec accepts: 2^24 directions take Qhull about
@@ -43,5 +43,17 @@ HullCertificate certify_codec(const Codec& codec);
 
 // The same for an explicit set of unit directions (duplicates merged first).
 HullCertificate certify_directions(std::vector<Vec3> directions);
+
+// Theorem 1 over a triangulated hull: `facets` are the triangles of
+// convex_hull(points, HullFacets::triangulated) (hull.hpp). The certified
+// largest circumradius of the facets (degenerate slivers of Qhull's
+// triangulation skipped), and whether the origin lies strictly inside (every
+// facet plane on the far side of it; the bound means nothing otherwise).
+// O(facets); parallel.
+struct HullFacetBound {
+  double error_bound = 0;  // radians, certified
+  bool origin_inside = true;
+};
+HullFacetBound hull_facet_bound(const std::vector<Vec3>& points, const std::vector<std::vector<std::uint32_t>>& facets);
 
 }  // namespace normpack
