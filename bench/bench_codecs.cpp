@@ -32,7 +32,7 @@
 #include <vector>
 
 #include "codecs/common/nearest_grid.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/targets.hpp"
 #include "normpack/codec.hpp"
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER

@@ -14,7 +14,7 @@
 #include <random>
 #include <string>
 
-#include "kernels/paper_simd.hpp"
+#include "kernels/targets.hpp"
 #include "command.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"

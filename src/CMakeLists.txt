@@ -28,8 +28,11 @@ target_compile_options(normpack PRIVATE -ffp-contract=off)
 # only AVX-512 and the baseline, since instrumenting every target's copy of
 # the kernels is most of its build time; the Release stage tests them all.
 set(NORMPACK_SIMD_DISABLED_TARGETS "" CACHE STRING "Highway targets not to compile into the SIMD kernels")
+# Every src/kernels/*.cpp is compiled once per target (foreach_target.h),
+# targets.cpp too, so that the targets it reports are the kernels' own.
 if(NORMPACK_SIMD_DISABLED_TARGETS)
-  set_source_files_properties(kernels/paper_simd.cpp kernels/octahedral_simd.cpp PROPERTIES
+  file(GLOB kernel_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.cpp)
+  set_source_files_properties(${kernel_sources} PROPERTIES
     COMPILE_DEFINITIONS "HWY_DISABLED_TARGETS=(${NORMPACK_SIMD_DISABLED_TARGETS})")
 endif()
 # OBJ input (src/mesh/obj_reader.cpp); the float64 build, for exact coordinates.

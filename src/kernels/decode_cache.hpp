@@ -2,13 +2,11 @@
 // codecs (barycentric, dense-barycentric) and the octahedral ones (whose
 // kernel normalises in double) at small budgets, where one
 // lookup in a table of at most 2^16 entries (786 KB) is faster than the
-// float arithmetic of decode_valid: on Zen 3 (AVX2), whose kernels fetch
-// each lane's face corners as rows, the barycentric decode at 16 bits went
-// from 0.66x to about meshoptimizer's speed, and the dense-barycentric
-// decode, whose codes also take divisions and a rank, from 0.3x
-// (docs/performance.md has the measurements). The table is made by the
+// float arithmetic of decode_valid, much faster for the dense-barycentric
+// decode, whose codes also take divisions and a rank (docs/performance.md
+// has the measurements). The table is made by the
 // codec's own batch decode, so its floats are decode_valid's bit for bit
-// (tests/test_simd.cpp compares every target's kernel with the reference,
+// (tests/kernels/test_simd_lattice.cpp compares every target's kernel with the reference,
 // and every code through the table), and the codes themselves still need no
 // table: this is a cache, built once per codec, on the first batch large
 // enough to pay for it, and freed with the codec.
@@ -21,7 +19,7 @@
 #include <numeric>
 #include <vector>
 
-#include "kernels/paper_simd.hpp"
+#include "kernels/lookup_decode.hpp"
 
 namespace normpack {
 

@@ -1,4 +1,4 @@
-// The per-base data the barycentric SIMD kernels read (paper_simd.hpp,
+// The per-base data the barycentric SIMD kernels read (kernels/barycentric_tables.hpp,
 // BarycentricTables), built once from a codec's FIND_FACE grid, canonical
 // faces and weight vectors. Shared by the barycentric codec and the
 // dense-barycentric one, whose encoders make the same decisions on the same
@@ -13,7 +13,7 @@
 #include <vector>
 
 #include "codecs/common/find_face.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/barycentric_tables.hpp"
 #include "util/huge_page_allocator.hpp"
 #include "normpack/research/refine.hpp"
 
@@ -63,7 +63,7 @@ class BarycentricKernelData {
       for (const Vec3& v : weights[f]) weight_table_.insert(weight_table_.end(), {v.x, v.y, v.z});
       for (const Vec3& v : faces[f].v) corner_table_.insert(corner_table_.end(), {v.x, v.y, v.z});
     }
-    // The float filter's tables and error constants (paper_simd.cpp).
+    // The float filter's tables and error constants (kernels/barycentric_encode.cpp).
     // It tests faces with their weight vectors, so it runs only where they
     // are the locator's edge planes (any consistently oriented base).
     const std::uint32_t stride = std::max<std::uint32_t>(64, F);
@@ -126,7 +126,7 @@ class BarycentricKernelData {
     }
     tables_.first_face_in_word = first_in_word;
     tables_.weight_norm_max = static_cast<float>(weight_norm);
-    // The encoder's sines |n x p| / |p| (paper_simd.cpp, pass 3). A float
+    // The encoder's sines |n x p| / |p| (kernels/barycentric_encode.cpp, pass 3). A float
     // lattice point p = q0 v0 + q1 v1 + q2 v2 is off by 4u d sqrt(3) at
     // most (vertex, product and two sums, u each per component), and has
     // length at least d h, h the plane distance: e = 4 sqrt(3) u / h
@@ -142,7 +142,7 @@ class BarycentricKernelData {
     const double e_u = 4.0001 * std::sqrt(3.0) / plane_distance_;
     tables_.sine_delta_u = static_cast<float>(18 + e_u);
     tables_.sine_rel_u = static_cast<float>(3 * (e_u + 4) + 1);
-    // The filter orders candidates by sine (paper_simd.cpp, pass 3), which
+    // The filter orders candidates by sine (kernels/barycentric_encode.cpp, pass 3), which
     // orders them as the reference's chords do only while the nearest is
     // within 90 degrees of the input: so it runs only where every candidate
     // is within 80 (coarse lattices on large faces, such as d below 13 on

@@ -12,7 +12,7 @@
 // (about 1e-16), so a direction is always listed in the cell its computed
 // coordinates fall into.
 //
-// CubeGrid::cell is the reference for the SIMD kernels (paper_simd.cpp), which
+// CubeGrid::cell is the reference for the SIMD kernels (kernels/nearest_vertex_encode.cpp, barycentric_encode.cpp), which
 // repeat its operations in the same order: every target finds the same cell.
 #pragma once
 

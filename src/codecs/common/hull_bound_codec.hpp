@@ -12,7 +12,7 @@
 // Batch decode: up to kMaxTableBits, the first batch of kTableBatch codes or
 // more builds a table of every code's decode_valid() (under 1 MB,
 // milliseconds; NaN for codes that are not valid), and batches then run the
-// lookup kernel of the table-index codecs (paper_simd.hpp): the same floats,
+// lookup kernel of the table-index codecs (kernels/lookup_decode.hpp): the same floats,
 // at the speed of one lookup instead of each method's trigonometry. Codes
 // whose entry is NaN go to the scalar path, which reports them.
 #pragma once
@@ -23,7 +23,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kernels/paper_simd.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/research/hull_certificate.hpp"
 #include "util/once_isolated.hpp"

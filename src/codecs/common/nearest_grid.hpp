@@ -15,7 +15,7 @@
 // comparison. So nearest() is the argmin of the computed squared chord over
 // all vertices (the first listed, on an exact tie).
 //
-// The SIMD kernel (paper_simd.cpp, subdivision_encode) decides in float and
+// The SIMD kernel (kernels/nearest_vertex_encode.cpp, subdivision_encode) decides in float and
 // hands every lane whose decision its rounding could have changed to the
 // reference, so its batches give nearest()'s codes. Where every list has at
 // most 4 candidates (16 bits and below, about), the lists are also laid out
@@ -34,7 +34,8 @@
 #include <vector>
 
 #include "codecs/common/find_face.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/block_loops.hpp"
+#include "kernels/nearest_vertex_encode.hpp"
 #include "util/huge_page_allocator.hpp"
 #include "normpack/vec3.hpp"
 
@@ -107,7 +108,7 @@ class NearestVertexGrid {
   mutable CubeGrid grid_{1};  // sized by build()
   mutable std::once_flag built_;
   mutable CellLists lists_;
-  mutable HugePageVector<float> slots_;  // the slot layout (paper_simd.hpp), or empty
+  mutable HugePageVector<float> slots_;  // the slot layout (kernels/nearest_vertex_encode.hpp), or empty
 };
 
 // The slack of the lattice codecs' labelled grids (barycentric and

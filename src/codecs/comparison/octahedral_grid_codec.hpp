@@ -1,6 +1,6 @@
 // What the two octahedral methods share (octahedral_codec.cpp,
 // octahedral_precise_codec.cpp): the grid, its validity and directions
-// (octahedral_map.hpp), and the SIMD batch paths (octahedral_simd.hpp),
+// (octahedral_map.hpp), and the SIMD batch paths (kernels/octahedral_encode_decode.hpp),
 // which give each method's scalar reference's codes and floats bit for bit.
 // Decoding computes every code's direction directly above 16 bits, and
 // through a cache of every code's decode at 16 bits and below.
@@ -12,8 +12,8 @@
 #include "kernels/decode_cache.hpp"
 #include "codecs/common/hull_bound_codec.hpp"
 #include "codecs/comparison/octahedral_map.hpp"
-#include "kernels/octahedral_simd.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/block_loops.hpp"
+#include "kernels/octahedral_encode_decode.hpp"
 
 namespace normpack {
 

@@ -28,7 +28,10 @@
 #include "kernels/decode_cache.hpp"
 #include "codecs/own/dense_lattice.hpp"
 #include "codecs/common/nearest_grid.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/barycentric_encode.hpp"
+#include "kernels/block_loops.hpp"
+#include "kernels/lattice_decode.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "util/huge_page_allocator.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
@@ -84,7 +87,7 @@ class DenseBarycentricCodec final : public Codec {
   double float_allowance() const override { return float_allowance_; }
 
   // The float decode the SIMD kernel repeats lane by lane (records and
-  // weights: paper_simd.hpp, DenseTables), in the barycentric codec's float
+  // weights: kernels/lattice_decode.hpp, DenseTables), in the barycentric codec's float
   // arithmetic, and so within the same allowance of direction(code):
   // kFloatAllowance + 4.001 u / h, h the least distance of a face plane (or,
   // for edge and vertex points, of an edge chord, which is farther) from the
@@ -258,7 +261,7 @@ class DenseBarycentricCodec final : public Codec {
     float_allowance_ = simd::float_lattice_allowance(least_plane_distance(faces));
     // The kernel's float divisions need quotients (faces, edges) below 2^21;
     // with codes below 2^24, ranks below 2^21 unrank exactly, else (wide)
-    // below 2^29 (paper_simd.cpp, DivideSmall and UnrankInterior).
+    // below 2^29 (kernels/lattice_decode.cpp, DivideSmall and UnrankInterior).
     const bool narrow = lattice_.codes() < (std::uint64_t{1} << 24) && t.interior <= (1u << 21);
     t.wide = !narrow && lattice_.codes() <= UINT32_MAX && t.interior <= (1u << 29);
     t.kernel = (narrow || t.wide) && t.d >= 3 && t.faces < (1u << 21) && t.edges < (1u << 21);

@@ -107,7 +107,7 @@ class DenseLattice {
   // integer weights: the canonical face with (d - j - k, j, k) for a point
   // inside it, (p, q, q) with (d - t, t, 0) for point t of edge (p, q), and
   // (v, v, v) with (d, 0, 0) for base vertex v. direction() is that weighted
-  // sum, normalised; the float decode (paper_simd.hpp, DenseTables) reads
+  // sum, normalised; the float decode (kernels/lattice_decode.hpp, DenseTables) reads
   // the same records.
   struct Record {
     std::uint32_t index;

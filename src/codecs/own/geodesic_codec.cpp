@@ -22,7 +22,7 @@
 #include "codecs/factories.hpp"
 #include "bounds/lattice_certificate.hpp"
 #include "codecs/common/nearest_grid.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/dense.hpp"
 #include "util/once_isolated.hpp"
@@ -59,7 +59,7 @@ class GeodesicCodec final : public Codec {
   bool is_valid(std::uint32_t code) const override { return code < unique_normals(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
 
-  // The scalar reference of the SIMD kernel (paper_simd.cpp).
+  // The scalar reference of the SIMD kernel (kernels/lookup_decode.cpp).
   std::uint32_t encode_unit(Vec3 n) const override { return nearest_.nearest(n); }
 
  protected:

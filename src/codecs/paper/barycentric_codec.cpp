@@ -25,7 +25,7 @@
 //   and where Theorem 3 holds, by the nearest grid of every lattice point
 //   (nearest_grid.hpp), which returns the same codes (see kLatticeTieSlack).
 // encode_unit and direction are the scalar references of the SIMD kernels
-// (paper_simd.cpp), which repeat their operations in the same order.
+// (kernels/barycentric_encode.cpp, lattice_decode.cpp), which repeat their operations in the same order.
 #include <algorithm>
 #include <cmath>
 #include <cstring>
@@ -40,7 +40,10 @@
 #include "codecs/factories.hpp"
 #include "codecs/common/find_face.hpp"
 #include "codecs/common/nearest_grid.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/barycentric_encode.hpp"
+#include "kernels/block_loops.hpp"
+#include "kernels/lattice_decode.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
 #include "normpack/research/refine.hpp"

@@ -27,7 +27,7 @@
 #include "codecs/factories.hpp"
 #include "codecs/common/find_face.hpp"
 #include "codecs/common/nearest_grid.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
 #include "normpack/research/refine.hpp"
@@ -125,7 +125,7 @@ class SubdivisionCodec final : public Codec {
   bool is_valid(std::uint32_t code) const override { return code < mesh_.vertices.size(); }
   Vec3 direction(std::uint32_t code) const override { return mesh_.vertices[code]; }
 
-  // The scalar reference of the SIMD kernel (paper_simd.cpp).
+  // The scalar reference of the SIMD kernel (kernels/lookup_decode.cpp).
   std::uint32_t encode_unit(Vec3 n) const override { return nearest_.nearest(n); }
 
  protected:

@@ -1,11 +1,11 @@
-// SIMD batch kernels of the two octahedral methods (octahedral_codec.cpp,
-// octahedral_precise_codec.cpp; the grid and code layout in
-// octahedral_map.hpp), compiled for every Highway target and chosen at run
-// time, on the contract of paper_simd.hpp: lane by lane the scalar
+// The octahedral encode and decode of the two octahedral methods
+// (codecs/comparison/octahedral_codec.cpp, octahedral_precise_codec.cpp;
+// the grid and code layout in octahedral_map.hpp), compiled for every
+// Highway target and chosen at run time, on the contract of block_loops.hpp: lane by lane the scalar
 // reference's result (codes and decoded floats bit for bit, on every
 // target), what a kernel cannot decide listed in `deferred` (ascending) for
 // the caller to run through the reference.
-// - Encode: a float filter (its primitives in kernel_primitives-inl.h). The grid coordinates
+// - Encode: a float filter (its primitives in simd_primitives-inl.h). The grid coordinates
 //   s * fx, s * fy are computed in float within 6.01 u s of their exact
 //   values; a lane is kept where that cannot move the reference's rounding
 //   (plain) or floor (precise), and, for precise, where the float chords

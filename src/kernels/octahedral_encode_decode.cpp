@@ -1,15 +1,26 @@
-// SIMD batch kernels of the octahedral methods (octahedral_simd.hpp for the
-// contract). Highway compiles this file once per target (foreach_target.h)
-// and HWY_DYNAMIC_DISPATCH picks the best the CPU runs.
+// The octahedral encode and decode (octahedral_encode_decode.hpp for the
+// contract), compiled once per target (foreach_target.h) and dispatched to
+// the best the CPU runs.
+//
+// Scalar references (codecs/comparison/): encode, octahedral::project
+// (octahedral_map.hpp) of the unit_direction, then OctahedralCodec::encode_unit
+// (octahedral_codec.cpp: each coordinate rounded, OctahedralCodec::snorm) or
+// OctahedralPreciseCodec::encode_unit (octahedral_precise_codec.cpp: the
+// nearest of the four grid points around it); decode, Grid::is_valid and
+// Grid::direction (octahedral_map.hpp), then to_float3.
+//
+// Kernels, after FoldGrid (Grid::direction's fold, shared): the encoders'
+// float filter, their double kernel (the reference's operations in its
+// order) for what the filter defers, and the decode.
 #undef HWY_TARGET_INCLUDE
-#define HWY_TARGET_INCLUDE "kernels/octahedral_simd.cpp"
+#define HWY_TARGET_INCLUDE "kernels/octahedral_encode_decode.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
 #include <hwy/highway.h>
 
-#include "kernels/octahedral_simd.hpp"
-#include "kernels/paper_simd.hpp"
-// Per target, like this file: what the kernel files share.
-#include "kernels/kernel_primitives-inl.h"
+#include "kernels/block_loops.hpp"
+#include "kernels/octahedral_encode_decode.hpp"
+// Per target, like this file: what the kernel families share.
+#include "kernels/simd_primitives-inl.h"
 
 HWY_BEFORE_NAMESPACE();
 namespace normpack::simd {
