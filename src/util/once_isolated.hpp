@@ -14,7 +14,7 @@ namespace normpack {
 // of the caller's own parallel loop (a batch of encodes on shared codecs);
 // if that task needs the same flag, the thread waits on the call_once it is
 // already inside, forever. Isolated, it takes only f's own tasks (oneTBB,
-// "work isolation"). tests/test_simd.cpp has the case that hung.
+// "work isolation"). tests/kernels/test_simd_targets.cpp has the case that hung.
 template <class F>
 void call_once_isolated(std::once_flag& flag, F&& f) {
   std::call_once(flag, [&] { tbb::this_task_arena::isolate([&] { std::forward<F>(f)(); }); });

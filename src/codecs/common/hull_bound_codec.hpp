@@ -62,7 +62,7 @@ class HullBoundCodec : public Codec {
                           // the codes past the table and, on AVX-512 and in AVX2's
                           // streaming loop, every lane of a vector holding one, which
                           // can hold a hole too: listing that lane twice counted it
-                          // twice as invalid (tests/test_simd.cpp, Streaming).
+                          // twice as invalid (tests/kernels/test_simd_targets.cpp, Streaming).
                           const std::size_t past = k;
                           for (std::size_t i = 0, s = 0; i < n; ++i)
                             if (codes[i] < size && std::isnan(table_[3 * std::size_t{codes[i]}])) {
