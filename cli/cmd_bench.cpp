@@ -17,7 +17,7 @@
 #include <CLI/CLI.hpp>
 
 #include "json_output.hpp"
-#include "kernels/paper_simd.hpp"
+#include "kernels/targets.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"
 

@@ -12,7 +12,7 @@
 // Batch decode: up to kMaxTableBits, the first batch of kTableBatch codes or
 // more builds a table of every code's decode_valid() (under 1 MB,
 // milliseconds; NaN for codes that are not valid), and batches then run the
-// lookup kernel of the table-index codecs (paper_simd.hpp): the same floats,
+// lookup kernel of the table-index codecs (kernels/lookup_decode.hpp): the same floats,
 // at the speed of one lookup instead of each method's trigonometry. Codes
 // whose entry is NaN go to the scalar path, which reports them.
 #pragma once
@@ -23,7 +23,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "kernels/paper_simd.hpp"
+#include "kernels/lookup_decode.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/research/hull_certificate.hpp"
 #include "util/once_isolated.hpp"
@@ -62,7 +62,7 @@ class HullBoundCodec : public Codec {
                           // the codes past the table and, on AVX-512 and in AVX2's
                           // streaming loop, every lane of a vector holding one, which
                           // can hold a hole too: listing that lane twice counted it
-                          // twice as invalid (tests/test_simd.cpp, Streaming).
+                          // twice as invalid (tests/kernels/test_simd_targets.cpp, Streaming).
                           const std::size_t past = k;
                           for (std::size_t i = 0, s = 0; i < n; ++i)
                             if (codes[i] < size && std::isnan(table_[3 * std::size_t{codes[i]}])) {
