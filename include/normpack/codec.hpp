@@ -93,23 +93,21 @@ constexpr double kFloatAllowance = 5.9604644775390625e-08 /* 2^-24 */ + 1e-12;
 constexpr double kSnorm16Allowance = 2.6432e-5;
 
 // ---- threads ------------------------------------------------------------------
-// Batch calls of at least kParallelBatch items are split into chunks encoded
-// or decoded on several threads (TBB). Each item's output depends on that
-// item alone, so the results, and the reports, are identical to one thread's.
-// set_batch_threads(1) keeps every batch on the calling thread; 0 (the
-// default) uses every core; n uses at most n threads. Thread-safe; applies to
-// calls that start after it.
-constexpr std::size_t kParallelBatch = std::size_t{1} << 16;
+// Large batch calls (tens of thousands of items and more) are split into
+// chunks encoded or decoded on several threads (TBB). Each item's output
+// depends on that item alone, so the results, and the reports, are identical
+// to one thread's. set_batch_threads(1) keeps every batch on the calling
+// thread; 0 (the default) uses every core; n uses at most n threads.
+// Thread-safe; applies to calls that start after it.
 void set_batch_threads(unsigned threads);
 unsigned batch_threads();  // as last set (0: every core)
 
-// Batch decodes whose output reaches this many bytes write it with
-// non-temporal stores where a kernel has them: the output outgrows the
-// last-level cache, where a cached store would first read every line it
-// writes. Smaller outputs stay in cache for the caller to use (streaming
-// them was measured slower: docs/performance.md).
-constexpr std::size_t kStreamingDecodeBytes = std::size_t{32} << 20;
+class CodecCore;
 
+// A codec: made by make_codec (or a factory of normpack/research/), never
+// derived from outside the library (its constructor is private to the
+// library's implementation tier). Per-method memory use and build costs
+// (caches and nearest-point grids made on first use): docs/performance.md.
 class Codec {
  public:
   virtual ~Codec() = default;
@@ -149,7 +147,7 @@ class Codec {
   // their error_bound() is the Theorem 1 bound of their code set (what a
   // nearest encoder would reach), and their own encoder may exceed it
   // (`normpack table3` measures by how much). For those this is false.
-  virtual bool bound_covers_encoder() const { return true; }
+  virtual bool bound_covers_encoder() const = 0;
 
   // The most a float32 round trip can add to error_bound(), in radians: the
   // angle between decode(code) and direction(code), plus the encoder's double
@@ -160,7 +158,7 @@ class Codec {
   // distance of a base face plane from the origin (docs/bounds.md). So every
   // float round trip errs by at most error_bound() + float_allowance().
   // Constant; O(1).
-  virtual double float_allowance() const { return kFloatAllowance; }
+  virtual double float_allowance() const = 0;
 
   // Whether `code` is one this codec can decode.
   virtual bool is_valid(std::uint32_t code) const = 0;
@@ -182,15 +180,9 @@ class Codec {
   virtual Vec3 direction(std::uint32_t code) const = 0;
 
   // ---- batches: out.size() must equal in.size() (else std::invalid_argument)
-  // Memory: the barycentric, dense-barycentric and octahedral codecs at
-  // 16 bits and below keep a cache of every code's float decode (12 bytes a
-  // code, at most 786 KB), made on the first batch decode of 1024 codes or
-  // more and freed with the codec; it gives the same bits as the
-  // arithmetic, which smaller batches and decode(code) use. The first two
-  // at 16 bits and below, where they encode nearest, build a
-  // nearest-point grid (13 MB and 0.1 s for barycentric on covering-34)
-  // once they have batch-encoded 2^22 normals, and encode batches by it
-  // from then on: the same codes, faster.
+  // Each item's result is the one-vector call's, bit for bit, whatever the
+  // batch size, layout or thread count. O(n); allocate nothing per call
+  // beyond the tables some codecs build once, on their first large batch.
   EncodeReport encode(std::span<const Float3> in, std::span<std::uint32_t> out) const;
   EncodeReport encode(StridedFloat3 in, std::span<std::uint32_t> out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Float3> out) const;
@@ -201,29 +193,10 @@ class Codec {
   DecodeReport decode(std::span<const std::uint32_t> in, MutableSoaFloat3 out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Snorm16x3> out) const;
 
-  // Encodes a unit, finite vector: the core of each method.
-  virtual std::uint32_t encode_unit(Vec3 unit) const = 0;
-
-  // The float32 direction of a valid code (precondition is_valid(code)): the
-  // core of decode. The default rounds direction(code) to float.
-  virtual Float3 decode_valid(std::uint32_t code) const { return to_float3(direction(code)); }
-
- protected:
+ private:
+  friend class CodecCore;
   Codec(std::string method, std::string base, unsigned bits, std::uint64_t unique);
 
-  // Batch hooks for faster paths; the defaults loop over encode_unit and
-  // direction. `stride` in bytes. The batch calls may run them on several
-  // threads at once, on disjoint chunks (see set_batch_threads); `report`
-  // then covers the chunk, indices relative to `in`.
-  virtual void encode_strided(const std::byte* in, std::size_t stride, std::size_t count,
-                              std::uint32_t* out, EncodeReport& report) const;
-  // `streaming`: the whole batch writes at least kStreamingDecodeBytes, more
-  // than the caches keep, so the hook may store around them (non-temporal
-  // stores, which save the read of each output line before its write).
-  virtual void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out,
-                              std::size_t stride, DecodeReport& report, bool streaming) const;
-
- private:
   std::string method_, base_;
   unsigned bits_;
   std::uint64_t unique_;

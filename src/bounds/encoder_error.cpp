@@ -9,11 +9,13 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_reduce.h>
 
+#include "codecs/codec_core.hpp"
+
 namespace normpack {
 namespace {
 
 double error_of(const Codec& c, Vec3 unit) {
-  const std::uint32_t code = c.encode_unit(unit);
+  const std::uint32_t code = core(c).encode_unit(unit);
   if (!c.is_valid(code)) return kPi;  // an encoder must produce valid codes: count it as the worst
   return angle_between(unit, c.direction(code));
 }

@@ -1,5 +1,5 @@
 // The codec base: input policy, batch loops, float conversion.
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
@@ -33,12 +33,12 @@ std::optional<Vec3> unit_direction(Vec3 v) {
 std::optional<std::uint32_t> Codec::encode(Vec3 n) const {
   const auto u = unit_direction(n);
   if (!u) return std::nullopt;
-  return encode_unit(*u);
+  return core(*this).encode_unit(*u);
 }
 
 std::optional<Float3> Codec::decode(std::uint32_t code) const {
   if (!is_valid(code)) return std::nullopt;
-  return decode_valid(code);
+  return core(*this).decode_valid(code);
 }
 
 namespace {
@@ -61,7 +61,7 @@ void check_sizes(std::size_t in, std::size_t out, std::size_t stride) {
 
 }  // namespace
 
-void Codec::encode_strided(const std::byte* in, std::size_t stride, std::size_t count,
+void CodecCore::encode_strided(const std::byte* in, std::size_t stride, std::size_t count,
                            std::uint32_t* out, EncodeReport& report) const {
   for (std::size_t i = 0; i < count; ++i) {
     const auto u = unit_direction(to_vec3(load_float3(in + i * stride)));
@@ -74,7 +74,7 @@ void Codec::encode_strided(const std::byte* in, std::size_t stride, std::size_t 
   }
 }
 
-void Codec::decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out,
+void CodecCore::decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out,
                            std::size_t stride, DecodeReport& report, bool /*streaming*/) const {
   for (std::size_t i = 0; i < count; ++i) {
     Float3 f{};
@@ -138,7 +138,7 @@ EncodeReport Codec::encode(std::span<const Float3> in, std::span<std::uint32_t> 
 EncodeReport Codec::encode(StridedFloat3 in, std::span<std::uint32_t> out) const {
   check_sizes(in.count, out.size(), in.stride);
   return run_batch<EncodeReport>(in.count, [&](std::size_t b, std::size_t e, EncodeReport& r) {
-    encode_strided(in.data + b * in.stride, in.stride, e - b, out.data() + b, r);
+    core(*this).encode_strided(in.data + b * in.stride, in.stride, e - b, out.data() + b, r);
   });
 }
 
@@ -150,7 +150,7 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableStridedFloa
   check_sizes(in.size(), out.count, out.stride);
   const bool streaming = in.size() * out.stride >= kStreamingDecodeBytes;
   return run_batch<DecodeReport>(in.size(), [&](std::size_t b, std::size_t e, DecodeReport& r) {
-    decode_strided(in.data() + b, e - b, out.data + b * out.stride, out.stride, r, streaming);
+    core(*this).decode_strided(in.data() + b, e - b, out.data + b * out.stride, out.stride, r, streaming);
   });
 }
 
@@ -166,7 +166,7 @@ EncodeReport Codec::encode(SoaFloat3 in, std::span<std::uint32_t> out) const {
       const std::size_t n = std::min(kLocalBlock, e - s);
       for (std::size_t i = 0; i < n; ++i) block[i] = {in.x[s + i], in.y[s + i], in.z[s + i]};
       EncodeReport local;
-      encode_strided(reinterpret_cast<const std::byte*>(block), sizeof(Float3), n, out.data() + s, local);
+      core(*this).encode_strided(reinterpret_cast<const std::byte*>(block), sizeof(Float3), n, out.data() + s, local);
       if (local.invalid_count && r.invalid_count == 0) r.first_invalid = s - b + local.first_invalid;
       r.invalid_count += local.invalid_count;
     }
@@ -199,7 +199,7 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableSoaFloat3 o
   return decode_through_blocks(
       in.size(),
       [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
-        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
+        core(*this).decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
       },
       [&](std::size_t s, const Float3* block, std::size_t n) {
         for (std::size_t i = 0; i < n; ++i) out.x[s + i] = block[i].x, out.y[s + i] = block[i].y, out.z[s + i] = block[i].z;
@@ -212,7 +212,7 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, std::span<Snorm16x
   return decode_through_blocks(
       in.size(),
       [&](std::size_t s, std::size_t n, Float3* block, DecodeReport& r) {
-        decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
+        core(*this).decode_strided(in.data() + s, n, reinterpret_cast<std::byte*>(block), sizeof(Float3), r, false);
       },
       [&](std::size_t s, const Float3* block, std::size_t n) {
         for (std::size_t i = 0; i < n; ++i) out[s + i] = {q(block[i].x), q(block[i].y), q(block[i].z)};

@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 
 namespace normpack {
 

@@ -57,7 +57,7 @@ class DecodeCache {
   // code codec.is_valid refuses gets a NaN x, which the lookup defers to the
   // codec like a code past the table (so validity costs no pass of its own).
   template <class Decode>
-  void decode_marking_invalid(const Codec& codec, std::size_t size, const std::uint32_t* in, std::size_t count,
+  void decode_marking_invalid(const CodecCore& codec, std::size_t size, const std::uint32_t* in, std::size_t count,
                               std::byte* out, std::size_t stride, DecodeReport& report, bool streaming,
                               Decode decode) const {
     const HugePageVector<float>& t = table(size, [&](const std::uint32_t* codes, std::size_t n, float* xyz) {

@@ -25,7 +25,7 @@
 #include <vector>
 
 #include "util/huge_page_allocator.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 
 namespace normpack::simd {
 
@@ -265,7 +265,7 @@ void encode_blocks(const std::byte* in, std::size_t stride, std::size_t count, s
 // both by the kernel's non-temporal stores and by cached ones, except at the
 // batch's two ends.
 template <class Kernel>
-void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+void decode_blocks(const CodecCore& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                    DecodeReport& report, bool streaming, Kernel kernel) {
   static_assert(kBlock * sizeof(Float3) % 64 == 0);
   float buffer[3 * kBlock];
@@ -315,7 +315,7 @@ inline HugePageVector<float> lookup_table(const std::vector<Vec3>& directions) {
 
 // decode_strided of a codec whose decode is one table lookup.
 // nan_invalid: as lookup_decode's.
-inline void lookup_decode_blocks(const Codec& codec, const HugePageVector<float>& table, const std::uint32_t* in,
+inline void lookup_decode_blocks(const CodecCore& codec, const HugePageVector<float>& table, const std::uint32_t* in,
                                  std::size_t count, std::byte* out, std::size_t stride, DecodeReport& report,
                                  bool streaming, bool nan_invalid = false) {
   const auto size = static_cast<std::uint32_t>(table.size() / 3);

@@ -12,7 +12,7 @@
 #include <unordered_set>
 
 #include "normpack/research/catalogue.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/refine.hpp"
 #include "test_support.hpp"
 
@@ -296,7 +296,7 @@ TEST(Optimality, NearestCodeWhereTheoremThreeApplies) {
       const Vec3 n = random_unit(rng);
       double best = -2;
       for (const Vec3& v : dirs) best = std::max(best, dot(n, v));
-      const double got = dot(n, codec->direction(codec->encode_unit(n)));
+      const double got = dot(n, codec->direction(core(*codec).encode_unit(n)));
       ASSERT_GE(got, best - 1e-14) << label(c);
     }
   }
@@ -328,7 +328,7 @@ TEST(InputPolicy, NonUnitAndDenormalInputsKeepTheirDirection) {
   const float denorm = std::numeric_limits<float>::denorm_min();
   for (int s = 0; s < 2000; ++s) {
     const Vec3 u = random_unit(rng);
-    const std::uint32_t expect = codec->encode_unit(u);
+    const std::uint32_t expect = core(*codec).encode_unit(u);
     for (double len : {1e-30, 1e-3, 7.0, 1e30})
       EXPECT_EQ(*codec->encode(Vec3{u.x * len, u.y * len, u.z * len}), expect);
   }

@@ -12,7 +12,7 @@
 
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/dense.hpp"
 #include "normpack/research/hull.hpp"
 #include "normpack/research/hull_certificate.hpp"
@@ -69,7 +69,7 @@ TEST_P(Dense, EveryCodeIsADistinctDirectionAndRoundTrips) {
     const Vec3 v = codec->direction(k);
     ASSERT_NEAR(norm(v), 1.0, 1e-15);
     ASSERT_TRUE(seen.insert({v.x, v.y, v.z}).second) << "code " << code << " repeats a direction";
-    ASSERT_EQ(codec->encode_unit(v), k) << "code " << code;
+    ASSERT_EQ(core(*codec).encode_unit(v), k) << "code " << code;
   }
   EXPECT_EQ(seen.size(), codec->unique_normals());
 }
@@ -127,7 +127,7 @@ TEST_P(Dense, NearestCodeAgainstBruteForce) {
     const Vec3 n = random_unit(rng);
     double best = -2;
     for (std::uint32_t k = 0; k < codec->unique_normals(); ++k) best = std::max(best, dot(n, codec->direction(k)));
-    EXPECT_GE(dot(n, codec->direction(codec->encode_unit(n))), best - 1e-12);
+    EXPECT_GE(dot(n, codec->direction(core(*codec).encode_unit(n))), best - 1e-12);
   }
 }
 
@@ -191,7 +191,7 @@ TEST(DenseNumbering, AnyFrequencyRoundTripsAndMatchesTheCertificate) {
   for (std::uint32_t d : {1u, 2u, 3u, 7u, 30u}) {
     const auto codec = make_dense_barycentric_codec(base, 16, d);
     ASSERT_EQ(codec->unique_normals(), 32ull * d * d + 2);
-    for (std::uint32_t k = 0; k < codec->unique_normals(); ++k) ASSERT_EQ(codec->encode_unit(codec->direction(k)), k);
+    for (std::uint32_t k = 0; k < codec->unique_normals(); ++k) ASSERT_EQ(core(*codec).encode_unit(codec->direction(k)), k);
     EXPECT_EQ(codec->error_bound(), certify_barycentric(base, d).eps_max);
   }
   EXPECT_THROW(make_dense_barycentric_codec(base, 16, 46), std::invalid_argument);

@@ -19,7 +19,7 @@
 #include <string>
 #include <vector>
 
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "test_support.hpp"
 
 using namespace normpack;

@@ -8,7 +8,7 @@
 #include <cstring>
 #include <random>
 
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/encoder_error.hpp"
 #include "normpack/research/hull_certificate.hpp"
 #include "test_support.hpp"
@@ -85,7 +85,7 @@ TEST(Methods, DecodeValidityRoundTripAndCounts) {
         ++valid;
         const Vec3 d = c->direction(k);
         ASSERT_NEAR(norm(d), 1.0, 1e-15) << c->name() << " code " << k;
-        const std::uint32_t again = c->encode_unit(d);
+        const std::uint32_t again = core(*c).encode_unit(d);
         ASSERT_TRUE(c->is_valid(again)) << c->name() << " encoded an invalid code";
         if (m.idempotent && angle_between(c->direction(again), d) > 1e-9) ++mismatches;
       }

@@ -10,7 +10,7 @@
 #include <random>
 
 #include "normpack/research/certificate.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/covering.hpp"
 #include "normpack/frontier.hpp"
 #include "normpack/research/hull.hpp"
@@ -80,7 +80,7 @@ TEST(TableCodec, EveryCodeRoundTrips) {
   for (std::uint32_t c = 0; c < 65536; c += static_cast<std::uint32_t>(step)) {
     const Vec3 d = codec().direction(c);
     ASSERT_NEAR(norm(d), 1.0, 1e-15);
-    ASSERT_EQ(codec().encode_unit(d), c);
+    ASSERT_EQ(core(codec()).encode_unit(d), c);
     const auto f = codec().decode(c);
     ASSERT_TRUE(f.has_value());
     EXPECT_LE(angle(to_vec3(*f), d), codec().float_allowance());
@@ -126,7 +126,7 @@ TEST(TableCodec, EncodesTheNearestCode) {
     const Vec3 n = normpack_test::random_unit(rng);
     double best = -2;
     for (const Vec3& p : t) best = std::max(best, dot(n, p));
-    const std::uint32_t code = codec().encode_unit(n);
+    const std::uint32_t code = core(codec()).encode_unit(n);
     ASSERT_GE(dot(n, t[code]), best - 1e-15) << s;
   }
 }

@@ -24,7 +24,7 @@
 #include "kernels/octahedral_simd.hpp"
 #include "kernels/paper_simd.hpp"
 #include "normpack/research/catalogue.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/dense.hpp"
 #include "normpack/research/hull.hpp"
 #include "normpack/research/refine.hpp"
@@ -683,7 +683,7 @@ TEST(Subdivision, GridSearchIsNearestAndNeverFartherThanAlgorithm3) {
       const Vec3 n = random_unit(rng);
       double best = 10;
       for (const Vec3& v : mesh.vertices) best = std::min(best, angle_between(n, v));
-      const std::uint32_t got = codec->encode_unit(n);
+      const std::uint32_t got = core(*codec).encode_unit(n);
       ASSERT_LE(angle_between(n, codec->direction(got)), best + 1e-13) << label(c);
       ASSERT_LE(angle_between(n, codec->direction(got)), angle_between(n, mesh.vertices[algorithm3(n)]) + 1e-13)
           << label(c);
@@ -716,7 +716,7 @@ TEST(Subdivision, GridSearchIsNearestOnBasesWithWideFaces) {
       double best = -2;
       for (const Vec3& v : dirs) best = std::max(best, dot(n, v));
       const Vec3 u = normalized(n);
-      EXPECT_GE(dot(u, codec->direction(codec->encode_unit(u))), best / norm(n) - 1e-14)
+      EXPECT_GE(dot(u, codec->direction(core(*codec).encode_unit(u))), best / norm(n) - 1e-14)
           << label(c) << " at (" << n.x << ", " << n.y << ", " << n.z << ")";
     }
   }

@@ -24,13 +24,13 @@
 #include <string>
 
 #include "kernels/paper_simd.hpp"
-#include "normpack/codec.hpp"
+#include "codecs/codec_core.hpp"
 #include "normpack/research/hull_certificate.hpp"
 #include "util/once_isolated.hpp"
 
 namespace normpack {
 
-class HullBoundCodec : public Codec {
+class HullBoundCodec : public CodecCore {
  public:
   double error_bound() const override {
     if (bits() > kMaxHullBits)
@@ -46,11 +46,11 @@ class HullBoundCodec : public Codec {
   static constexpr std::size_t kTableBatch = 1024;
 
  protected:
-  using Codec::Codec;
+  using CodecCore::CodecCore;
 
   void decode_strided(const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                       DecodeReport& report, bool streaming) const override {
-    if (count < kTableBatch || bits() > kMaxTableBits) return Codec::decode_strided(in, count, out, stride, report, streaming);
+    if (count < kTableBatch || bits() > kMaxTableBits) return CodecCore::decode_strided(in, count, out, stride, report, streaming);
     call_once_isolated(table_once_, [&] { build_table(); });
     const auto size = static_cast<std::uint32_t>(table_.size() / 3);
     simd::decode_blocks(*this, in, count, out, stride, report, streaming,

@@ -64,10 +64,10 @@ InteriorWeights dense_interior_unrank(std::uint64_t rank) {
 
 namespace {
 
-class DenseBarycentricCodec final : public Codec {
+class DenseBarycentricCodec final : public CodecCore {
  public:
   DenseBarycentricCodec(Polyhedron base, unsigned bits, std::uint32_t d)
-      : Codec("dense-barycentric", base.name, bits, dense_code_count(base.faces.size(), d)),
+      : CodecCore("dense-barycentric", base.name, bits, dense_code_count(base.faces.size(), d)),
         base_(std::move(base)),
         lattice_(base_, d) {
     build_decode_tables();
@@ -129,7 +129,7 @@ class DenseBarycentricCodec final : public Codec {
                                 kLatticeTieSlack);
       return;
     }
-    if (!kernel_) return Codec::encode_strided(in, stride, count, out, report);
+    if (!kernel_) return CodecCore::encode_strided(in, stride, count, out, report);
     // The kernel's codes are face << 2c | w0 << c | w1 (identity owners);
     // number them densely: every lane as a face's interior point (code_of's
     // last case) in a loop the compiler vectorises, then code_of for the few

@@ -40,10 +40,10 @@ constexpr unsigned kMaxGeodesicBits = 24;  // a table of 2^24 directions is 400 
 // span the point's lattice triangles.
 constexpr std::int64_t kSteps[6][3] = {{1, -1, 0}, {1, 0, -1}, {0, 1, -1}, {-1, 1, 0}, {-1, 0, 1}, {0, -1, 1}};
 
-class GeodesicCodec final : public Codec {
+class GeodesicCodec final : public CodecCore {
  public:
   GeodesicCodec(Polyhedron base, unsigned bits, std::uint32_t d)
-      : Codec("geodesic", base.name, bits, dense_code_count(base.faces.size(), d)),
+      : CodecCore("geodesic", base.name, bits, dense_code_count(base.faces.size(), d)),
         lattice_(base, d),
         nearest_(table_, floats_,
                  [this] { return NearestVertexGrid::Source{certificate().eps_max, bucketed_near_query(table_)}; }) {

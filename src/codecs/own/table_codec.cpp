@@ -38,10 +38,10 @@ constexpr std::uint64_t kLattice115Bits16[] = {
 };
 static_assert(std::size(kLattice115Bits16) == 65536);
 
-class TableCodec final : public Codec {
+class TableCodec final : public CodecCore {
  public:
   TableCodec(std::string base, unsigned bits, std::span<const std::uint64_t> words)
-      : Codec("table", base, bits, words.size()),
+      : CodecCore("table", base, bits, words.size()),
         nearest_(table_, floats_, [this] { return NearestVertexGrid::Source{bound_, bucketed_near_query(table_)}; }) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);

@@ -55,10 +55,10 @@ namespace {
 // (docs/performance.md); it gives the reference's codes (kLatticeTieSlack).
 constexpr unsigned kNearestGridMaxBits = 16;
 
-class BarycentricCodec final : public Codec {
+class BarycentricCodec final : public CodecCore {
  public:
   BarycentricCodec(Polyhedron base, unsigned bits, BarycentricLayout layout)
-      : Codec("barycentric", base.name, bits, barycentric_vertex_count(base.faces.size(), layout.d)),
+      : CodecCore("barycentric", base.name, bits, barycentric_vertex_count(base.faces.size(), layout.d)),
         base_(std::move(base)),
         layout_(layout),
         locator_(base_),

@@ -105,10 +105,10 @@ struct HierarchyQuery {
   }
 };
 
-class SubdivisionCodec final : public Codec {
+class SubdivisionCodec final : public CodecCore {
  public:
   SubdivisionCodec(Polyhedron base, unsigned bits, int level)
-      : Codec("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
+      : CodecCore("subdivision", base.name, bits, subdivision_vertex_count(base.faces.size(), level)),
         mesh_(subdivide(base, level)),
         table_(simd::lookup_table(mesh_.vertices)),
         nearest_(mesh_.vertices, table_, [this] {
