@@ -59,6 +59,8 @@ endif()
 install(DIRECTORY include/normpack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(EXPORT normpackTargets NAMESPACE normpack:: FILE normpackTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)
+install(EXPORT normpackStaticTargets NAMESPACE normpack:: FILE normpackStaticTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)
 configure_package_config_file(cmake/normpackConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/normpackConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)

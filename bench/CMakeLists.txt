@@ -3,7 +3,7 @@ find_package(meshoptimizer CONFIG)
 find_package(draco CONFIG)
 
 add_executable(normpack_bench bench_codecs.cpp bench_lookup_ceiling.cpp)
-target_link_libraries(normpack_bench PRIVATE normpack::normpack benchmark::benchmark)
+target_link_libraries(normpack_bench PRIVATE normpack::normpack_static benchmark::benchmark)
 # The OnTarget benchmarks force SIMD targets through the library's own
 # (src/kernels/) compiled_targets and force_target.
 target_include_directories(normpack_bench PRIVATE ${PROJECT_SOURCE_DIR}/src)

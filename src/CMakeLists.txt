@@ -7,22 +7,28 @@ add_custom_command(
   DEPENDS ${covering_files} ${PROJECT_SOURCE_DIR}/cmake/embed_coverings.cmake
   COMMENT "Embedding data/coverings")
 
-# Every .cpp under src/ is part of the library (one file per idea).
+# Every .cpp under src/ is part of the library (one file per idea), compiled
+# once, position-independent, into the objects of both libraries: the shared
+# normpack::normpack, which applications link without any of the private
+# dependencies below, and the static normpack::normpack_static, which the
+# CLI, tests, bench and fuzzers link (they use internals under src/).
 file(GLOB_RECURSE normpack_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(normpack ${normpack_sources} ${embedded})
-add_library(normpack::normpack ALIAS normpack)
-target_include_directories(normpack
-  PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>
+add_library(normpack_objects OBJECT ${normpack_sources} ${embedded})
+set_target_properties(normpack_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_include_directories(normpack_objects
+  PUBLIC ${PROJECT_SOURCE_DIR}/include
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-target_compile_features(normpack PUBLIC cxx_std_20)
-target_compile_options(normpack PRIVATE -Wall -Wextra -Wpedantic)
-target_link_libraries(normpack PRIVATE Qhull::qhull_r TBB::tbb)
+target_compile_features(normpack_objects PUBLIC cxx_std_20)
+target_compile_options(normpack_objects PRIVATE -Wall -Wextra -Wpedantic)
+# The private dependencies, linked PRIVATE into both libraries (the static
+# one's users get them as link-only dependencies).
+set(normpack_private_deps Qhull::qhull_r TBB::tbb)
 # SIMD batch paths (src/kernels/): Highway, one binary for every
 # x86 target (dynamic dispatch). No FMA contraction anywhere in the library:
 # every target and the scalar reference must round identically.
 find_package(hwy CONFIG REQUIRED)
-target_link_libraries(normpack PRIVATE hwy::hwy)
-target_compile_options(normpack PRIVATE -ffp-contract=off)
+list(APPEND normpack_private_deps hwy::hwy)
+target_compile_options(normpack_objects PRIVATE -ffp-contract=off)
 # Targets left out of the SIMD kernels (a Highway target expression such as
 # HWY_SSSE3|HWY_SSE4|HWY_AVX2): the sanitizer stage of scripts/test.sh builds
 # only AVX-512 and the baseline, since instrumenting every target's copy of
@@ -34,18 +40,34 @@ if(NORMPACK_SIMD_DISABLED_TARGETS)
 endif()
 # OBJ input (src/mesh/obj_reader.cpp); the float64 build, for exact coordinates.
 find_package(tinyobjloader CONFIG REQUIRED)
-target_link_libraries(normpack PRIVATE tinyobjloader::tinyobjloader_double)
+list(APPEND normpack_private_deps tinyobjloader::tinyobjloader_double)
 # HEALPix (src/codecs/comparison/healpix_codec.cpp): Debian's healpix_cxx, through pkg-config.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(healpix_cxx REQUIRED IMPORTED_TARGET healpix_cxx)
-target_link_libraries(normpack PRIVATE PkgConfig::healpix_cxx)
-set_target_properties(normpack PROPERTIES POSITION_INDEPENDENT_CODE ON)
-install(TARGETS normpack EXPORT normpackTargets
-        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
-        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+list(APPEND normpack_private_deps PkgConfig::healpix_cxx)
 # The .npk format's optional zstd stage (src/container/): Debian's libzstd,
 # through pkg-config (its CMake config is not packaged).
-find_package(PkgConfig REQUIRED)
 pkg_check_modules(zstd REQUIRED libzstd)
-target_include_directories(normpack PRIVATE ${zstd_INCLUDE_DIRS})
-target_link_libraries(normpack PRIVATE ${zstd_LINK_LIBRARIES})
+target_include_directories(normpack_objects PRIVATE ${zstd_INCLUDE_DIRS})
+list(APPEND normpack_private_deps ${zstd_LINK_LIBRARIES})
+target_link_libraries(normpack_objects PRIVATE ${normpack_private_deps})
+
+# Both named libnormpack; the shared one's SONAME carries major.minor, the
+# compatibility that normpackConfigVersion.cmake promises (SameMinorVersion).
+add_library(normpack_shared SHARED $<TARGET_OBJECTS:normpack_objects>)
+add_library(normpack_static STATIC $<TARGET_OBJECTS:normpack_objects>)
+set_target_properties(normpack_shared PROPERTIES OUTPUT_NAME normpack EXPORT_NAME normpack
+  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR})
+set_target_properties(normpack_static PROPERTIES OUTPUT_NAME normpack EXPORT_NAME normpack_static)
+foreach(lib normpack_shared normpack_static)
+  target_include_directories(${lib}
+    PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  target_compile_features(${lib} PUBLIC cxx_std_20)
+  target_link_libraries(${lib} PRIVATE ${normpack_private_deps})
+endforeach()
+add_library(normpack::normpack ALIAS normpack_shared)
+add_library(normpack::normpack_static ALIAS normpack_static)
+install(TARGETS normpack_shared EXPORT normpackTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS normpack_static EXPORT normpackStaticTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})

@@ -15,7 +15,7 @@ file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/t
 foreach(src IN LISTS test_sources)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE normpack::normpack GTest::gtest GTest::gtest_main TBB::tbb)
+  target_link_libraries(${name} PRIVATE normpack::normpack_static GTest::gtest GTest::gtest_main TBB::tbb)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
   target_compile_definitions(${name} PRIVATE
     NORMPACK_TEST_SCALE=${test_scale}
@@ -31,9 +31,10 @@ add_test(NAME find_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/consumer -DGENERATOR=${CMAKE_GENERATOR}
-    -DCXX=${CMAKE_CXX_COMPILER}
+    -DCXX=${CMAKE_CXX_COMPILER} -DREADELF=${CMAKE_READELF} -DVERSION=${PROJECT_VERSION}
+    -DSOVERSION=${PROJECT_VERSION_MAJOR}.${PROJECT_VERSION_MINOR}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
-set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 600)
+set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 120)
 
 # tests/test_methods.cpp checks the octahedral codes bit for bit against
 # meshoptimizer's meshopt_encodeFilterOct (Debian libmeshoptimizer-dev).
