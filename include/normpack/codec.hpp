@@ -2,7 +2,7 @@
 // certified worst-case angular error.
 //
 // Every codec is immutable after construction (apart from the tables some
-// build once, on first use: see the batch calls) and safe to use from any
+// build once, on first use: docs/performance.md) and safe to use from any
 // number of threads at once. Encoding and decoding allocate nothing per
 // call beyond those tables.
 #pragma once
@@ -180,9 +180,9 @@ class Codec {
   virtual Vec3 direction(std::uint32_t code) const = 0;
 
   // ---- batches: out.size() must equal in.size() (else std::invalid_argument)
-  // Each item's result is the one-vector call's, bit for bit, whatever the
-  // batch size, layout or thread count. O(n); allocate nothing per call
-  // beyond the tables some codecs build once, on their first large batch.
+  // Each item's code, or float direction, is the one-vector call's, bit for
+  // bit, whatever the batch size, layout or thread count. O(n); some codecs
+  // build a table once, on their first large batch.
   EncodeReport encode(std::span<const Float3> in, std::span<std::uint32_t> out) const;
   EncodeReport encode(StridedFloat3 in, std::span<std::uint32_t> out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Float3> out) const;

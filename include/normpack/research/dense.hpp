@@ -4,8 +4,8 @@
 // budget is allowed (the paper's layout needs d = 2^c - 1 and leaves codes
 // unused). Encoding and decoding are table-free and O(1) after FIND_FACE
 // (at 16 bits and below, batch decodes read a cache of every code's decode,
-// and a codec that has batch-encoded many normals encodes by a grid: see
-// Codec's batch calls).
+// and a codec that has batch-encoded many normals encodes by a grid:
+// docs/performance.md).
 //
 // Numbering (the code; specified for other decoders in docs/codes.md,
 // section "Dense barycentric codes"), with V0 = F/2 + 2 base vertices and
