@@ -47,7 +47,9 @@ set(NORMPACK_GENERATED_INCLUDE_DIR ${PROJECT_BINARY_DIR}/include)
 configure_file(cmake/version.hpp.in ${NORMPACK_GENERATED_INCLUDE_DIR}/normpack/version.hpp @ONLY)
 
 add_subdirectory(src)
-target_include_directories(normpack PUBLIC $<BUILD_INTERFACE:${NORMPACK_GENERATED_INCLUDE_DIR}>)
+foreach(lib normpack_objects normpack_shared normpack_static)
+  target_include_directories(${lib} PUBLIC $<BUILD_INTERFACE:${NORMPACK_GENERATED_INCLUDE_DIR}>)
+endforeach()
 if(NORMPACK_BUILD_CLI)
   add_subdirectory(cli)
 endif()
@@ -67,6 +69,8 @@ endif()
 install(DIRECTORY include/normpack DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(FILES ${NORMPACK_GENERATED_INCLUDE_DIR}/normpack/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/normpack)
 install(EXPORT normpackTargets NAMESPACE normpack:: FILE normpackTargets.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)
+install(EXPORT normpackStaticTargets NAMESPACE normpack:: FILE normpackStaticTargets.cmake
         DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/normpack)
 configure_package_config_file(cmake/normpackConfig.cmake.in
   ${CMAKE_CURRENT_BINARY_DIR}/normpackConfig.cmake

@@ -10,6 +10,10 @@
 # The layers, from the bottom up, and what each may include besides itself:
 #   api        include/normpack/*.hpp: the user API, the contract every layer
 #              may rely on; it includes only itself.
+#   core       src/core: the implementation half of the codec contract
+#              (CodecCore, the base every codec derives from: the cores, the
+#              batch hooks and the batch tuning constants that the user
+#              header leaves out), on the api only.
 #   util       src/util: allocation and once-only helpers.
 #   geometry   src/geometry, and the research headers of polyhedra, hulls,
 #              solids, the catalogue, coverings and the criteria.
@@ -30,14 +34,15 @@ if(NOT SOURCE_DIR)
 endif()
 
 set(allowed_api api)
+set(allowed_core api core)
 set(allowed_util api util)
 set(allowed_geometry api util geometry)
-set(allowed_bounds api util geometry bounds)
-set(allowed_kernels api util geometry bounds kernels)
-set(allowed_codecs api util geometry bounds kernels codecs)
+set(allowed_bounds api core util geometry bounds)
+set(allowed_kernels api core util geometry bounds kernels)
+set(allowed_codecs api core util geometry bounds kernels codecs)
 set(allowed_mesh api util mesh)
-set(allowed_container api util geometry bounds kernels codecs mesh container)
-set(allowed_cli api util geometry bounds kernels codecs mesh container cli)
+set(allowed_container api core util geometry bounds kernels codecs mesh container)
+set(allowed_cli api core util geometry bounds kernels codecs mesh container cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
@@ -54,7 +59,7 @@ function(layer_of path out)
     endforeach()
   elseif(path MATCHES "^include/normpack/[^/]+$")
     set(layer api)
-  elseif(path MATCHES "^src/(util|geometry|bounds|kernels|codecs|mesh|container)/")
+  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|mesh|container)/")
     set(layer ${CMAKE_MATCH_1})
   elseif(path MATCHES "^cli/")
     set(layer cli)

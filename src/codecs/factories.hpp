@@ -4,7 +4,7 @@
 
 #include <memory>
 
-#include "normpack/codec.hpp"
+#include "core/codec_core.hpp"
 
 namespace normpack {
 

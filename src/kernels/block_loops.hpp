@@ -97,13 +97,14 @@ void encode_blocks(const std::byte* in, std::size_t stride, std::size_t count, s
 
 // Runs kernel(codes, n, xyz, deferred, stream) over blocks, writing a
 // strided float3 output, then the codec's own reference (is_valid,
-// decode_valid) on what it defers. When streaming into contiguous float3, a
+// decode_valid: a CodecCore, taken as a template so that the kernels need
+// no codec class) on what it defers. When streaming into contiguous float3, a
 // first short block brings the output to a 64-byte boundary, so that every
 // later block starts on one (a block is 12 KiB) and no cache line is written
 // both by the kernel's non-temporal stores and by cached ones, except at the
 // batch's two ends.
-template <class Kernel>
-void decode_blocks(const Codec& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
+template <class Reference, class Kernel>
+void decode_blocks(const Reference& codec, const std::uint32_t* in, std::size_t count, std::byte* out, std::size_t stride,
                    DecodeReport& report, bool streaming, Kernel kernel) {
   static_assert(kBlock * sizeof(Float3) % 64 == 0);
   float buffer[3 * kBlock];

@@ -46,8 +46,9 @@ std::size_t lookup_decode(const float* table, std::uint32_t size, const std::uin
                           float* xyz, std::uint32_t* deferred, bool stream, bool nan_invalid = false);
 
 // decode_strided of a codec whose decode is one table lookup.
-// nan_invalid: as lookup_decode's.
-inline void lookup_decode_blocks(const Codec& codec, const HugePageVector<float>& table, const std::uint32_t* in,
+// nan_invalid: as lookup_decode's. Reference: as decode_blocks'.
+template <class Reference>
+void lookup_decode_blocks(const Reference& codec, const HugePageVector<float>& table, const std::uint32_t* in,
                                  std::size_t count, std::byte* out, std::size_t stride, DecodeReport& report,
                                  bool streaming, bool nan_invalid = false) {
   const auto size = static_cast<std::uint32_t>(table.size() / 3);

@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "codecs/common/find_face.hpp"
-#include "normpack/codec.hpp"
+#include "core/codec_core.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/refine.hpp"
 #include "simd_test_util.hpp"
@@ -52,7 +52,7 @@ TEST(Subdivision, GridSearchIsNearestAndNeverFartherThanAlgorithm3) {
       const Vec3 n = random_unit(rng);
       double best = 10;
       for (const Vec3& v : mesh.vertices) best = std::min(best, angle_between(n, v));
-      const std::uint32_t got = codec->encode_unit(n);
+      const std::uint32_t got = core(*codec).encode_unit(n);
       ASSERT_LE(angle_between(n, codec->direction(got)), best + 1e-13) << label(c);
       ASSERT_LE(angle_between(n, codec->direction(got)), angle_between(n, mesh.vertices[algorithm3(n)]) + 1e-13)
           << label(c);
@@ -85,7 +85,7 @@ TEST(Subdivision, GridSearchIsNearestOnBasesWithWideFaces) {
       double best = -2;
       for (const Vec3& v : dirs) best = std::max(best, dot(n, v));
       const Vec3 u = normalized(n);
-      EXPECT_GE(dot(u, codec->direction(codec->encode_unit(u))), best / norm(n) - 1e-14)
+      EXPECT_GE(dot(u, codec->direction(core(*codec).encode_unit(u))), best / norm(n) - 1e-14)
           << label(c) << " at (" << n.x << ", " << n.y << ", " << n.z << ")";
     }
   }

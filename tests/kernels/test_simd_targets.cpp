@@ -18,7 +18,7 @@
 #include "codecs/common/nearest_grid.hpp"
 #include "kernels/decode_cache.hpp"
 #include "kernels/targets.hpp"
-#include "normpack/codec.hpp"
+#include "core/codec_core.hpp"
 #include "simd_test_util.hpp"
 #include "test_support.hpp"
 
