@@ -56,3 +56,9 @@ set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 120)
 # meshoptimizer's meshopt_encodeFilterOct (Debian libmeshoptimizer-dev).
 find_package(meshoptimizer CONFIG REQUIRED)
 target_link_libraries(test_methods PRIVATE meshoptimizer::meshoptimizer)
+
+# The version's one place is project(); CITATION.cff repeats it for citers, so
+# a test keeps the two equal.
+add_test(NAME citation_version
+  COMMAND ${CMAKE_COMMAND} -DFILE=${PROJECT_SOURCE_DIR}/CITATION.cff -DVERSION=${PROJECT_VERSION}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/citation_version.cmake)

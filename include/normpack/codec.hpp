@@ -128,36 +128,29 @@ class Codec {
   std::uint64_t unique_normals() const { return unique_; }
 
   // The certified maximum angle (radians) between a unit input and the exact
-  // direction of its code: for the paper's methods, eps_max of the refined
-  // polyhedron (Theorems 1 and 2), computed over all its faces. A float32
-  // round trip adds at most float_allowance(). May take O(codes) time on the
-  // first call for large budgets; cached after that; thread-safe.
+  // direction of its code (the paper's eps_max; how each method certifies
+  // it: docs/bounds.md). A float32 round trip adds at most
+  // float_allowance(). May take O(codes) time on the first call for large
+  // budgets; cached after that; thread-safe.
   virtual double error_bound() const = 0;
 
   // True when encode() returns the code nearest to its input (up to double
-  // rounding): for the subdivision method always (its grid search finds the
-  // nearest vertex); for the barycentric method the paper's Theorem 3, when
-  // every refined face is acute.
+  // rounding); which methods do, and why: docs/methods.md. O(1).
   virtual bool encodes_nearest() const = 0;
 
-  // True when error_bound() bounds this codec's own encoder. normpack's
-  // codecs (the paper's two, and the dense and geodesic ones) always do. The
-  // comparison methods of the paper's Table 3 and the octahedral and
-  // Fibonacci codecs keep their published encoders, which are not nearest:
-  // their error_bound() is the Theorem 1 bound of their code set (what a
-  // nearest encoder would reach), and their own encoder may exceed it
-  // (`normpack table3` measures by how much). For those this is false.
+  // True when error_bound() bounds this codec's own encoder. False for a
+  // method that keeps a published encoder which is not nearest: its
+  // error_bound() is then the Theorem 1 bound of its code set (what a nearest
+  // encoder would reach), and its own encoder may exceed it (`normpack
+  // table3` measures by how much; docs/methods.md lists the methods). O(1).
   virtual bool bound_covers_encoder() const = 0;
 
   // The most a float32 round trip can add to error_bound(), in radians: the
   // angle between decode(code) and direction(code), plus the encoder's double
-  // rounding. kFloatAllowance for codecs whose decode rounds direction(code)
-  // to float; more for the barycentric and dense-barycentric codecs, which
-  // compute their float directions in float arithmetic (no double division
-  // on the decode path): kFloatAllowance + 4.001 * 2^-24 / h, h the least
-  // distance of a base face plane from the origin (docs/bounds.md). So every
-  // float round trip errs by at most error_bound() + float_allowance().
-  // Constant; O(1).
+  // rounding: kFloatAllowance for codecs whose decode rounds direction(code)
+  // to float, more for those that compute their float directions in float
+  // arithmetic (docs/bounds.md derives each). So every float round trip errs
+  // by at most error_bound() + float_allowance(). Constant; O(1).
   virtual double float_allowance() const = 0;
 
   // Whether `code` is one this codec can decode.
@@ -219,11 +212,16 @@ struct MethodInfo {
   std::string summary;
 };
 
-// Every method make_codec knows, in a fixed order.
+// Every method make_codec knows, in a fixed order. O(1); thread-safe.
 const std::vector<MethodInfo>& codec_methods();
 
 // Builds a codec. Throws std::invalid_argument with a message naming what is
 // wrong (unknown method or base, bits out of range for that method and base).
+// Thread-safe. Cost: table-free codecs (barycentric, dense-barycentric,
+// octahedral) build in microseconds to milliseconds; table codecs build their
+// table of 2^bits directions, O(2^bits) time and 12 to 24 bytes a code (the
+// 24-bit subdivision codec: seconds and 190 MB; docs/performance.md, "Memory
+// and first-use costs").
 std::unique_ptr<Codec> make_codec(const CodecSpec& spec);
 
 }  // namespace normpack

@@ -59,8 +59,8 @@ InteriorWeights dense_interior_unrank(std::uint64_t rank);
 // (default: the largest that fits). Throws std::invalid_argument when d does
 // not fit the budget or the base is not a sound polyhedron. error_bound()
 // certifies all F d^2 lattice triangles on its first call (certify_barycentric:
-// about 3.5 s per 268M triangles on 2 cores, so up to a couple of minutes at
-// 32 bits); it is cached after that.
+// O(F d^2) time, parallel; up to a couple of minutes at 32 bits); it is cached
+// after that.
 std::unique_ptr<Codec> make_dense_barycentric_codec(Polyhedron base, unsigned bits,
                                                     std::optional<std::uint32_t> d = std::nullopt);
 

@@ -36,8 +36,8 @@ class HullBoundCodec : public CodecCore {
     if (bits() > kMaxHullBits)
       throw std::domain_error(name() + ": the code-set bound is computed up to " + std::to_string(kMaxHullBits) +
                               " bits");
-    call_once_isolated(once_, [&] { bound_ = certify_codec(*this).error_bound; });
-    return bound_;
+    call_once_isolated(once_, [&] { error_bound_ = certify_codec(*this).error_bound; });
+    return error_bound_;
   }
   bool encodes_nearest() const override { return false; }
   bool bound_covers_encoder() const override { return false; }
@@ -89,7 +89,7 @@ class HullBoundCodec : public CodecCore {
   }
 
   mutable std::once_flag once_;
-  mutable double bound_ = 0;
+  mutable double error_bound_ = 0;
   mutable std::once_flag table_once_;
   mutable HugePageVector<float> table_;  // every code's float direction, NaN where invalid
   mutable bool holes_ = false;           // whether any entry is NaN

@@ -21,9 +21,9 @@
 // most 4 candidates (16 bits and below, about), the lists are also laid out
 // as one 64-byte line per cell, fetched ahead of use.
 //
-// Built on first use (O(cells x candidates); on Zen 3, 0.16 s for the 2^16
-// table, 0.25 s for the 16-bit subdivision, 23 s for the 24-bit one), then
-// immutable; thread-safe. Constructing
+// Built on first use (O(cells x candidates): a fraction of a second at 16
+// bits, tens of seconds for the 24-bit subdivision; docs/performance.md,
+// "Memory and first-use costs"), then immutable; thread-safe. Constructing
 // one costs nothing, so a codec that only decodes never pays for it.
 #pragma once
 
@@ -43,8 +43,8 @@ namespace normpack {
 
 // A codec whose batch encoder could use a labelled grid (encode_labelled)
 // builds it once it has batch-encoded this many normals its own way: about
-// as long as the build takes (for the barycentric codec at 16 bits on
-// covering-34, 0.1 s and 13 MB on Zen 3), so that a codec that encodes
+// as long as the build takes (docs/performance.md, "Memory and first-use
+// costs"), so that a codec that encodes
 // little never pays for it, and one that encodes much pays at most twice
 // what it needed.
 constexpr std::uint64_t kLabelledGridAfter = std::uint64_t{1} << 22;
@@ -56,7 +56,8 @@ class NearestVertexGrid {
   using NearQuery = std::function<void(Vec3 center, double radius, std::vector<std::uint32_t>& out)>;
 
   // What the build needs from the codec, asked for on first use: an angle
-  // within which every direction has a vertex, and a NearQuery.
+  // within which every direction has a vertex (the table's covering radius,
+  // which the codecs give as their error_bound()), and a NearQuery.
   struct Source {
     double covering_radius;
     NearQuery near;

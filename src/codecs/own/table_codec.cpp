@@ -42,7 +42,7 @@ class TableCodec final : public CodecCore {
  public:
   TableCodec(std::string base, unsigned bits, std::span<const std::uint64_t> words)
       : CodecCore("table", base, bits, words.size()),
-        nearest_(table_, floats_, [this] { return NearestVertexGrid::Source{bound_, bucketed_near_query(table_)}; }) {
+        nearest_(table_, floats_, [this] { return NearestVertexGrid::Source{error_bound_, bucketed_near_query(table_)}; }) {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
     floats_ = simd::lookup_table(table_);
@@ -56,10 +56,10 @@ class TableCodec final : public CodecCore {
         throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
     const HullFacetBound hull = hull_facet_bound(table_, loops);
     if (!hull.origin_inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
-    bound_ = hull.error_bound;
+    error_bound_ = hull.error_bound;
   }
 
-  double error_bound() const override { return bound_; }
+  double error_bound() const override { return error_bound_; }
   bool encodes_nearest() const override { return true; }
   bool is_valid(std::uint32_t code) const override { return code < table_.size(); }
   Vec3 direction(std::uint32_t code) const override { return table_[code]; }
@@ -82,8 +82,8 @@ class TableCodec final : public CodecCore {
  private:
   std::vector<Vec3> table_;
   HugePageVector<float> floats_;  // the directions as floats (simd::lookup_table)
-  double bound_ = 0;
-  NearestVertexGrid nearest_;  // over table_ and floats_, bound_ its covering radius
+  double error_bound_ = 0;
+  NearestVertexGrid nearest_;  // over table_ and floats_, error_bound_ its covering radius
 };
 
 }  // namespace
