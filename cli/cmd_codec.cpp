@@ -26,6 +26,11 @@
 namespace normpack::cli {
 namespace {
 
+constexpr const char* kForceHelp =
+    "Allow the output to overwrite the input. Outputs are always replaced atomically (a new file renamed into "
+    "place, its mode kept); an output that is a symlink is replaced by the file, as mv does, and its target left "
+    "alone, so that a link planted in a shared folder cannot choose what gets overwritten";
+
 static_assert(std::endian::native == std::endian::little, "raw files are read in place: little-endian hosts only");
 
 // Raw mode's codec: the flags as given, with the historical defaults.
@@ -224,7 +229,7 @@ void setup_encode(CLI::App* cmd) {
       ->group("Contents");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
-  cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
+  cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
     if (extension_of(a.out) == ".u32") {
@@ -258,7 +263,7 @@ void setup_decode(CLI::App* cmd) {
       ->group("Output");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
-  cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
+  cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   cmd->callback([] {
     const auto bytes = read_file(a.in);
     const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));

@@ -8,9 +8,9 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <unistd.h>
 
 #include "exit_codes.hpp"
+#include "util/safe_write.hpp"
 
 namespace normpack::cli {
 
@@ -42,21 +42,10 @@ void write_file_atomic(const std::string& path, const void* data, std::size_t si
   std::error_code ec;
   if (!input.empty() && !allow_overwrite && fs::exists(path, ec) && fs::equivalent(path, input, ec))
     throw output_error(path + ": is the input file; refusing to overwrite it (pass --force to allow)");
-  const std::string tmp = path + ".tmp-" + std::to_string(::getpid());
-  {
-    std::FILE* f = std::fopen(tmp.c_str(), "wb");
-    if (!f) throw output_error(path + ": cannot create " + tmp + ": " + std::strerror(errno));
-    const bool ok = (size == 0 || std::fwrite(data, 1, size, f) == size) && std::fflush(f) == 0;
-    const int err = errno;
-    if (std::fclose(f) != 0 || !ok) {
-      std::remove(tmp.c_str());
-      throw output_error(path + ": write failed: " + std::strerror(err));
-    }
-  }
-  fs::rename(tmp, path, ec);
-  if (ec) {
-    std::remove(tmp.c_str());
-    throw output_error(path + ": cannot rename the finished file into place: " + ec.message());
+  try {
+    util::write_file_replacing(path, data, size);
+  } catch (const util::WriteError& e) {
+    throw output_error(e.what());
   }
 }
 

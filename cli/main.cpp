@@ -6,9 +6,12 @@
 #include "exit_codes.hpp"
 #include "normpack/version.hpp"
 #include "subcommands.hpp"
+#include "util/safe_write.hpp"
 
 int main(int argc, char** argv) {
   using namespace normpack::cli;
+  // An interrupted write leaves no temporary file behind.
+  normpack::util::remove_temp_files_on_signals();
   CLI::App app{"normpack " NORMPACK_VERSION_STRING
                ": compress unit vectors (normals) into b-bit codes with a certified maximum angular error"};
   app.require_subcommand(1);

@@ -14,7 +14,7 @@
 #              (CodecCore, the base every codec derives from: the cores, the
 #              batch hooks and the batch tuning constants that the user
 #              header leaves out), on the api only.
-#   util       src/util: allocation and once-only helpers.
+#   util       src/util: allocation, once-only and safe-file-writing helpers.
 #   geometry   src/geometry, and the research headers of polyhedra, hulls,
 #              solids, the catalogue, coverings and the criteria.
 #   bounds     src/bounds, and the research headers of bounds and certificates.

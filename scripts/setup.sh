@@ -19,6 +19,7 @@ packages=(
   libzstd-dev           # optional entropy stage of the file format
   libtinyobjloader-dev  # OBJ reader
   libpng-dev            # frontier plot
+  strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
 )
 
 missing=()

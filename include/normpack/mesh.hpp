@@ -234,7 +234,10 @@ std::vector<std::string> obj_omissions(const Mesh& mesh);
 
 // Writes by extension: .ply (in `encoding`, default the mesh's own
 // ply_encoding) or .obj. Throws std::invalid_argument for another extension,
-// std::runtime_error when the file cannot be written.
+// std::runtime_error when the file cannot be written. The file is replaced
+// atomically: written to an exclusive temporary file beside it, fsync'd and
+// renamed into place (an existing file's mode kept, a symlink at `path`
+// replaced rather than followed), so a reader never sees part of it.
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path,
                 std::optional<PlyEncoding> encoding = std::nullopt);
 

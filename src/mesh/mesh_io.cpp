@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "mesh/mesh_internal.hpp"
+#include "util/safe_write.hpp"
 
 namespace normpack {
 namespace {
@@ -85,12 +86,8 @@ void write_mesh(const Mesh& mesh, const std::filesystem::path& path, std::option
   } else {
     throw std::invalid_argument("cannot write " + path.string() + ": extension '" + ext + "' is not .ply or .obj");
   }
-  std::ofstream f(path, std::ios::binary | std::ios::trunc);
-  if (!f) throw std::runtime_error("cannot open " + path.string() + " for writing");
   const std::string s = std::move(out).str();
-  f.write(s.data(), static_cast<std::streamsize>(s.size()));
-  f.close();
-  if (!f) throw std::runtime_error("error writing " + path.string());
+  util::write_file_replacing(path.string(), s.data(), s.size());
 }
 
 }  // namespace normpack

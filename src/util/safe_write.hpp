@@ -1,0 +1,40 @@
+// Replacing a file so that a reader sees the old one or the whole new one,
+// never part of either, and so that nobody else's file is written instead.
+#pragma once
+
+#include <cstddef>
+#include <stdexcept>
+#include <string>
+
+namespace normpack::util {
+
+// A write that did not happen; the message names the path and the cause.
+struct WriteError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// Writes `size` bytes as the file `path`:
+//  - into a temporary file created exclusively (O_CREAT | O_EXCL |
+//    O_NOFOLLOW, a name with 64 random bits) in path's folder, so that a
+//    link or a file planted under any name is never written through or
+//    clobbered;
+//  - fsync'd, renamed over `path`, then the folder fsync'd: atomic and
+//    durable;
+//  - keeping an existing file's mode (and owner where the user may), a new
+//    one getting 0666 & ~umask;
+//  - a symlink at `path` is replaced by the file, as mv does, and its target
+//    is left alone (writing through it would let whoever can plant a link
+//    in the folder choose what gets overwritten), except where the path (or
+//    the link's target) is a FIFO or a character device (/dev/stdout,
+//    /dev/null), which is written straight into, as a shell redirection
+//    would.
+// On failure the temporary file is removed and WriteError thrown.
+void write_file_replacing(const std::string& path, const void* data, std::size_t size);
+
+// Makes SIGINT, SIGTERM and SIGHUP remove the temporary files of writes in
+// progress before the process dies of the signal (so its exit status still
+// says which). Leaves an ignored signal ignored. For programs, not the
+// library: it sets process-wide handlers.
+void remove_temp_files_on_signals();
+
+}  // namespace normpack::util
