@@ -1,7 +1,7 @@
 // normpack frontier: for every bit budget, normpack's best certified bound
 // (table-free and with a table), Fejes Toth's floor, and the bounds of the
 // usual table-free codecs; --recompute re-certifies every candidate and
-// writes the table that src/frontier.cpp compiles in.
+// writes the table that src/codecs/frontier.cpp compiles in.
 #include <png.h>
 
 #include <algorithm>
@@ -55,7 +55,7 @@ std::optional<Certified> certify(const CodecSpec& s) {
     const auto c = make_codec(s);
     if (s.method == "dense-barycentric") {
       // The codec's bound is certify_barycentric at its frequency
-      // (tests/test_dense.cpp); computed here directly for the worst face.
+      // (tests/codecs/test_dense.cpp); computed here directly for the worst face.
       const Polyhedron base = make_polyhedron(s.base);
       const Certificate cert = certify_barycentric(base, *dense_frequency_for_bits(base.faces.size(), s.bits));
       return Certified{s, cert.error_bound, true, cert.worst_face};
@@ -110,7 +110,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
     for (const CodecSpec& s : todo) {
       // Above 18 bits relaxing the geodesic table gains under 0.01% (19 bits:
       // 0.0031445 against 0.0031447 rad) for about a minute of certification
-      // here and in tests/test_frontier.cpp; above 20 it is the dense lattice.
+      // here and in tests/codecs/test_frontier.cpp; above 20 it is the dense lattice.
       if (s.method == "geodesic" && b > 18) continue;
       if (s.method == "subdivision" && b > 24) continue;
       const auto c = certify(s);
@@ -140,7 +140,7 @@ void recompute(unsigned from, unsigned to, unsigned full_to, unsigned keep, unsi
       << " --keep " << keep << " --reference-to " << reference_to;
     for (const std::string& a : also) o << " --also " << a;
     o << " --write " << write << "`: " << what
-      << ".\n// Do not edit by hand; tests/test_frontier.cpp re-certifies these rows.\n"
+      << ".\n// Do not edit by hand; tests/codecs/test_frontier.cpp re-certifies these rows.\n"
          "// {bits, method, base, error_bound, table_free[, worst_face]},\n";
     for (const auto& l : lines) o << l << '\n';
     const std::string text = std::move(o).str();
@@ -289,7 +289,7 @@ void setup_frontier(CLI::App* cmd) {
   cmd->add_flag("--recompute", redo, "Re-certify every candidate instead of reading the compiled table (slow: "
                                      "minutes, most of it at 30 to 32 bits)");
   cmd->add_option("--write", write, "With --recompute: the folder to write frontier_table.inc and "
-                                    "frontier_reference.inc into (e.g. src); default: print the rows");
+                                    "frontier_reference.inc into (e.g. src/codecs); default: print the rows");
   cmd->add_option("--full-to", full_to, "With --recompute: try every base up to this budget")->capture_default_str();
   cmd->add_option("--keep", keep, "With --recompute: above --full-to, the bases per method kept from the previous "
                                   "budget")->capture_default_str();

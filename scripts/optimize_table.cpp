@@ -1,10 +1,10 @@
-// Generator of src/codecs/table_lattice-115_16.inc, the table method's
+// Generator of src/codecs/own/table_lattice-115_16.inc, the table method's
 // optimised 16-bit table (base lattice-115; docs/bounds.md, issue 7).
 // Not part of the build. From the project root, with build-dense built:
 //
 //   g++ -O3 -std=c++20 -ffp-contract=off -Iinclude -Isrc scripts/optimize_table.cpp \
 //       build-dense/src/libnormpack.a -ltbb -lqhull_r -lhwy -lhealpix_cxx -o /tmp/optimize_table
-//   /tmp/optimize_table 14 400 src/codecs/table_lattice-115_16.inc   # about 3 minutes on one core
+//   /tmp/optimize_table 14 400 src/codecs/own/table_lattice-115_16.inc   # about 3 minutes on one core
 //
 // 1. The 65,090 points of dense lattice-115 at 16 bits (d = 24), in code order.
 // 2. 446 points inserted at the circumcentres of the hull triangles with the

@@ -52,7 +52,7 @@ add_test(NAME find_package_consumer
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
 set_tests_properties(find_package_consumer PROPERTIES TIMEOUT 120)
 
-# tests/test_methods.cpp checks the octahedral codes bit for bit against
+# tests/codecs/test_methods.cpp checks the octahedral codes bit for bit against
 # meshoptimizer's meshopt_encodeFilterOct (Debian libmeshoptimizer-dev).
 find_package(meshoptimizer CONFIG REQUIRED)
 target_link_libraries(test_methods PRIVATE meshoptimizer::meshoptimizer)

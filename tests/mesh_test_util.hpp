@@ -1,4 +1,4 @@
-// Helpers for the tests/test_mesh_*.cpp suites.
+// Helpers for the tests/mesh/test_mesh_*.cpp suites.
 #pragma once
 
 #include <filesystem>

@@ -3,8 +3,8 @@
 //
 // Both lookups read a table of certified bounds computed offline (by
 // `normpack frontier --recompute`, which re-certifies every candidate) and
-// compiled in as source (src/frontier_table.inc). They run in microseconds
-// and build no codec. tests/test_frontier.cpp recomputes the table's entries
+// compiled in as source (src/codecs/frontier_table.inc). They run in microseconds
+// and build no codec. tests/codecs/test_frontier.cpp recomputes the table's entries
 // up to 24 bits in full, and above that each row's worst base face in full
 // and a sample of its other faces, and fails when one is stale or wrong.
 #pragma once
@@ -51,7 +51,7 @@ struct FrontierEntry {
   bool table_free;
   // dense-barycentric rows: the base face holding the largest circumradius
   // (Certificate::worst_face), so that a row too expensive to re-certify in
-  // full can be re-certified on that face alone (tests/test_frontier.cpp);
+  // full can be re-certified on that face alone (tests/codecs/test_frontier.cpp);
   // UINT32_MAX elsewhere.
   std::uint32_t worst_face = UINT32_MAX;
 };
@@ -63,7 +63,7 @@ const std::vector<FrontierEntry>& frontier_table();
 
 // The comparison codecs' bounds (method "fibonacci", "octahedral-precise",
 // "octahedral": the convex-hull bound of every code, hull_certificate.hpp),
-// compiled in beside the table (src/frontier_reference.inc), for the budgets
+// compiled in beside the table (src/codecs/frontier_reference.inc), for the budgets
 // where they were computed.
 const std::vector<FrontierEntry>& frontier_reference();
 

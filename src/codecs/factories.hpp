@@ -1,4 +1,4 @@
-// Factories of the codec methods, for the registry (src/codec_registry.cpp).
+// Factories of the codec methods, for the registry (src/codecs/codec_registry.cpp).
 // Each throws std::invalid_argument naming what is wrong with the spec.
 #pragma once
 
@@ -13,7 +13,7 @@ std::unique_ptr<Codec> make_barycentric_codec(const CodecSpec& spec);
 // normpack's own: every lattice point one code (any d), and its table twin.
 std::unique_ptr<Codec> make_dense_barycentric_codec(const CodecSpec& spec);
 std::unique_ptr<Codec> make_geodesic_codec(const CodecSpec& spec);
-// A stored table optimised offline for the bound (src/codecs/table_codec.cpp),
+// A stored table optimised offline for the bound (src/codecs/own/table_codec.cpp),
 // and the direction of one of its stored words (two 24-bit octahedral
 // coordinates, docs/codes.md).
 std::unique_ptr<Codec> make_table_codec(const CodecSpec& spec);

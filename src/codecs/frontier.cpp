@@ -1,4 +1,4 @@
-// The frontier of certified bounds: a compiled table (src/frontier_table.inc,
+// The frontier of certified bounds: a compiled table (src/codecs/frontier_table.inc,
 // written by `normpack frontier --recompute`) and two lookups over it.
 #include "normpack/frontier.hpp"
 

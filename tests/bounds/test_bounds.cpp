@@ -352,7 +352,7 @@ TEST(Bounds, CircumradiusOfTinyTriangles) {
   EXPECT_NEAR(spherical_circumradius(e0, e1, e2), std::acos(1 / std::sqrt(3.0)), 1e-15);
 }
 
-// A real gap, found by these tests and left for src/certificate.cpp: the
+// A real gap, found by these tests and left for src/bounds/certificate.cpp: the
 // certificate (asin of the planar circumradius, raised by a relative 1e-12)
 // assumes unit vertices, but normalised doubles are unit only to ~2e-16. For
 // the triangle below (R = 1.7e-5 rad, a 32-bit face) the largest angle from

@@ -1,5 +1,5 @@
 // certify_barycentric_faces: the certificate restricted to some base faces,
-// which lets tests/test_frontier.cpp re-certify a 32-bit row on its worst
+// which lets tests/codecs/test_frontier.cpp re-certify a 32-bit row on its worst
 // face alone. What it must guarantee for that: the faces split the full
 // certificate exactly (the worst face alone gives the full bound, bit for
 // bit; every face gives at most it), so a row whose value or worst face is

@@ -1,4 +1,4 @@
-// Hull certification (normpack/hull_certificate.hpp): Theorem 1 on the
+// Hull certification (normpack/research/hull_certificate.hpp): Theorem 1 on the
 // Qhull hull of a codec's decoded directions.
 #include <gtest/gtest.h>
 

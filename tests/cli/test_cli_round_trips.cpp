@@ -116,7 +116,7 @@ TEST(CliTool, EveryLargeSharedMeshRoundTripsThroughEncodeAndDecode) {
 }
 
 TEST(CliTool, MaxErrorPicksFewBits) {
-  if (!frontier_ready()) GTEST_SKIP() << "the frontier table (src/frontier_table.inc) is empty in this build";
+  if (!frontier_ready()) GTEST_SKIP() << "the frontier table (src/codecs/frontier_table.inc) is empty in this build";
   const fs::path mesh = normpack_test::source_dir() + "/examples/bun_zipper_res4.ply";
   for (auto [deg, most] : {std::pair{0.6, 16u}, std::pair{0.05, 24u}}) {
     const fs::path out = scratch() / "pick.npk";

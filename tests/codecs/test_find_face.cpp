@@ -1,4 +1,4 @@
-// FIND_FACE's direction grid (src/codecs/find_face.hpp): the face lists'
+// FIND_FACE's direction grid (src/codecs/common/find_face.hpp): the face lists'
 // completeness, and that the builder's quick rejection of far faces leaves
 // them exactly the exhaustive test's lists.
 #include <gtest/gtest.h>

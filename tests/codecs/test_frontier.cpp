@@ -1,4 +1,4 @@
-// The compiled frontier (src/frontier_table.inc): every row up to 24 bits is
+// The compiled frontier (src/codecs/frontier_table.inc): every row up to 24 bits is
 // re-certified here in full, and every row above on a sample of its base
 // faces (below), so a stale or wrong entry fails; and the two lookups.
 #include <gtest/gtest.h>
@@ -34,7 +34,7 @@ TEST(Frontier, RowsUpTo24BitsAreTheirCodecsCertifiedBounds) {
 // (8.6 G lattice triangles at 32 bits); the generator did that. Here each is
 // re-certified on a few of its base faces, with the same code
 // (certify_barycentric_faces splits the full certificate exactly,
-// tests/test_certificate_faces.cpp):
+// tests/bounds/test_certificate_faces.cpp):
 //  - its recorded worst face must give the row's bound exactly. Any change to
 //    the base's points, the frequency, the decoder's arithmetic or the
 //    certificate's moves that face's value, so a stale row fails.

@@ -1,5 +1,5 @@
 // The table method's optimised 16-bit table (base lattice-115,
-// src/codecs/table_codec.cpp): its bound re-certified through
+// src/codecs/own/table_codec.cpp): its bound re-certified through
 // Qhull, every code round-tripped, adversarial inputs at every hull face's
 // circumcentre, and nearest-code encoding against brute force.
 #include <gtest/gtest.h>

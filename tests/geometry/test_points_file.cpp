@@ -163,7 +163,7 @@ TEST(PointsFile, MissingFile) {
 // The error of a bad point is mapped from the hull's "point i" to the file's
 // line by searching the message for "point ": a file whose stem itself
 // contains "point " confuses that mapping (std::stoul on the wrong text: an
-// "Error: stoul" or a wrong line). Disabled until src/catalogue.cpp maps the
+// "Error: stoul" or a wrong line). Disabled until src/geometry/catalogue.cpp maps the
 // index without parsing its own message (hull_polyhedron could report the
 // index in the exception instead).
 TEST(PointsFile, StemContainingTheWordPointStillGetsAClearMessage) {

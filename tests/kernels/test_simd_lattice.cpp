@@ -221,7 +221,7 @@ TEST(DenseDecode, CodeRangesAndRowBoundariesDecodeAsTheReferenceOnEveryTarget) {
                          Config{"dense-barycentric", "icosahedron", 30}}) {
     const auto codec = make_codec({c.method, c.base, c.bits});
     const std::uint64_t total = codec->unique_normals();
-    // The numbering of include/normpack/dense.hpp: base vertices, then d - 1
+    // The numbering of include/normpack/research/dense.hpp: base vertices, then d - 1
     // points an edge, then each face's interior.
     const std::uint64_t faces = make_polyhedron(c.base).faces.size();
     const std::uint64_t d = *dense_frequency_for_bits(faces, c.bits);

@@ -61,7 +61,7 @@ struct CoveringResult {
 
 // Searches for n >= 4 points with a small covering radius (minimax: the
 // largest empty cap as small as possible). Algorithm and sources: the top of
-// src/covering.cpp. Deterministic for a given (n, seed, restarts, hops,
+// src/geometry/covering.cpp. Deterministic for a given (n, seed, restarts, hops,
 // iterations) whatever the thread count: restarts are independent and the
 // best is chosen by (radius, restart index). A time budget makes the result
 // depend on the machine: restarts and hops not begun when it runs out are

@@ -1,6 +1,6 @@
 // A base for the comparison methods (the paper's Table 3 and today's
 // table-free codecs): their error_bound() is the Theorem 1 bound of their
-// code set (include/normpack/hull_certificate.hpp), computed on first use.
+// code set (include/normpack/research/hull_certificate.hpp), computed on first use.
 //
 // That is the figure the paper's Table 3 prints and it assumes nearest-point
 // quantization; these methods' own encoders are not nearest-point

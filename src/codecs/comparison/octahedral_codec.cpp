@@ -8,7 +8,7 @@
 //   truncated (half away from zero). normpack computes in double from the
 //   double-normalised input where meshoptimizer computes in float, so the
 //   two agree bit for bit except where the exact value lies within float
-//   rounding of a .5 tie (tests/test_methods.cpp counts those).
+//   rounding of a .5 tie (tests/codecs/test_methods.cpp counts those).
 // - Odd budgets leave their top bit unused (both components get the same
 //   K = floor(b/2) bits, as in meshoptimizer and Draco).
 // - Draco stores the same grid as unsigned integers offset by its centre and

@@ -3,7 +3,7 @@
 // barycentric weights, so d = 2^c - 1 and a quarter of the codes (and the
 // duplicates on base edges) go unused. Here every lattice point of the
 // frequency-d refinement has exactly one code -- base vertices, then points
-// inside base edges, then points inside faces (include/normpack/dense.hpp,
+// inside base edges, then points inside faces (include/normpack/research/dense.hpp,
 // docs/codes.md) -- so all F d^2 / 2 + 2 codes are distinct directions and d
 // is any frequency that fits the budget.
 //

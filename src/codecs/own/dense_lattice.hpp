@@ -1,5 +1,5 @@
 // The dense numbering of the frequency-d barycentric lattice of a base
-// polyhedron (include/normpack/dense.hpp, docs/codes.md), shared by the
+// polyhedron (include/normpack/research/dense.hpp, docs/codes.md), shared by the
 // dense-barycentric codec (directions computed) and the geodesic codec
 // (directions from a table). Immutable after construction.
 #pragma once

@@ -16,7 +16,7 @@
 // lists gathered from a coarse bucketing of the directions.
 // The bound is Theorem 1 over the table's convex hull (its spherical
 // Delaunay triangulation; what certify_directions computes on the same
-// table; tests/test_table_codec.cpp checks that they agree). Every
+// table; tests/codecs/test_table_codec.cpp checks that they agree). Every
 // direction is within that bound of its nearest code, which the grid takes
 // as its covering radius.
 #include <algorithm>

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Writes the small mesh fixtures of tests/test_mesh_*.cpp (run once; the
+"""Writes the small mesh fixtures of tests/mesh/test_mesh_*.cpp (run once; the
 outputs are committed). Ascii files are in the canonical layout that
 normpack's writer produces, so that read-then-write gives identical bytes."""
 import struct
