@@ -10,6 +10,7 @@
 #include <bit>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <sstream>
 
 #include <CLI/CLI.hpp>
@@ -117,7 +118,9 @@ void encode_npk(const EncodeArgs& a) {
   progress.stage("writing " + a.out);
   write_file_atomic(a.out, bytes.data(), bytes.size(), a.in, a.force);
   progress.done();
-  const NpkInfo info = inspect_npk(bytes);
+  NpkReadOptions unlimited;  // the file just written: its sizes, not a limit
+  unlimited.max_memory = UINT64_MAX;
+  const NpkInfo info = inspect_npk(bytes, unlimited);
   if (a.json) {
     nlohmann::json j{{"input", input_json(in, weighting)},
                      {"output", a.out},
@@ -142,6 +145,7 @@ void encode_npk(const EncodeArgs& a) {
 struct DecodeArgs {
   std::string in, out, ply_encoding;
   bool quiet = false, json = false, force = false;
+  NpkReadOptions read;
 };
 
 void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
@@ -157,7 +161,7 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
   }
   Progress progress(a.quiet);
   progress.stage("decoding " + a.in);
-  const NpkContent c = read_npk_file(a.in, bytes);
+  const NpkContent c = read_npk_file(a.in, bytes, a.read);
   std::string data;
   if (ext == ".f32") {
     data.assign(reinterpret_cast<const char*>(c.normals.data()), c.normals.size() * sizeof(Float3));
@@ -259,6 +263,7 @@ void setup_decode(CLI::App* cmd) {
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
   cmd->add_flag("--force", a.force, "Allow the output to overwrite the input")->group("Output");
+  add_max_memory_option(cmd, a.read);
   cmd->callback([] {
     const auto bytes = read_file(a.in);
     const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));
@@ -274,7 +279,11 @@ void setup_decode(CLI::App* cmd) {
     }
     if (req.bits || req.max_error_deg || req.method || req.base || req.table_free)
       throw usage_error("an .npk file names its own codec: --bits, --max-error, --method, --base are for .u32 input");
-    decode_npk(a, bytes);
+    try {
+      decode_npk(a, bytes);
+    } catch (const std::bad_alloc&) {
+      throw input_error(a.in + ": out of memory decoding it or writing " + a.out);
+    }
   });
 }
 

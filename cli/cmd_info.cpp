@@ -1,5 +1,6 @@
 // normpack info FILE: what an .npk file holds (codec, certified bound, counts,
-// sections and sizes), from its header and section table; decodes nothing.
+// sections and sizes), from its header and section table; decodes nothing,
+// but checks the stated bound against the codec's.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
@@ -12,22 +13,21 @@
 namespace normpack::cli {
 
 void setup_info(CLI::App* cmd) {
-  cmd->footer("Checks the header and every section checksum; `normpack verify FILE.npk` decodes it fully.\n"
+  cmd->footer("Checks the header, every section checksum, the memory decoding would take (--max-memory) and the "
+              "stated bound against the codec's certified one (the compiled frontier tables, or the codec rebuilt); "
+              "`normpack verify FILE.npk` decodes it fully.\n"
               "Exit codes: 0 done, 1 usage, 2 bad input.");
   static std::vector<std::string> files;
   static bool json = false;
   cmd->add_option("files", files, "The .npk files")->required();
   cmd->add_flag("--json", json, "One JSON object per file (an array) on stdout");
+  static NpkReadOptions read;
+  add_max_memory_option(cmd, read);
   cmd->callback([] {
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& f : files) {
       const auto bytes = read_file(f);
-      NpkInfo info;
-      try {
-        info = inspect_npk(std::as_bytes(std::span(bytes)));
-      } catch (const NpkError& e) {
-        throw input_error(npk_error_message(f, e));
-      }
+      const NpkInfo info = inspect_npk_file(f, bytes, read);
       const std::string codec = info.spec.method + ":" + (info.spec.base.empty() ? "" : info.spec.base + ":") +
                                 std::to_string(info.spec.bits);
       if (json) {
@@ -46,6 +46,7 @@ void setup_info(CLI::App* cmd) {
                        {"invalid_normals", info.invalid_count},
                        {"mesh_section", info.has_mesh},
                        {"normals_computed", info.normals_computed},
+                       {"decode_memory_bytes", info.decode_memory},
                        {"sizes", sizes_json(info, 0)}});
         continue;
       }

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <new>
 #include <optional>
 
 #include <CLI/CLI.hpp>
@@ -66,6 +67,7 @@ struct Args {
   CodecRequest codec;
   bool normals_only = false, zstd = false, quiet = false, json = false, angle = false;
   int zstd_level = 19;
+  NpkReadOptions read;
 };
 
 // An input that cannot be read (missing, not a mesh, a corrupt .npk): said,
@@ -89,8 +91,8 @@ auto read_input(const Read& read) {
   }
 }
 
-nlohmann::json verify_npk(const std::string& path) {
-  const NpkContent c = read_input([&] { return read_npk_file(path, read_file(path)); });
+nlohmann::json verify_npk(const std::string& path, const NpkReadOptions& read) {
+  const NpkContent c = read_input([&] { return read_npk_file(path, read_file(path), read); });
   return {{"input", path},
           {"kind", "npk"},
           {"ok", true},
@@ -126,6 +128,7 @@ nlohmann::json verify_round_trip(const Args& a, const std::string& path, Progres
     // from the file's spec; building it twice costs seconds for table codecs).
     NpkReadOptions read;
     read.codec = &codec;
+    read.max_memory = UINT64_MAX;  // the input's own round trip: its memory is already held
     c = read_npk(bytes, read);
   } catch (const NpkError& e) {
     problems.push_back(std::string("the encoded file does not decode: ") + e.what());
@@ -194,6 +197,7 @@ void setup_verify(CLI::App* cmd) {
   static Args a;
   cmd->add_option("inputs", a.inputs, "Meshes (.ply .off .obj), raw normals (.f32) or .npk files")->required();
   add_codec_request_options(cmd, a.codec);
+  add_max_memory_option(cmd, a.read);
   cmd->add_flag("--normals-only", a.normals_only, "Store only the normals, not the rest of the mesh")->group("Contents");
   cmd->add_flag("--angle-weighted", a.angle, "For a mesh without normals: angle-weighted normals (default: area)")
       ->group("Contents");
@@ -222,16 +226,21 @@ void setup_verify(CLI::App* cmd) {
       nlohmann::json j;
       try {
         if (extension_of(path) == ".npk") {
-          j = verify_npk(path);
+          j = verify_npk(path, a.read);
         } else {
           Progress progress(a.quiet);
           j = verify_round_trip(a, path, progress, *chosen);
         }
-      } catch (const UnreadableInput& e) {
-        if (a.inputs.size() == 1 && !a.json) throw input_error(e.what());  // said once, by main
+      } catch (const std::exception& e) {
+        // Out of memory, too, is one input's failure: the others still get
+        // their turn.
+        const bool oom = dynamic_cast<const std::bad_alloc*>(&e) != nullptr;
+        if (!oom && !dynamic_cast<const UnreadableInput*>(&e)) throw;
+        const std::string why = oom ? path + ": out of memory verifying it" : std::string(e.what());
+        if (a.inputs.size() == 1 && !a.json) throw input_error(why);  // said once, by main
         ++unreadable;
-        if (a.json) all.push_back({{"input", path}, {"kind", "unreadable"}, {"ok", false}, {"error", e.what()}});
-        else std::fprintf(stderr, "Error: %s\n", e.what());
+        if (a.json) all.push_back({{"input", path}, {"kind", "unreadable"}, {"ok", false}, {"error", why}});
+        else std::fprintf(stderr, "Error: %s\n", why.c_str());
         continue;
       }
       ok = ok && j["ok"].get<bool>();

@@ -2,6 +2,7 @@
 #include "npk_files.hpp"
 
 #include <cstdio>
+#include <new>
 #include <span>
 
 #include "exit_codes.hpp"
@@ -61,12 +62,82 @@ std::string npk_error_message(const std::string& path, const NpkError& e) {
   return m;
 }
 
-NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+namespace {
+
+// The memory a file's header asks for, for the out-of-memory message.
+std::string stated_memory(const std::vector<std::uint8_t>& bytes) {
   try {
-    return read_npk(std::as_bytes(std::span(bytes)));
+    NpkReadOptions unlimited;
+    unlimited.max_memory = UINT64_MAX;
+    const NpkInfo info = inspect_npk(std::as_bytes(std::span(bytes)), unlimited);
+    char b[160];
+    std::snprintf(b, sizeof b, " (its header states %llu normals; decoding them takes about %.1f MiB)",
+                  static_cast<unsigned long long>(info.normal_count),
+                  static_cast<double>(info.decode_memory) / (1024.0 * 1024.0));
+    return b;
+  } catch (const std::exception&) {
+    return "";
+  }
+}
+
+Failure out_of_memory(const std::string& path, const std::vector<std::uint8_t>& bytes) {
+  return input_error(path + ": out of memory decoding it" + stated_memory(bytes) +
+                     "; a smaller --max-memory refuses such a file before it allocates");
+}
+
+}  // namespace
+
+NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
+                         const NpkReadOptions& options) {
+  try {
+    return read_npk(std::as_bytes(std::span(bytes)), options);
   } catch (const NpkError& e) {
     throw input_error(npk_error_message(path, e));
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory(path, bytes);
   }
+}
+
+NpkInfo inspect_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
+                         const NpkReadOptions& options) {
+  try {
+    const NpkInfo info = inspect_npk(std::as_bytes(std::span(bytes)), options);
+    check_npk_bound(info, options);
+    return info;
+  } catch (const NpkError& e) {
+    throw input_error(npk_error_message(path, e));
+  } catch (const std::bad_alloc&) {
+    throw out_of_memory(path, bytes);
+  }
+}
+
+std::uint64_t parse_memory_size(const std::string& text) {
+  const auto bad = [&] {
+    return usage_error("--max-memory " + text + ": not a size (bytes, or a number with K, M or G, e.g. 4G)");
+  };
+  std::size_t digits = 0;
+  while (digits < text.size() && text[digits] >= '0' && text[digits] <= '9') ++digits;
+  if (digits == 0 || digits > 18 || text.size() > digits + 1) throw bad();
+  std::uint64_t v = std::stoull(text.substr(0, digits));
+  unsigned shift = 0;
+  if (text.size() > digits) {
+    switch (text[digits]) {
+      case 'K': case 'k': shift = 10; break;
+      case 'M': case 'm': shift = 20; break;
+      case 'G': case 'g': shift = 30; break;
+      default: throw bad();
+    }
+  }
+  if (v > (UINT64_MAX >> shift)) throw bad();
+  return v << shift;
+}
+
+void add_max_memory_option(CLI::App* cmd, NpkReadOptions& options) {
+  cmd->add_option_function<std::string>(
+         "--max-memory", [&options](const std::string& s) { options.max_memory = parse_memory_size(s); },
+         "Most memory decoding an .npk may take, in bytes or with K, M, G (default 2G): a file that states more "
+         "(e.g. a small file declaring billions of normals) is refused before anything is allocated")
+      ->type_name("SIZE");
 }
 
 }  // namespace normpack::cli

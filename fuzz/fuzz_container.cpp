@@ -13,6 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   NpkReadOptions options;
   options.max_section_bytes = std::uint64_t{1} << 24;  // keep each run small
   options.max_bits = 20;                              // codecs with tables of up to 2^20 directions
+  options.max_memory = std::uint64_t{1} << 28;        // a bomb is refused, not decoded
   NpkInfo info;
   try {
     info = inspect_npk(bytes, options);

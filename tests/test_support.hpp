@@ -5,6 +5,7 @@
 
 #include <cctype>
 #include <cstddef>
+#include <cstdlib>
 #include <exception>
 #include <random>
 #include <stdexcept>
@@ -21,7 +22,12 @@ constexpr std::size_t scale() { return NORMPACK_TEST_SCALE; }
 
 inline std::string source_dir() { return NORMPACK_SOURCE_DIR; }
 inline std::string shared_data() { return NORMPACK_SHARED_DATA; }
-inline std::string cli_path() { return NORMPACK_CLI; }
+// NORMPACK_TEST_CLI, when set, names another build of the tool (to run a
+// new test against the code before a fix).
+inline std::string cli_path() {
+  const char* other = std::getenv("NORMPACK_TEST_CLI");
+  return other && *other ? other : NORMPACK_CLI;
+}
 
 // A codec under test, as make_codec takes it, and its names: "method/base/bits"
 // for messages, and the same with every other character '_' for test names.

@@ -94,6 +94,9 @@ struct NpkInfo {
   bool normals_computed = false;     // the source mesh had no normals
   std::vector<NpkSection> sections;  // in file order
   std::size_t file_bytes = 0;
+  // What read_npk would hold to decode it, estimated from the header and the
+  // section table (docs/format.md, "Limits"), in bytes.
+  std::uint64_t decode_memory = 0;
 };
 
 // A decoded file.
@@ -120,6 +123,13 @@ struct NpkReadOptions {
   // bits (the codec is built to decode, and some codecs hold a table of
   // 2^bits directions): a guard for fuzzing and untrusted servers.
   unsigned max_bits = 32;
+  // Most memory (bytes) that decoding a file may take, estimated from its
+  // header and section table before anything is allocated (docs/format.md,
+  // "Limits"): a small file can declare 2^56 normals in a zstd frame of
+  // zeros, and decoding holds about 28 bytes per normal. inspect_npk and
+  // read_npk refuse a file over it; a caller with a legitimately large file
+  // raises it (the CLI's --max-memory).
+  std::uint64_t max_memory = std::uint64_t{2} << 30;
   // When set, and its method, base and bits are the file's, the codes are
   // decoded by this codec instead of one built for the file: a caller that
   // holds the codec already (a round trip in memory) is spared building a
@@ -157,6 +167,16 @@ NpkInfo inspect_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
 // code is one the codec can produce, and the mesh section. O(size) plus
 // building the codec.
 NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& options = {});
+
+// The certified bound of the file's codec, which must be the bound the file
+// states (NpkInfo::error_bound): else NpkError at the bound's byte (40),
+// saying both. The bound is read from the compiled frontier tables where
+// they hold the codec (frontier.hpp: no codec is built; within their 1e-11
+// relative tolerance), else taken from options.codec when it is the file's,
+// else from a codec built for the file (refused over options.max_bits), and
+// then must match exactly (the writer stores error_bound() bit for bit).
+// read_npk calls it; inspect_npk does not.
+double check_npk_bound(const NpkInfo& info, const NpkReadOptions& options = {});
 
 // True when `bytes` begins with kNpkMagic.
 bool is_npk(std::span<const std::byte> bytes);

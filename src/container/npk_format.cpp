@@ -11,6 +11,7 @@
 
 #include "container/container_internal.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "util/quote_token.hpp"
 
 namespace normpack {
 
@@ -214,6 +215,65 @@ bool is_name(const std::string& s) {
 // until read: the fixed part (3 type bytes and the bitmap).
 std::uint64_t bitmap_bytes(std::uint64_t n) { return (n + 7) / 8; }
 
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
+  return a > UINT64_MAX - b ? UINT64_MAX : a + b;
+}
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) {
+  return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
+
+std::string mib(std::uint64_t bytes) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return b;
+}
+
+// The estimate of docs/format.md ("Limits"): per normal, its code (4 bytes),
+// its decoded direction (12) and its place in the result (12), plus the
+// decompressed sections, the mesh rebuilt from MESH (its raw size again, and
+// 24 bytes a normal for nx ny nz), and the table of directions that a table
+// codec builds (48 bytes a code). Each term is what read_npk allocates from
+// the stated counts, so that the file is refused before any of it is.
+void check_memory(NpkInfo& info, const NpkReadOptions& options) {
+  const std::uint64_t nvalid = info.normal_count - info.invalid_count;
+  struct Term {
+    std::string what;
+    std::uint64_t bytes;
+    std::size_t offset;  // where the file states what costs it
+  };
+  std::vector<Term> terms;
+  terms.push_back({"section CODE (at byte " + std::to_string(info.sections[0].offset) + ", " +
+                       std::to_string(info.sections[0].stored_bytes) + " bytes stored) for " +
+                       std::to_string(info.normal_count) + " normals",
+                   saturating_add(info.sections[0].raw_bytes,
+                                  saturating_add(saturating_mul(16, nvalid), saturating_mul(12, info.normal_count))),
+                   16});
+  for (std::size_t i = 1; i < info.sections.size(); ++i) {
+    const NpkSection& s = info.sections[i];
+    std::uint64_t b = saturating_add(s.raw_bytes, saturating_mul(8, info.invalid_count));
+    if (s.tag == "MESH") b = saturating_add(saturating_mul(2, s.raw_bytes), saturating_mul(24, info.normal_count));
+    terms.push_back({"section " + s.tag + " (at byte " + std::to_string(s.offset) + ", " +
+                         std::to_string(s.stored_bytes) + " bytes stored, " + std::to_string(s.raw_bytes) + " raw)",
+                     b, s.offset});
+  }
+  const std::string& m = info.spec.method;
+  if (m == "subdivision" || m == "geodesic" || m == "table")
+    terms.push_back({"the codec's table of directions (" + m + " at " + std::to_string(info.spec.bits) + " bits)",
+                     saturating_mul(48, std::uint64_t{1} << info.spec.bits), 9});
+  std::uint64_t total = 0;
+  const Term* largest = &terms[0];
+  for (const Term& t : terms) {
+    total = saturating_add(total, t.bytes);
+    if (t.bytes > largest->bytes) largest = &t;
+  }
+  info.decode_memory = total;
+  if (total > options.max_memory)
+    throw NpkError(largest->offset,
+                   "decoding needs about " + mib(total) + ", over the reader's memory limit of " +
+                       mib(options.max_memory) + "; the most is for " + largest->what + ": " + mib(largest->bytes) +
+                       " (a file this large needs a larger limit: --max-memory)");
+}
+
 }  // namespace
 
 Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
@@ -284,9 +344,7 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
     ByteReader s(bytes.subspan(at), at, "section " + tag);
     const std::string t = s.text(4, "section tag");
     if (t != tag) {
-      std::string shown;
-      for (char c : t) shown += (c > 0x20 && c < 0x7f) ? c : '?';
-      throw NpkError(at, "expected section " + tag + ", found '" + shown + "'");
+      throw NpkError(at, "expected section " + tag + ", found " + quote_token(t));
     }
     const std::uint8_t comp = s.u8("compression");
     if (comp > kStoreZstd) throw NpkError(at + 4, "section " + tag + ": unknown compression " + std::to_string(comp));
@@ -332,6 +390,7 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   }
   if (at != bytes.size())
     throw NpkError(at, std::to_string(bytes.size() - at) + " unexpected bytes after the last section");
+  check_memory(info, options);
   return p;
 }
 

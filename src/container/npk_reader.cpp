@@ -4,10 +4,15 @@
 #include <array>
 #include <bit>
 #include <cmath>
+#include <cstdio>
 #include <limits>
+#include <memory>
+#include <optional>
 
 #include "container/container_internal.hpp"
+#include "normpack/frontier.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "util/quote_token.hpp"
 
 namespace normpack {
 namespace {
@@ -132,7 +137,7 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
       const std::size_t at = r.position();
       s = r.text(r.u8("spelling length"), "type spelling");
       if (!s.empty() && parse_scalar_type(s) != type[&s - spelling.data()])
-        fail(at, "type spelling '" + s + "' does not name the normal's type");
+        fail(at, "type spelling " + quote_token(s) + " does not name the normal's type");
     }
     if (prop[0] == prop[1] || prop[0] == prop[2] || prop[1] == prop[2]) fail(8, "normal property indices repeat");
   }
@@ -166,7 +171,7 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
                   std::to_string(m.elements.size()));
     MeshElement& e = m.elements[element];
     if (e.count != info.normal_count)
-      fail(4, "element '" + e.name + "' has " + std::to_string(e.count) + " rows, the header says " +
+      fail(4, "element " + quote_token(e.name) + " has " + std::to_string(e.count) + " rows, the header says " +
                   std::to_string(info.normal_count) + " normals");
     const std::size_t total = e.properties.size() + 3;
     for (int k = 0; k < 3; ++k)
@@ -175,7 +180,7 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
                             std::to_string(total) + " properties");
     for (const MeshProperty& p : e.properties)
       if (p.name == "nx" || p.name == "ny" || p.name == "nz")
-        fail(ply_at, "the stored PLY still has a property '" + p.name + "' on element '" + e.name + "'");
+        fail(ply_at, "the stored PLY still has a property " + quote_token(p.name) + " on element " + quote_token(e.name));
     std::array<int, 3> order{0, 1, 2};
     std::sort(order.begin(), order.end(), [&](int a, int b) { return prop[a] < prop[b]; });
     const char* names[3] = {"nx", "ny", "nz"};
@@ -189,7 +194,7 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
     }
     if (inv && inv->type != type) fail(4, "the normal types differ from those of section INVL");
     if (!m.has_normals() || m.normal_element() != &e)
-      fail(4, "the restored normals on element '" + e.name + "' are not the mesh's normals");
+      fail(4, "the restored normals on element " + quote_token(e.name) + " are not the mesh's normals");
   } else {
     if (m.has_normals()) fail(2, "the mesh has normals, but normals were to be appended");
     if (m.vertex_count() != info.normal_count || !m.find("vertex"))
@@ -212,7 +217,58 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
   c.mesh = std::move(m);
 }
 
+std::string codec_name(const CodecSpec& spec) {
+  return spec.method + ":" + (spec.base.empty() ? "" : spec.base + ":") + std::to_string(spec.bits);
+}
+
+// The compiled bound of spec, when a frontier table holds it.
+std::optional<double> compiled_bound(const CodecSpec& spec) {
+  for (const auto* rows : {&frontier_table(), &frontier_reference()})
+    for (const FrontierEntry& e : *rows)
+      if (e.bits == spec.bits && spec.method == e.method && spec.base == e.base) return e.error_bound;
+  return std::nullopt;
+}
+
+void check_max_bits(const NpkInfo& info, const NpkReadOptions& options) {
+  if (info.spec.bits > options.max_bits)
+    throw NpkError(9, std::to_string(info.spec.bits) + " bits is over this reader's limit of " +
+                          std::to_string(options.max_bits));
+}
+
+std::unique_ptr<Codec> build_codec(const NpkInfo& info) {
+  try {
+    return make_codec(info.spec);
+  } catch (const std::invalid_argument& e) {
+    throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
+  }
+}
+
+bool is_files_codec(const Codec* codec, const CodecSpec& spec) {
+  return codec && codec->method() == spec.method && codec->base() == spec.base && codec->bits() == spec.bits;
+}
+
+double compare_bound(const NpkInfo& info, double certified, bool exact) {
+  // The compiled table holds run-time certificates to within 1e-11
+  // (tests/codecs/test_frontier.cpp); a built codec's bound is the very
+  // value the writer stored.
+  const double stated = info.error_bound;
+  if (exact ? stated == certified : std::abs(stated - certified) <= 1e-11 * certified) return certified;
+  char b[256];
+  std::snprintf(b, sizeof b, "the file states a certified bound of %.9g degrees (%.17g rad), but %s", degrees(stated),
+                stated, codec_name(info.spec).c_str());
+  char c[128];
+  std::snprintf(c, sizeof c, "'s certified bound is %.9g degrees (%.17g rad)", degrees(certified), certified);
+  throw NpkError(40, std::string("error bound: ") + b + c + ": the stated bound is wrong");
+}
+
 }  // namespace
+
+double check_npk_bound(const NpkInfo& info, const NpkReadOptions& options) {
+  if (const auto compiled = compiled_bound(info.spec)) return compare_bound(info, *compiled, false);
+  if (is_files_codec(options.codec, info.spec)) return compare_bound(info, options.codec->error_bound(), true);
+  check_max_bits(info, options);
+  return compare_bound(info, build_codec(info)->error_bound(), true);
+}
 
 NpkInfo inspect_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   return npk_detail::parse(bytes, options).info;
@@ -223,19 +279,12 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
   NpkContent c;
   c.info = std::move(parsed.info);
   const NpkInfo& info = c.info;
-  if (info.spec.bits > options.max_bits)
-    throw NpkError(9, std::to_string(info.spec.bits) + " bits is over this reader's limit of " +
-                          std::to_string(options.max_bits));
+  check_max_bits(info, options);
   // The codec, and the base it is built on.
   std::unique_ptr<Codec> built;
   const Codec* codec = options.codec;
-  if (!codec || codec->method() != info.spec.method || codec->base() != info.spec.base ||
-      codec->bits() != info.spec.bits) {
-    try {
-      built = make_codec(info.spec);
-    } catch (const std::invalid_argument& e) {
-      throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
-    }
+  if (!is_files_codec(codec, info.spec)) {
+    built = build_codec(info);
     codec = built.get();
   }
   if (!info.spec.base.empty()) {
@@ -247,6 +296,11 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
       throw NpkError(32, "base polyhedron '" + info.spec.base + "' fingerprint mismatch: the file's is " + b +
                              ": its vertices differ, so the codes would decode to wrong directions");
     }
+  }
+  {
+    NpkReadOptions with_codec = options;
+    with_codec.codec = codec;
+    check_npk_bound(info, with_codec);
   }
   // Codes.
   const NpkSection& code_sec = info.sections[0];

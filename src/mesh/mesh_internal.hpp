@@ -10,6 +10,7 @@
 #include <string_view>
 
 #include "normpack/mesh.hpp"
+#include "util/quote_token.hpp"
 
 namespace normpack::mesh_detail {
 
@@ -36,11 +37,8 @@ enum class RealText : std::uint8_t { ok, not_a_number, out_of_range };
 // beyond T's largest finite value is out_of_range (v unchanged).
 template <class T>
 RealText parse_real(std::string_view text, T& v);
-// `text` in single quotes for a message, cut after 40 bytes (and then its
-// length said), so that a runaway token does not flood the message; bytes
-// outside printable ASCII as \xHH (and a backslash doubled), so that the
-// message is text a terminal shows as it is and JSON holds.
-std::string quote_token(std::string_view text);
+// quote_token (util/quote_token.hpp): how the readers quote input bytes.
+using normpack::quote_token;
 
 // Value of a scalar of `type` stored in host order at p, as double (exact).
 double load_scalar(ScalarType type, const std::byte* p);

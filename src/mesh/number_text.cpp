@@ -76,22 +76,4 @@ RealText parse_real(std::string_view text, T& v) {
 template RealText parse_real<float>(std::string_view, float&);
 template RealText parse_real<double>(std::string_view, double&);
 
-std::string quote_token(std::string_view text) {
-  constexpr std::size_t kShown = 40;
-  std::string out = "'";
-  for (const char ch : text.substr(0, kShown)) {
-    const auto c = static_cast<unsigned char>(ch);
-    if (ch == '\\') {
-      out += "\\\\";  // so that "\\x41" in the text reads apart from an escaped byte
-    } else if (c >= 0x20 && c < 0x7f) {
-      out += ch;
-    } else {
-      constexpr char kHex[] = "0123456789abcdef";
-      out.append("\\x").append(1, kHex[c >> 4]).append(1, kHex[c & 15]);
-    }
-  }
-  if (text.size() > kShown) return out + "...' (" + std::to_string(text.size()) + " bytes)";
-  return out + "'";
-}
-
 }  // namespace normpack::mesh_detail

@@ -42,11 +42,12 @@ inline void spit(const fs::path& p, const std::string& s) {
   out << s;
 }
 
-// Runs `normpack ARGS`, capturing stdout and stderr.
-inline CliRun run(const std::string& args) {
+// Runs `normpack ARGS`, capturing stdout and stderr; `wrapper` (a command
+// such as prlimit, with its arguments) runs it when given.
+inline CliRun run(const std::string& args, const std::string& wrapper = "") {
   static int n = 0;
   const fs::path err = scratch() / ("stderr-" + std::to_string(n++));
-  const std::string cmd = "'" + normpack_test::cli_path() + "' " + args + " 2>'" + err.string() + "'";
+  const std::string cmd = wrapper + " '" + normpack_test::cli_path() + "' " + args + " 2>'" + err.string() + "'";
   CliRun r;
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
