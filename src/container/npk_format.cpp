@@ -370,11 +370,15 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
                                     std::to_string(info.normal_count - info.invalid_count) + " codes at " +
                                     std::to_string(bits) + " bits");
     } else if (tag == "INVL") {
+      // Component types of 4 to 8 bytes: the raw size is known to within
+      // 12 bytes an invalid normal before anything is decompressed.
       const std::uint64_t least = 3 + bitmap_bytes(info.normal_count) + 12 * info.invalid_count;
-      if (sec.raw_bytes < least)
-        throw NpkError(at + 16, "section INVL: raw size " + std::to_string(sec.raw_bytes) + " is under the " +
-                                    std::to_string(least) + " bytes that " + std::to_string(info.normal_count) +
-                                    " normals with " + std::to_string(info.invalid_count) + " invalid need");
+      const std::uint64_t most = least + 12 * info.invalid_count;
+      if (sec.raw_bytes < least || sec.raw_bytes > most)
+        throw NpkError(at + 16, "section INVL: raw size " + std::to_string(sec.raw_bytes) + " is outside the " +
+                                    std::to_string(least) + ".." + std::to_string(most) + " bytes that " +
+                                    std::to_string(info.normal_count) + " normals with " +
+                                    std::to_string(info.invalid_count) + " invalid need");
     }
     const std::span<const std::byte> payload = s.take(sec.stored_bytes, "payload");
     const std::uint32_t want_crc = crc32(bytes.subspan(at, kSectionHeader + payload.size()));

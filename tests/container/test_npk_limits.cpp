@@ -3,7 +3,9 @@
 // check_npk_bound against the compiled tables and a built codec.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <span>
 #include <vector>
 
 #include "normpack/container.hpp"
@@ -68,6 +70,31 @@ TEST(NpkLimits, StatedBoundMustBeTheCodecs) {
       EXPECT_NE(e.reason().find(c->name()), std::string::npos) << e.what();
     }
     EXPECT_THROW(read_npk(bytes), NpkError);
+  }
+}
+
+TEST(NpkLimits, InvalidSectionSizeIsBoundedBeforeDecompression) {
+  // One invalid normal: INVL holds 3 type bytes, the bitmap and 12 to 24
+  // bytes of values. Stated as a zstd section of more than that, it is
+  // refused from its header, not decompressed.
+  auto normals = some_normals(16);
+  normals[3] = {0, 0, 0};
+  const auto codec = make_codec({"subdivision", "covering-17", 16});
+  auto b = write_npk(*codec, normals);
+  const NpkSection s = inspect_npk(b).sections[1];
+  ASSERT_EQ(s.tag, "INVL");
+  const std::uint64_t most = 3 + 2 + 24;
+  b[s.offset + 4] = std::byte{1};
+  for (int i = 0; i < 8; ++i) b[s.offset + 16 + i] = static_cast<std::byte>((most + 1) >> (8 * i));
+  const std::size_t crc_at = s.offset + 24 + s.stored_bytes;
+  const std::uint32_t crc = crc32(std::span<const std::byte>(b).subspan(s.offset, crc_at - s.offset));
+  for (int i = 0; i < 4; ++i) b[crc_at + i] = static_cast<std::byte>(crc >> (8 * i));
+  try {
+    inspect_npk(b);
+    ADD_FAILURE() << "an INVL section of " << most + 1 << " bytes passed";
+  } catch (const NpkError& e) {
+    EXPECT_EQ(e.byte_offset(), s.offset + 16);
+    EXPECT_NE(e.reason().find("outside the 17..29 bytes"), std::string::npos) << e.what();
   }
 }
 
