@@ -22,12 +22,17 @@ void setup_info(CLI::App* cmd) {
   cmd->add_option("files", files, "The .npk files")->required();
   cmd->add_flag("--json", json, "One JSON object per file (an array) on stdout");
   static NpkReadOptions read;
+  // A codec the compiled tables lack is rebuilt to check its bound only up
+  // to 20 bits (about a second at most): above, certifying it costs what
+  // encoding did, seconds to a minute, and a table codec its whole table.
+  read.max_bound_build_bits = 20;
   add_max_memory_option(cmd, read);
   cmd->callback([] {
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& f : files) {
       const auto bytes = read_file(f);
-      const NpkInfo info = inspect_npk_file(f, bytes, read);
+      bool checked = false;
+      const NpkInfo info = inspect_npk_file(f, bytes, read, checked);
       const std::string codec = info.spec.method + ":" + (info.spec.base.empty() ? "" : info.spec.base + ":") +
                                 std::to_string(info.spec.bits);
       if (json) {
@@ -42,6 +47,7 @@ void setup_info(CLI::App* cmd) {
                        {"base_fingerprint", fp},
                        {"eps_max_deg", degrees(info.error_bound)},
                        {"eps_max_rad", info.error_bound},
+                       {"bound_checked", checked},
                        {"normals", info.normal_count},
                        {"invalid_normals", info.invalid_count},
                        {"mesh_section", info.has_mesh},
@@ -51,8 +57,13 @@ void setup_info(CLI::App* cmd) {
         continue;
       }
       std::printf("%s: normpack file, format version %u\n", f.c_str(), static_cast<unsigned>(info.version));
-      std::printf("  codec %s, certified bound %.6f degrees (%.3e rad)\n", codec.c_str(),
-                  degrees(info.error_bound), info.error_bound);
+      if (checked)
+        std::printf("  codec %s, certified bound %.6f degrees (%.3e rad)\n", codec.c_str(),
+                    degrees(info.error_bound), info.error_bound);
+      else
+        std::printf("  codec %s, stated bound %.6f degrees (%.3e rad), not checked here: certifying a %u-bit "
+                    "codec rebuilds it (`normpack verify` does)\n",
+                    codec.c_str(), degrees(info.error_bound), info.error_bound, info.spec.bits);
       std::printf("  %llu normals, %llu without a direction (stored as they were)\n",
                   static_cast<unsigned long long>(info.normal_count),
                   static_cast<unsigned long long>(info.invalid_count));

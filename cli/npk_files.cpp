@@ -99,10 +99,10 @@ NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t
 }
 
 NpkInfo inspect_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
-                         const NpkReadOptions& options) {
+                         const NpkReadOptions& options, bool& bound_checked) {
   try {
     const NpkInfo info = inspect_npk(std::as_bytes(std::span(bytes)), options);
-    check_npk_bound(info, options);
+    bound_checked = check_npk_bound(info, options).has_value();
     return info;
   } catch (const NpkError& e) {
     throw input_error(npk_error_message(path, e));

@@ -23,9 +23,10 @@ std::string describe_sizes(const NpkInfo& info, std::size_t input_bytes);
 // file's header asked for.
 NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
                          const NpkReadOptions& options = {});
-// inspect_npk and check_npk_bound (what `info` reports), errors as above.
+// inspect_npk and check_npk_bound (what `info` reports), errors as above;
+// `bound_checked` says whether the bound could be checked under options.
 NpkInfo inspect_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
-                         const NpkReadOptions& options = {});
+                         const NpkReadOptions& options, bool& bound_checked);
 
 // --max-memory SIZE (decode, info, verify): bytes, with an optional K, M or
 // G suffix (powers of 1024), into options.max_memory.

@@ -130,6 +130,12 @@ struct NpkReadOptions {
   // read_npk refuse a file over it; a caller with a legitimately large file
   // raises it (the CLI's --max-memory).
   std::uint64_t max_memory = std::uint64_t{2} << 30;
+  // check_npk_bound builds a codec that the compiled tables lack, to certify
+  // its bound, only up to this many bits (certifying takes O(2^bits) time,
+  // and a table codec 2^bits directions); above, the bound is left
+  // unchecked. read_npk builds the codec anyway and checks it whatever this
+  // says; `normpack info` sets 20 so that it stays quick.
+  unsigned max_bound_build_bits = 32;
   // When set, and its method, base and bits are the file's, the codes are
   // decoded by this codec instead of one built for the file: a caller that
   // holds the codec already (a round trip in memory) is spared building a
@@ -173,10 +179,11 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
 // saying both. The bound is read from the compiled frontier tables where
 // they hold the codec (frontier.hpp: no codec is built; within their 1e-11
 // relative tolerance), else taken from options.codec when it is the file's,
-// else from a codec built for the file (refused over options.max_bits), and
+// else from a codec built for the file (refused over options.max_bits; not
+// built over options.max_bound_build_bits: then nullopt, not checked), and
 // then must match exactly (the writer stores error_bound() bit for bit).
-// read_npk calls it; inspect_npk does not.
-double check_npk_bound(const NpkInfo& info, const NpkReadOptions& options = {});
+// Returns the certified bound. read_npk calls it; inspect_npk does not.
+std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions& options = {});
 
 // True when `bytes` begins with kNpkMagic.
 bool is_npk(std::span<const std::byte> bytes);

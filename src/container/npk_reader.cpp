@@ -263,10 +263,11 @@ double compare_bound(const NpkInfo& info, double certified, bool exact) {
 
 }  // namespace
 
-double check_npk_bound(const NpkInfo& info, const NpkReadOptions& options) {
+std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions& options) {
   if (const auto compiled = compiled_bound(info.spec)) return compare_bound(info, *compiled, false);
   if (is_files_codec(options.codec, info.spec)) return compare_bound(info, options.codec->error_bound(), true);
   check_max_bits(info, options);
+  if (info.spec.bits > options.max_bound_build_bits) return std::nullopt;
   return compare_bound(info, build_codec(info)->error_bound(), true);
 }
 
@@ -299,7 +300,7 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
   }
   {
     NpkReadOptions with_codec = options;
-    with_codec.codec = codec;
+    with_codec.codec = codec;  // so that it is always checked
     check_npk_bound(info, with_codec);
   }
   // Codes.

@@ -26,16 +26,16 @@ std::uint32_t crc_of(const std::string& s) {
 }
 
 // A header as docs/format.md lays it out, with its checksum.
-std::string header(const normpack::Codec& codec, std::uint64_t normals, double bound) {
+std::string header(const normpack::CodecSpec& codec, std::uint64_t normals, double bound) {
   std::string h = "\x89NPK\r\n\x1a\n";
   h += static_cast<char>(normpack::kNpkVersion);
-  h += static_cast<char>(codec.bits());
-  h += static_cast<char>(codec.method().size());
-  h += static_cast<char>(codec.base().size());
-  h += le(0, 4) + le(normals, 8) + le(0, 8) + le(normpack::base_fingerprint(codec.base()), 8);
+  h += static_cast<char>(codec.bits);
+  h += static_cast<char>(codec.method.size());
+  h += static_cast<char>(codec.base.size());
+  h += le(0, 4) + le(normals, 8) + le(0, 8) + le(normpack::base_fingerprint(codec.base), 8);
   std::uint64_t b;
   std::memcpy(&b, &bound, 8);
-  h += le(b, 8) + codec.method() + codec.base();
+  h += le(b, 8) + codec.method + codec.base;
   return h + le(crc_of(h), 4);
 }
 
@@ -68,7 +68,7 @@ const normpack::Codec& codec8() {
 // A file of `normals` 8-bit codes, all 0, in one zstd frame of zeros.
 fs::path bomb(const std::string& name, std::uint64_t normals) {
   const fs::path p = scratch() / name;
-  spit(p, header(codec8(), normals, codec8().error_bound()) + section("CODE", true, zero_frame(normals), normals));
+  spit(p, header({codec8().method(), codec8().base(), 8}, normals, codec8().error_bound()) + section("CODE", true, zero_frame(normals), normals));
   return p;
 }
 
@@ -198,6 +198,25 @@ TEST(HostileNpk, AStatedBoundThatIsNotTheCodecsIsRefused) {
     }
     EXPECT_EQ(run("info " + q(f)).code, 0);
   }
+}
+
+TEST(HostileNpk, InfoDoesNotBuildABigTableToCheckABound) {
+  // No normals, and a codec whose bound only its 2^24-direction table
+  // certifies (0.75 GB): info says the bound is unchecked, in a 512 MiB
+  // address space; verify and decode would check it.
+  const fs::path f = scratch() / "empty-sub24.npk";
+  spit(f, header({"subdivision", "icosahedron", 24}, 0, 0.001) + section("CODE", false, "", 0));
+  CliRun r = run_limited("info " + q(f), 512);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("stated bound 0.057296 degrees"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("not checked here"), std::string::npos) << r.out;
+  r = run_limited("info --json " + q(f), 512);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("\"bound_checked\": false"), std::string::npos) << r.out;
+  // What the table would cost counts against --max-memory.
+  r = run("decode " + q(f) + " -o " + q(scratch() / "e.f32") + " --max-memory 256M");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("the codec's table of directions (subdivision at 24 bits)"), std::string::npos) << r.err;
 }
 
 // A mesh .npk (stored uncompressed) with the first type spelling of its

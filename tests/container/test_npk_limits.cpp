@@ -58,7 +58,10 @@ TEST(NpkLimits, StatedBoundMustBeTheCodecs) {
   const auto compiled = make_codec(row->spec);
   for (const Codec* c : {built.get(), compiled.get()}) {
     auto bytes = write_npk(*c, some_normals(10));
-    EXPECT_DOUBLE_EQ(check_npk_bound(inspect_npk(bytes)), c->error_bound());
+    EXPECT_DOUBLE_EQ(check_npk_bound(inspect_npk(bytes)).value(), c->error_bound());
+    NpkReadOptions quick;
+    quick.max_bound_build_bits = 15;  // a built codec is then not built: unchecked
+    EXPECT_EQ(check_npk_bound(inspect_npk(bytes), quick).has_value(), c == compiled.get());
     const double lie = c == built.get() ? std::nextafter(c->error_bound(), 1.0) : c->error_bound() * (1 + 1e-9);
     restate(bytes, lie);
     const NpkInfo info = inspect_npk(bytes);  // the header alone is fine
