@@ -14,7 +14,8 @@ namespace normpack::cli {
 
 void setup_info(CLI::App* cmd) {
   cmd->footer("Checks the header, every section checksum, the memory decoding would take (--max-memory) and the "
-              "stated bound against the codec's certified one (the compiled frontier tables, or the codec rebuilt); "
+              "stated bound against the codec's certified one (the compiled frontier tables, or the codec rebuilt "
+              "up to 20 bits; above, the bound is said to be unchecked); "
               "`normpack verify FILE.npk` decodes it fully.\n"
               "Exit codes: 0 done, 1 usage, 2 bad input.");
   static std::vector<std::string> files;

@@ -95,7 +95,7 @@ struct NpkInfo {
   std::vector<NpkSection> sections;  // in file order
   std::size_t file_bytes = 0;
   // What read_npk would hold to decode it, estimated from the header and the
-  // section table (docs/format.md, "Limits"), in bytes.
+  // section table (docs/format.md, "What the reader checks"), in bytes.
   std::uint64_t decode_memory = 0;
 };
 
@@ -125,7 +125,7 @@ struct NpkReadOptions {
   unsigned max_bits = 32;
   // Most memory (bytes) that decoding a file may take, estimated from its
   // header and section table before anything is allocated (docs/format.md,
-  // "Limits"): a small file can declare 2^56 normals in a zstd frame of
+  // "What the reader checks"): a small file can declare 2^56 normals in a zstd frame of
   // zeros, and decoding holds about 28 bytes per normal. inspect_npk and
   // read_npk refuse a file over it; a caller with a legitimately large file
   // raises it (the CLI's --max-memory).

@@ -228,9 +228,9 @@ std::string mib(std::uint64_t bytes) {
   return b;
 }
 
-// The estimate of docs/format.md ("Limits"): per normal, its code (4 bytes),
-// its decoded direction (12) and its place in the result (12), plus the
-// decompressed sections, the mesh rebuilt from MESH (its raw size again, and
+// The estimate of docs/format.md ("What the reader checks"): per normal,
+// its code (4 bytes), its decoded direction (12) and its place in the result
+// (12), plus the decompressed sections, the mesh rebuilt from MESH (its raw size again, and
 // 24 bytes a normal for nx ny nz), and the table of directions that a table
 // codec builds (48 bytes a code). Each term is what read_npk allocates from
 // the stated counts, so that the file is refused before any of it is.
