@@ -1,5 +1,6 @@
 // normpack info FILE: what an .npk file holds (codec, certified bound, counts,
-// sections and sizes), from its header and section table; decodes nothing.
+// sections and sizes), from its header and section table; decodes nothing,
+// but checks the stated bound against the codec's.
 #include <cstdio>
 
 #include <CLI/CLI.hpp>
@@ -12,22 +13,27 @@
 namespace normpack::cli {
 
 void setup_info(CLI::App* cmd) {
-  cmd->footer("Checks the header and every section checksum; `normpack verify FILE.npk` decodes it fully.\n"
+  cmd->footer("Checks the header, every section checksum, the memory decoding would take (--max-memory) and the "
+              "stated bound against the codec's certified one (the compiled frontier tables, or the codec rebuilt "
+              "up to 20 bits; above, the bound is said to be unchecked); "
+              "`normpack verify FILE.npk` decodes it fully.\n"
               "Exit codes: 0 done, 1 usage, 2 bad input.");
   static std::vector<std::string> files;
   static bool json = false;
   cmd->add_option("files", files, "The .npk files")->required();
   cmd->add_flag("--json", json, "One JSON object per file (an array) on stdout");
+  static NpkReadOptions read;
+  // A codec the compiled tables lack is rebuilt to check its bound only up
+  // to 20 bits (about a second at most): above, certifying it costs what
+  // encoding did, seconds to a minute, and a table codec its whole table.
+  read.max_bound_build_bits = 20;
+  add_max_memory_option(cmd, read);
   cmd->callback([] {
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& f : files) {
       const auto bytes = read_file(f);
-      NpkInfo info;
-      try {
-        info = inspect_npk(std::as_bytes(std::span(bytes)));
-      } catch (const NpkError& e) {
-        throw input_error(npk_error_message(f, e));
-      }
+      bool checked = false;
+      const NpkInfo info = inspect_npk_file(f, bytes, read, checked);
       const std::string codec = info.spec.method + ":" + (info.spec.base.empty() ? "" : info.spec.base + ":") +
                                 std::to_string(info.spec.bits);
       if (json) {
@@ -42,16 +48,23 @@ void setup_info(CLI::App* cmd) {
                        {"base_fingerprint", fp},
                        {"eps_max_deg", degrees(info.error_bound)},
                        {"eps_max_rad", info.error_bound},
+                       {"bound_checked", checked},
                        {"normals", info.normal_count},
                        {"invalid_normals", info.invalid_count},
                        {"mesh_section", info.has_mesh},
                        {"normals_computed", info.normals_computed},
+                       {"decode_memory_bytes", info.decode_memory},
                        {"sizes", sizes_json(info, 0)}});
         continue;
       }
       std::printf("%s: normpack file, format version %u\n", f.c_str(), static_cast<unsigned>(info.version));
-      std::printf("  codec %s, certified bound %.6f degrees (%.3e rad)\n", codec.c_str(),
-                  degrees(info.error_bound), info.error_bound);
+      if (checked)
+        std::printf("  codec %s, certified bound %.6f degrees (%.3e rad)\n", codec.c_str(),
+                    degrees(info.error_bound), info.error_bound);
+      else
+        std::printf("  codec %s, stated bound %.6f degrees (%.3e rad), not checked here: certifying a %u-bit "
+                    "codec rebuilds it (`normpack verify` does)\n",
+                    codec.c_str(), degrees(info.error_bound), info.error_bound, info.spec.bits);
       std::printf("  %llu normals, %llu without a direction (stored as they were)\n",
                   static_cast<unsigned long long>(info.normal_count),
                   static_cast<unsigned long long>(info.invalid_count));
