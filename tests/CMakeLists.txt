@@ -11,6 +11,10 @@ else()
 endif()
 
 # One executable per tests/<layer>/test_*.cpp, each test registered with CTest.
+# A file named here gets its own TIMEOUT (seconds): its tests prove a bound
+# on time (linear parsing of huge headers), and fail by running past it.
+set(test_timeout_test_mesh_large_headers 20)
+set(test_timeout_test_cli_choices 60)
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src IN LISTS test_sources)
   get_filename_component(name ${src} NAME_WE)
@@ -23,7 +27,12 @@ foreach(src IN LISTS test_sources)
     NORMPACK_SHARED_DATA="${PROJECT_SOURCE_DIR}/../shared/data"
     NORMPACK_CLI="$<TARGET_FILE:normpack_cli>")
   add_dependencies(${name} normpack_cli)
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 900)
+  if(DEFINED test_timeout_${name})
+    set(timeout ${test_timeout_${name}})
+  else()
+    set(timeout 900)
+  endif()
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${timeout})
 endforeach()
 
 # The layers include only from below (cmake/check_layering.cmake), and the

@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <limits>
 #include <optional>
+#include <unordered_set>
 #include <vector>
 
 #include "mesh/mesh_internal.hpp"
@@ -96,7 +97,10 @@ void Reader::parse_header() {
   std::size_t at = 0;
   std::size_t lineno = 0;
   bool have_format = false;
-  std::vector<std::size_t> property_lines;
+  // Names seen so far, so that a header of n elements or properties is read
+  // in time linear in n; they view `bytes`, which outlives the parse.
+  std::unordered_set<std::string_view> element_names;
+  std::unordered_set<std::string_view> property_names;  // of the last element
   for (;;) {
     ++lineno;
     const std::size_t nl = bytes.find('\n', at);
@@ -160,9 +164,8 @@ void Reader::parse_header() {
       if (w.size() != 3) bad_line(lineno, "malformed element line (want 'element NAME COUNT')");
       if (!parse_u64(w[2], count)) bad_line(lineno, "element count " + quote_token(w[2]) + " is not a non-negative integer");
       if (count > std::numeric_limits<std::size_t>::max() / 16) bad_line(lineno, "element count " + std::string(w[2]) + " is too large");
-      for (const auto& e : mesh.elements) {
-        if (e.name == w[1]) bad_line(lineno, "duplicate element " + quote_token(w[1]));
-      }
+      if (!element_names.insert(w[1]).second) bad_line(lineno, "duplicate element " + quote_token(w[1]));
+      property_names.clear();
       MeshElement e;
       e.name = std::string(w[1]);
       e.count = static_cast<std::size_t>(count);
@@ -189,7 +192,8 @@ void Reader::parse_header() {
         p = make_scalar(std::string(w[2]), *t);
         p.type_spelling = std::string(w[1]);
       }
-      if (e.find(p.name)) bad_line(lineno, "duplicate property " + quote_token(p.name) + " in element " + quote_token(e.name));
+      const std::string_view pname = w[1] == "list" ? w[4] : w[2];
+      if (!property_names.insert(pname).second) bad_line(lineno, "duplicate property " + quote_token(p.name) + " in element " + quote_token(e.name));
       Check c = Check::none;
       if (e.name == "vertex" && !p.is_list && (p.name == "x" || p.name == "y" || p.name == "z")) {
         c = Check::finite_coordinate;
