@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "exit_codes.hpp"
+#include "util/file_read.hpp"
 
 namespace normpack::cli {
 
@@ -24,16 +25,11 @@ std::vector<std::uint8_t> read_file(const std::string& path) {
   std::error_code ec;
   if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
     throw input_error(path + ": not a regular file");
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw input_error(path + ": cannot open: " + std::strerror(errno));
-  in.seekg(0, std::ios::end);
-  const std::streamoff size = in.tellg();
-  if (size < 0) throw input_error(path + ": cannot read its size");
-  in.seekg(0);
-  std::vector<std::uint8_t> data(static_cast<std::size_t>(size));
-  if (size > 0 && !in.read(reinterpret_cast<char*>(data.data()), size))
-    throw input_error(path + ": read failed");
-  return data;
+  try {
+    return read_whole_file(path);
+  } catch (const std::runtime_error& e) {
+    throw input_error(e.what());
+  }
 }
 
 void write_file_atomic(const std::string& path, const void* data, std::size_t size, const std::string& input,

@@ -10,6 +10,7 @@
 #include "geometry/embedded_coverings.hpp"
 #include "normpack/research/hull.hpp"
 #include "normpack/research/solids.hpp"
+#include "util/file_read.hpp"
 
 namespace normpack {
 
@@ -109,14 +110,16 @@ Polyhedron polyhedron_from_points_text(std::string name, std::string_view text,
 }
 
 Polyhedron polyhedron_from_points_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::invalid_argument(path + ": cannot open the file");
-  std::stringstream buffer;
-  buffer << in.rdbuf();
+  std::vector<std::uint8_t> bytes;
+  try {
+    bytes = read_whole_file(path);
+  } catch (const std::runtime_error& e) {
+    throw std::invalid_argument(e.what());
+  }
   std::string name = path;
   if (auto slash = name.find_last_of('/'); slash != std::string::npos) name = name.substr(slash + 1);
   if (auto dot = name.rfind('.'); dot != std::string::npos && dot > 0) name = name.substr(0, dot);
-  return polyhedron_from_points_text(name, buffer.str(), path);
+  return polyhedron_from_points_text(name, std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()), path);
 }
 
 Polyhedron make_polyhedron(std::string_view name) {

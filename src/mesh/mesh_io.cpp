@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "mesh/mesh_internal.hpp"
+#include "util/file_read.hpp"
 
 namespace normpack {
 namespace {
@@ -66,13 +67,9 @@ Mesh read_mesh(const std::filesystem::path& path, MeshFormat format) {
   if (!std::filesystem::is_regular_file(status)) {
     throw std::runtime_error("cannot read " + path.string() + ": not a regular file");
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw std::runtime_error("cannot open " + path.string());
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw std::runtime_error("error reading " + path.string());
-  const std::string bytes = std::move(ss).str();
-  return read_mesh_from_memory(bytes, path.string(), format);
+  const std::vector<std::uint8_t> bytes = read_whole_file(path.string());
+  return read_mesh_from_memory(std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size()),
+                               path.string(), format);
 }
 
 void write_mesh(const Mesh& mesh, const std::filesystem::path& path, std::optional<PlyEncoding> encoding) {
