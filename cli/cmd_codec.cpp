@@ -3,10 +3,12 @@
 // Container mode (the default): a mesh (.ply .off .obj) or raw normals
 // (.f32) to an .npk file (docs/format.md) and back.
 //
-// Raw mode, kept exactly as it was: encode to a .u32 output, decode from a
-// .u32 input (one little-endian uint32 code a normal; .f32 float32 x y z
-// little-endian, 12 bytes a normal), with the codec named by --method,
-// --base, --bits (defaults subdivision, covering-17, 16) on both sides.
+// Raw mode: encode to a .u32 output, decode from a .u32 input (one
+// little-endian uint32 code a normal; .f32 float32 x y z little-endian, 12
+// bytes a normal). A .u32 has no header, so the codec is chosen from the
+// flags as for .npk output (without --method: the frontier's), the same
+// flags choosing the same codec on both sides, and its full name is printed
+// for decode's --codec.
 #include <bit>
 #include <cstdio>
 #include <cstring>
@@ -28,27 +30,27 @@ namespace {
 
 static_assert(std::endian::native == std::endian::little, "raw files are read in place: little-endian hosts only");
 
-// Raw mode's codec: the flags as given, with the historical defaults.
+// Raw mode's codec: chosen as for .npk output, and named on stderr before
+// the work (a .u32 keeps no record of it).
 std::unique_ptr<Codec> raw_codec(const CodecRequest& r, bool quiet) {
-  if (r.max_error_deg || r.table_free) {
-    ChosenCodec c = choose_codec(r);
-    if (!quiet) std::fprintf(stderr, "picked %s (%s)\n", c.codec->name().c_str(), c.how.c_str());
-    return std::move(c.codec);
-  }
-  check_base_request(r);
-  return build_spec({r.method.value_or("subdivision"), r.base.value_or("covering-17"), r.bits.value_or(16)});
+  ChosenCodec c = choose_codec(r, [&](const std::string& note) {
+    if (!quiet) std::fprintf(stderr, "note: %s\n", note.c_str());
+  });
+  if (!quiet) std::fprintf(stderr, "codec %s (%s)\n", c.codec->name().c_str(), c.how.c_str());
+  return std::move(c.codec);
 }
 
 nlohmann::json raw_json(const Codec& c, std::size_t count) {
   return {{"codec", c.name()}, {"method", c.method()}, {"base", c.base()}, {"bits", c.bits()},
           {"unique_normals", c.unique_normals()}, {"eps_max_deg", degrees(c.error_bound())},
-          {"encodes_nearest", c.encodes_nearest()}, {"bound_covers_encoder", c.bound_covers_encoder()},
+          {"encodes_nearest", nearest_json(c)}, {"bound_covers_encoder", c.bound_covers_encoder()},
           {"count", count}};
 }
 
 void encode_raw(const std::string& in, const std::string& out, const CodecRequest& req, bool json, bool force,
                 bool quiet) {
   const auto codec = raw_codec(req, quiet);
+  certified_bound(*codec);  // printed at the end: a codec without one fails before the work
   const auto bytes = read_file(in);
   if (bytes.size() % 12 != 0)
     throw input_error(in + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of 12-byte normals" +
@@ -65,8 +67,8 @@ void encode_raw(const std::string& in, const std::string& out, const CodecReques
   write_file_atomic(out, codes.data(), codes.size() * 4, in, force);
   if (json) print_json(raw_json(*codec, n));
   else if (!quiet)
-    std::fprintf(stderr, "%zu normals -> %s (%s, certified bound %.4f degrees)\n", n, out.c_str(),
-                 codec->name().c_str(), degrees(codec->error_bound()));
+    std::fprintf(stderr, "%zu normals -> %s (%s, certified bound %.4f degrees; decode with --codec %s)\n", n,
+                 out.c_str(), codec->name().c_str(), degrees(codec->error_bound()), codec->name().c_str());
 }
 
 void decode_raw(const std::string& in, const std::string& out, const CodecRequest& req, bool json, bool force,
@@ -105,9 +107,9 @@ void encode_npk(const EncodeArgs& a) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
   const LoadedInput in = load_input(a.in, weighting, progress);
   progress.stage("building the codec");
-  ChosenCodec chosen = choose_codec(a.codec);
+  ChosenCodec chosen = choose_codec(a.codec, [&](const std::string& note) { progress.note(note); });
   const Codec& codec = *chosen.codec;
-  codec.error_bound();  // certify now (may take a moment) rather than inside the encoder
+  certified_bound(codec);  // now (may take a moment) rather than inside the encoder
   NpkWriteOptions opt;
   opt.zstd = a.zstd;
   opt.zstd_level = a.zstd_level;
@@ -206,8 +208,15 @@ void setup_encode(CLI::App* cmd) {
   cmd->footer(
       "Codec choice: --max-error DEG picks the fewest bits (and the method and base) whose certified bound is at "
       "most DEG; --bits B picks the best codec at B bits; neither: the best codec at 16 bits. --method (and --base) "
-      "fix the method. Raw mode (.u32 output) defaults to subdivision, covering-17, 16 bits, as decode does.\n"
-      "Exit codes: 0 done, 1 usage, 2 bad input, 3 --max-error not reachable, 4 output failed.");
+      "fix the method; --codec NAME names the whole codec. Raw mode (.u32 output) chooses the same way, and since a .u32 "
+      "keeps no record of its codec, prints the codec's full name (and --json its \"codec\"): decode it with --codec "
+      "NAME, or the same codec flags.\n"
+      "Without --method the codec is ready at once (the frontier's bounds are compiled in); a named method at " +
+      std::to_string(kCostlyBits) +
+      " bits or more builds its tables and certifies its bound when run, which can take minutes and gigabytes "
+      "(a note on stderr says so first).\n"
+      "Exit codes: 0 done, 1 usage (bad options, or a codec that cannot be built: no such method, base or bits), "
+      "2 bad input, 3 --max-error not reachable, 4 output failed.");
   static EncodeArgs a;
   cmd->add_option("input", a.in, "Input mesh (.ply .off .obj) or raw normals (.f32: float32 x y z)")->required();
   cmd->add_option("-o,--output", a.out, "Output .npk file (or .u32 raw codes)")->required();
@@ -245,9 +254,10 @@ void setup_encode(CLI::App* cmd) {
 
 void setup_decode(CLI::App* cmd) {
   cmd->footer(
-      "A .u32 input (raw codes) needs the --method, --base and --bits it was encoded with (defaults subdivision, "
-      "covering-17, 16); an .npk file names its codec itself.\n"
-      "Exit codes: 0 done, 1 usage, 2 bad input, 4 output failed.");
+      "A .u32 input (raw codes) needs the codec it was encoded with: --codec NAME as encode printed it, or the same "
+      "codec flags (which choose as encode does: without --method, the frontier's codec); an .npk file names its "
+      "codec itself.\n"
+      "Exit codes: 0 done, 1 usage, 2 bad input, 3 --max-error not reachable (.u32 input), 4 output failed.");
   static DecodeArgs a;
   static CodecRequest req;
   cmd->add_option("input", a.in, "Input .npk file (or .u32 raw codes)")->required();
@@ -272,8 +282,9 @@ void setup_decode(CLI::App* cmd) {
       decode_raw(a.in, a.out, req, a.json, a.force, a.quiet);
       return;
     }
-    if (req.bits || req.max_error_deg || req.method || req.base || req.table_free)
-      throw usage_error("an .npk file names its own codec: --bits, --max-error, --method, --base are for .u32 input");
+    if (req.name || req.bits || req.max_error_deg || req.method || req.base || req.table_free)
+      throw usage_error(
+          "an .npk file names its own codec: --codec, --bits, --max-error, --method, --base are for .u32 input");
     decode_npk(a, bytes);
   });
 }

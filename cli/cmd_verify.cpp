@@ -213,7 +213,7 @@ void setup_verify(CLI::App* cmd) {
     if (std::any_of(a.inputs.begin(), a.inputs.end(), [](const std::string& p) { return extension_of(p) != ".npk"; })) {
       Progress progress(a.quiet);
       progress.stage("building the codec");
-      chosen = choose_codec(a.codec);
+      chosen = choose_codec(a.codec, [&](const std::string& note) { progress.note(note); });
       progress.done();
     }
     bool ok = true;

@@ -2,6 +2,7 @@
 #include "codec_choice.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 
@@ -21,20 +22,54 @@ std::string fmt(const char* f, double v) {
 }  // namespace
 
 void add_codec_request_options(CLI::App* cmd, CodecRequest& r) {
+  auto* name = cmd->add_option("--codec", r.name,
+                               "The codec by its full name, as encode prints it: METHOD:BASE:BITS, or METHOD:BITS for a "
+                               "method without a base (alone: not with the other codec options)")
+                   ->group("Codec");
   auto* bits = cmd->add_option("--bits", r.bits, "Bits per code, 1..32 (default " + std::to_string(kDefaultBits) +
                                                      "; without --method: the frontier's best codec at these bits, 8..32)")
                    ->check(CLI::Range(1u, 32u))
                    ->group("Codec");
-  cmd->add_option("--max-error", r.max_error_deg,
+  auto* max_error = cmd->add_option("--max-error", r.max_error_deg,
                   "Target maximum angular error in degrees, (0, 180): the fewest bits whose certified bound meets it")
       ->check(CLI::Range(0.0, 180.0))
       ->excludes(bits)
       ->group("Codec");
-  cmd->add_option("--method", r.method, "Codec method (see `normpack methods`; default: the frontier's choice)")
-      ->group("Codec");
-  cmd->add_option("--base", r.base, "Base polyhedron, for methods that take one (see `normpack polyhedra`)")
-      ->group("Codec");
-  cmd->add_flag("--table-free", r.table_free, "Choose only among codecs that need no table of codes")->group("Codec");
+  auto* method = cmd->add_option("--method", r.method,
+                                 "Codec method (see `normpack methods`; default: the frontier's choice, ready at once "
+                                 "with its bound compiled in). A named method builds its tables and certifies its "
+                                 "bound when run: at " + std::to_string(kCostlyBits) +
+                                     " bits or more that can take minutes and gigabytes (fibonacci at 24 bits: over "
+                                     "a minute), and a note on stderr says so first")
+                     ->group("Codec");
+  auto* base = cmd->add_option("--base", r.base, "Base polyhedron, for methods that take one (see `normpack polyhedra`)")
+                   ->group("Codec");
+  auto* table_free =
+      cmd->add_flag("--table-free", r.table_free, "Choose only among codecs that need no table of codes")->group("Codec");
+  for (CLI::Option* o : {bits, max_error, method, base, table_free}) name->excludes(o);
+}
+
+CodecSpec parse_codec_name(const std::string& name) {
+  const auto bad = [&](const std::string& why) {
+    return usage_error("--codec " + name + ": " + why + " (want METHOD:BASE:BITS or METHOD:BITS, as encode prints it)");
+  };
+  const std::size_t first = name.find(':'), last = name.rfind(':');
+  if (first == std::string::npos || first == 0) throw bad("no method");
+  const std::string digits = name.substr(last + 1);
+  unsigned bits = 0;
+  const auto res = std::from_chars(digits.data(), digits.data() + digits.size(), bits);
+  if (digits.empty() || res.ec != std::errc() || res.ptr != digits.data() + digits.size() || bits < 1 || bits > 32)
+    throw bad("'" + digits + "' is not a number of bits, 1..32");
+  CodecSpec spec{name.substr(0, first), first == last ? std::string() : name.substr(first + 1, last - first - 1), bits};
+  if (first != last && spec.base.empty()) throw bad("an empty base");
+  return spec;
+}
+
+bool costly_construction(const CodecSpec& spec) {
+  if (spec.bits < kCostlyBits) return false;
+  for (const FrontierEntry& e : frontier_table())
+    if (e.bits == spec.bits && spec.method == e.method && spec.base == e.base) return false;
+  return true;
 }
 
 std::unique_ptr<Codec> build_spec(CodecSpec spec) {
@@ -54,7 +89,24 @@ void check_base_request(const CodecRequest& r) {
       throw usage_error("--base " + *r.base + ": method '" + *r.method + "' takes no base polyhedron");
 }
 
-ChosenCodec choose_codec(const CodecRequest& r) {
+ChosenCodec choose_codec(const CodecRequest& r, const std::function<void(const std::string&)>& notice) {
+  const auto warn_if_costly = [&](const CodecSpec& spec) {
+    if (!notice || !costly_construction(spec)) return;
+    notice(spec.method + (spec.base.empty() ? "" : " on " + spec.base) + " at " + std::to_string(spec.bits) +
+           " bits is no frontier row: its tables are built and its bound certified now, which can take minutes "
+           "and gigabytes (the frontier's codec at these bits, chosen without --method, is ready at once)");
+  };
+  if (r.name) {
+    if (r.bits || r.max_error_deg || r.method || r.base || r.table_free)
+      throw usage_error("--codec names the whole codec: give it without --bits, --max-error, --method, --base and "
+                        "--table-free");
+    const CodecSpec spec = parse_codec_name(*r.name);
+    warn_if_costly(spec);
+    ChosenCodec out;
+    out.codec = build_spec(spec);
+    out.how = "as named";
+    return out;
+  }
   check_base_request(r);
   if (r.max_error_deg && !(*r.max_error_deg > 0 && *r.max_error_deg < 180 && std::isfinite(*r.max_error_deg)))
     throw usage_error("--max-error must be a number of degrees in (0, 180)");
@@ -91,6 +143,7 @@ ChosenCodec choose_codec(const CodecRequest& r) {
   }
   CodecSpec spec{*r.method, r.base.value_or(""), r.bits.value_or(kDefaultBits)};
   if (!r.max_error_deg) {
+    warn_if_costly(spec);
     out.codec = build_spec(spec);
     out.how = "as asked";
     return out;
@@ -125,6 +178,22 @@ ChosenCodec choose_codec(const CodecRequest& r) {
                           " reaches no certified bound of " + fmt("%g", *r.max_error_deg) + " degrees at up to 32 bits");
 }
 
+double certified_bound(const Codec& c) {
+  try {
+    return c.error_bound();
+  } catch (const std::domain_error& e) {  // a budget the method's bound does not reach
+    throw usage_error(std::string(e.what()) + "; choose fewer bits or another method");
+  }
+}
+
+nlohmann::json nearest_json(const Codec& c) {
+  // A frontier row's bound is compiled in, but whether its encoder is
+  // nearest is known only from the full certificate (a minute at 32 bits):
+  // not checked for such rows at kCostlyBits and more, as `normpack bound` does.
+  if (c.bits() >= kCostlyBits && !costly_construction({c.method(), c.base(), c.bits()})) return nullptr;
+  return c.encodes_nearest();
+}
+
 nlohmann::json codec_json(const Codec& c) {
   return {{"codec", c.name()},
           {"method", c.method()},
@@ -134,7 +203,7 @@ nlohmann::json codec_json(const Codec& c) {
           {"eps_max_deg", degrees(c.error_bound())},
           {"eps_max_rad", c.error_bound()},
           {"float_allowance_rad", c.float_allowance()},
-          {"encodes_nearest", c.encodes_nearest()},
+          {"encodes_nearest", nearest_json(c)},
           {"bound_covers_encoder", c.bound_covers_encoder()}};
 }
 

@@ -9,7 +9,7 @@
 namespace normpack::cli {
 
 Progress::Progress(bool quiet)
-    : enabled_(!quiet && ::isatty(2)), start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : quiet_(quiet), enabled_(!quiet && ::isatty(2)), start_(std::chrono::steady_clock::now()), last_(start_) {}
 Progress::~Progress() { done(); }
 
 void Progress::stage(std::string label) {
@@ -50,6 +50,13 @@ void Progress::done() {
     std::fflush(stderr);
   }
   shown_ = false;
+}
+
+void Progress::note(const std::string& text) {
+  if (quiet_) return;
+  done();
+  std::fprintf(stderr, "note: %s\n", text.c_str());
+  std::fflush(stderr);
 }
 
 }  // namespace normpack::cli

@@ -17,9 +17,13 @@ class Progress {
   void stage(std::string label);       // a new stage, fraction unknown
   void update(double fraction);        // of the current stage, 0..1
   void done();                         // clears the line
+  // A line of its own on stderr (unless quiet, terminal or not), above
+  // the bar: what is about to take long, and why.
+  void note(const std::string& text);
 
  private:
   void draw();
+  bool quiet_;
   bool enabled_;
   bool shown_ = false;
   std::string label_;

@@ -165,7 +165,8 @@ TEST(CliTool, RawModeKeepsWorkingAndMatchesTheLibrary) {
   const fs::path f32 = scratch() / "raw.f32", u32 = scratch() / "raw.u32", back = scratch() / "raw-back.f32";
   spit(f32, std::string(reinterpret_cast<const char*>(normals.data()), normals.size() * 12));
   ASSERT_EQ(run("encode " + q(f32) + " -o " + q(u32)).code, 0);
-  const auto codec = make_codec({"subdivision", "covering-17", 16});
+  // Without codec flags, raw mode takes the frontier's 16-bit codec, as .npk output does.
+  const auto codec = make_codec(best_codec(16, false)->spec);
   std::vector<std::uint32_t> codes(3);
   codec->encode(normals, codes);
   EXPECT_EQ(slurp(u32), std::string(reinterpret_cast<const char*>(codes.data()), 12));
@@ -175,7 +176,7 @@ TEST(CliTool, RawModeKeepsWorkingAndMatchesTheLibrary) {
   EXPECT_EQ(slurp(back), std::string(reinterpret_cast<const char*>(dec.data()), 36));
   // .f32 to .npk and back to .f32.
   const fs::path npk = scratch() / "raw.npk", back2 = scratch() / "raw-back2.f32";
-  ASSERT_EQ(run("encode -q " + q(f32) + " -o " + q(npk) + " " + kCodec).code, 0);
+  ASSERT_EQ(run("encode -q " + q(f32) + " -o " + q(npk)).code, 0);
   ASSERT_EQ(run("decode -q " + q(npk) + " -o " + q(back2)).code, 0);
   EXPECT_EQ(slurp(back2), slurp(back));
   // A normals-only file cannot become a mesh.

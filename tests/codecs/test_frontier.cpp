@@ -22,8 +22,15 @@ TEST(Frontier, RowsUpTo24BitsAreTheirCodecsCertifiedBounds) {
   int checked = 0;
   for (const FrontierEntry& e : frontier_table()) {
     if (e.bits > 24) continue;
-    const auto codec = make_codec({e.method, e.base, e.bits});
-    EXPECT_NEAR(codec->error_bound(), e.error_bound, 1e-11 * e.error_bound)  // the certificate rounds up by 1e-12
+    // A dense row's codec reports the row itself (below): certify it here.
+    double certified = 0;
+    if (std::string(e.method) == "dense-barycentric") {
+      const Polyhedron base = make_polyhedron(e.base);
+      certified = certify_barycentric(base, *dense_frequency_for_bits(base.faces.size(), e.bits)).error_bound;
+    } else {
+      certified = make_codec({e.method, e.base, e.bits})->error_bound();
+    }
+    EXPECT_NEAR(certified, e.error_bound, 1e-11 * e.error_bound)  // the certificate rounds up by 1e-12
         << e.method << " " << e.base << " " << e.bits << ": stale row, rerun `normpack frontier --recompute --write src`";
     ++checked;
   }
@@ -86,6 +93,31 @@ TEST(Frontier, RowsAbove24BitsHoldOnTheirWorstFaceAndASample) {
     ++checked;
   }
   EXPECT_GT(checked, 0);
+}
+
+// A codec of a dense frontier row reports the row's bound, proved by the two
+// tests above, instead of certifying at run time (a minute at 32 bits: this
+// test would run past its TIMEOUT); a base that only shares a row's name, or
+// another frequency, is certified as any other.
+TEST(Frontier, DenseRowCodecsTakeTheCompiledBound) {
+  for (const FrontierEntry& e : frontier_table()) {
+    if (std::string(e.method) != "dense-barycentric") continue;
+    EXPECT_EQ(make_codec({e.method, e.base, e.bits})->error_bound(), e.error_bound) << e.base << " " << e.bits;
+  }
+  const FrontierEntry* row = nullptr;
+  for (const FrontierEntry& e : frontier_table())
+    if (std::string(e.method) == "dense-barycentric" && e.bits == 12) row = &e;
+  ASSERT_NE(row, nullptr);
+  Polyhedron impostor = make_polyhedron("icosahedron");
+  impostor.name = row->base;
+  const auto d = *dense_frequency_for_bits(impostor.faces.size(), 12);
+  const auto codec = make_dense_barycentric_codec(impostor, 12);
+  EXPECT_EQ(codec->error_bound(), certify_barycentric(impostor, d).error_bound);
+  EXPECT_NE(codec->error_bound(), row->error_bound);
+  const Polyhedron own = make_polyhedron(row->base);
+  const auto own_d = *dense_frequency_for_bits(own.faces.size(), 12);
+  const auto coarser = make_dense_barycentric_codec(own, 12, own_d - 1);
+  EXPECT_EQ(coarser->error_bound(), certify_barycentric(own, own_d - 1).error_bound);
 }
 
 // Every budget has a certified table-free row, so `normpack best` and

@@ -38,6 +38,7 @@
 #include "normpack/research/dense.hpp"
 #include "normpack/research/polyhedron.hpp"
 #include "normpack/research/refine.hpp"
+#include "normpack/frontier.hpp"
 #include "util/once_isolated.hpp"
 
 namespace normpack {
@@ -67,6 +68,23 @@ InteriorWeights dense_interior_unrank(std::uint64_t rank) {
 
 namespace {
 
+// A frontier row's bound was certified offline, and tests/codecs/test_frontier.cpp
+// re-certifies every row (in full to 24 bits, on its worst face and a sample
+// above), so a codec of a row takes it rather than visiting F d^2 lattice
+// triangles per run (about a minute at 32 bits). Only for the catalogue's own
+// base at the row's frequency: a polyhedron that merely shares the name gets
+// its own certificate.
+std::optional<double> compiled_bound(const Polyhedron& base, unsigned bits, std::uint32_t d) {
+  for (const FrontierEntry& e : frontier_table()) {
+    if (e.bits != bits || std::string_view(e.method) != "dense-barycentric" || base.name != e.base) continue;
+    if (dense_frequency_for_bits(base.faces.size(), bits) != d) return std::nullopt;
+    const Polyhedron own = make_polyhedron(e.base);
+    if (own.vertices != base.vertices || own.faces != base.faces) return std::nullopt;
+    return e.error_bound;
+  }
+  return std::nullopt;
+}
+
 class DenseBarycentricCodec final : public CodecCore {
  public:
   DenseBarycentricCodec(Polyhedron base, unsigned bits, std::uint32_t d)
@@ -83,7 +101,10 @@ class DenseBarycentricCodec final : public CodecCore {
       });
   }
 
-  double error_bound() const override { return certificate().error_bound; }
+  double error_bound() const override {
+    call_once_isolated(compiled_once_, [&] { compiled_ = compiled_bound(base_, bits(), lattice_.d()); });
+    return compiled_ ? *compiled_ : certificate().error_bound;
+  }
   double float_allowance() const override { return float_allowance_; }
 
   // The float decode the SIMD kernel repeats lane by lane (records and
@@ -304,6 +325,8 @@ class DenseBarycentricCodec final : public CodecCore {
   double float_allowance_ = 0;
   mutable std::once_flag certified_;
   mutable Certificate certificate_;
+  mutable std::once_flag compiled_once_;
+  mutable std::optional<double> compiled_;
   DecodeCache cache_;  // every code's float decode, for 2^16 codes or fewer (decode_cache.hpp)
   // At 16 bits and below: every code's direction, as floats, and the
   // nearest grid over them (filled on its first use).
