@@ -4,6 +4,9 @@
 #include <bit>
 #include <ostream>
 #include <sstream>
+#include <string_view>
+#include <unordered_set>
+#include <vector>
 
 #include "mesh/mesh_internal.hpp"
 
@@ -48,19 +51,18 @@ void check_header(const Mesh& m) {
       bad(where + ": type spelling '" + s + "' does not name " + std::string(type_name(t)));
     }
   };
+  // Names seen, so that checking n elements or properties takes time linear in n.
+  std::unordered_set<std::string_view> element_names;
   for (std::size_t ei = 0; ei < m.elements.size(); ++ei) {
     const MeshElement& e = m.elements[ei];
     if (!is_word(e.name)) bad("element name '" + e.name + "' is not one printable word");
-    for (std::size_t k = 0; k < ei; ++k) {
-      if (m.elements[k].name == e.name) bad("two elements are named '" + e.name + "'");
-    }
+    if (!element_names.insert(e.name).second) bad("two elements are named '" + e.name + "'");
+    std::unordered_set<std::string_view> property_names;
     for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
       const MeshProperty& p = e.properties[pi];
       const std::string where = "property " + e.name + "." + p.name;
       if (!is_word(p.name)) bad(where + ": the name is not one printable word");
-      for (std::size_t k = 0; k < pi; ++k) {
-        if (e.properties[k].name == p.name) bad(where + " appears twice");
-      }
+      if (!property_names.insert(p.name).second) bad(where + " appears twice");
       check_spelling(p.type_spelling, p.type, where);
       if (p.is_list) check_spelling(p.count_spelling, p.count_type, where);
     }
@@ -69,9 +71,31 @@ void check_header(const Mesh& m) {
 
 void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   const std::string& le = m.line_ending;
-  auto comments_at = [&](auto pred) {
-    for (const auto& c : m.comments) {
-      if (!pred(c)) continue;
+  const std::size_t ne = m.elements.size();
+  // Each comment's place, found once: slot[e][k] lists, in file order, the
+  // comments after element e's line (k = 0) or after its k-th property, so
+  // that the header is written in time linear in its lines. Element 0 is the
+  // part before the first element, element ne + 1 the part after the last.
+  // A comment past an element's last property goes after that property; one
+  // on a property of an element that has none has no place and is not written.
+  std::vector<std::vector<std::vector<std::size_t>>> slot(ne + 2);
+  slot[0].resize(1);
+  slot[ne + 1].resize(1);
+  for (std::size_t ei = 0; ei < ne; ++ei) slot[ei + 1].resize(m.elements[ei].properties.size() + 1);
+  for (std::size_t i = 0; i < m.comments.size(); ++i) {
+    const MeshComment& c = m.comments[i];
+    if (c.element == 0 || c.element > ne) {
+      slot[c.element == 0 ? 0 : ne + 1][0].push_back(i);
+      continue;
+    }
+    auto& places = slot[c.element];
+    const std::size_t props = places.size() - 1;
+    if (c.property == 0) places[0].push_back(i);
+    else if (props > 0) places[std::min(c.property, props)].push_back(i);
+  }
+  auto comments_at = [&](const std::vector<std::size_t>& list) {
+    for (const std::size_t i : list) {
+      const MeshComment& c = m.comments[i];
       // The reader needs a separator after the keyword; an OBJ comment
       // ("#text") may have none.
       const bool separated = c.text.empty() || c.text[0] == ' ' || c.text[0] == '\t';
@@ -80,12 +104,11 @@ void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   };
   out += "ply" + le;
   out += "format " + std::string(encoding_name(enc)) + " " + m.ply_version + le;
-  comments_at([](const MeshComment& c) { return c.element == 0; });
-  for (std::size_t ei = 0; ei < m.elements.size(); ++ei) {
+  comments_at(slot[0][0]);
+  for (std::size_t ei = 0; ei < ne; ++ei) {
     const MeshElement& e = m.elements[ei];
     out += "element " + e.name + " " + std::to_string(e.count) + le;
-    const std::size_t at = ei + 1;
-    comments_at([&](const MeshComment& c) { return c.element == at && c.property == 0; });
+    comments_at(slot[ei + 1][0]);
     for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
       const MeshProperty& p = e.properties[pi];
       if (p.is_list) {
@@ -94,14 +117,10 @@ void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
       } else {
         out += "property " + spelling(p.type_spelling, p.type) + " " + p.name + le;
       }
-      const bool last = pi + 1 == e.properties.size();
-      comments_at([&](const MeshComment& c) {
-        return c.element == at && (c.property == pi + 1 || (last && c.property > pi + 1));
-      });
+      comments_at(slot[ei + 1][pi + 1]);
     }
   }
-  const std::size_t ne = m.elements.size();
-  comments_at([&](const MeshComment& c) { return c.element > ne; });
+  comments_at(slot[ne + 1][0]);
   out += "end_header" + le;
 }
 

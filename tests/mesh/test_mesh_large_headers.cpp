@@ -81,4 +81,18 @@ TEST(MeshLargeHeaders, MillionLineOffAndObjComments) {
   EXPECT_EQ(m.comments.size(), kLines);
 }
 
+// The writer places each comment where it was read, once: a header of
+// elements and comments interleaved is written back as it was, in time
+// linear in its lines.
+TEST(MeshLargeHeaders, ElementsAndCommentsInterleavedWriteBackAsTheyWere) {
+  std::string s = ply_start() + "comment first\n";
+  for (std::size_t i = 0; i < kLines / 2; ++i) {
+    s += "element e" + std::to_string(i) + " 0\ncomment after e" + std::to_string(i) + "\n";
+    if (i % 2 == 0) s += "property uchar a\ncomment after a\nproperty uchar b\n";
+  }
+  s += "comment last\nend_header\n";
+  const Mesh m = read_mesh_from_memory(s, "interleaved.ply");
+  EXPECT_EQ(write_ply_to_string(m, PlyEncoding::binary_little_endian), s);
+}
+
 }  // namespace
