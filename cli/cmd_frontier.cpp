@@ -20,6 +20,7 @@
 #include "json_output.hpp"
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "normpack/research/certificate.hpp"
 #include "normpack/research/covering.hpp"

@@ -8,6 +8,7 @@
 
 #include "exit_codes.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 
 namespace normpack::cli {
 

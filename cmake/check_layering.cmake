@@ -46,7 +46,7 @@ set(allowed_cli api core util geometry bounds kernels codecs mesh container cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
-set(research_codecs dense)
+set(research_codecs dense frontier)
 
 function(layer_of path out)
   set(layer "")

@@ -39,37 +39,10 @@ std::optional<CodecChoice> best_codec(unsigned bits, bool table_free_only);
 
 // The fewest bits whose best certified bound is <= max_error_rad (ties: the
 // smaller bound), or nullopt when even 32 bits cannot reach it (or the target
-// is not a positive finite number). O(32).
+// is not a positive finite number). O(32); thread-safe.
 std::optional<CodecChoice> fewest_bits_for_error(double max_error_rad, bool table_free_only);
 
-// One row of the compiled table: a candidate that was certified offline.
-struct FrontierEntry {
-  unsigned bits;
-  const char* method;
-  const char* base;
-  double error_bound;  // radians
-  bool table_free;
-  // dense-barycentric rows: the base face holding the largest circumradius
-  // (Certificate::worst_face), so that a row too expensive to re-certify in
-  // full can be re-certified on that face alone (tests/codecs/test_frontier.cpp);
-  // UINT32_MAX elsewhere.
-  std::uint32_t worst_face = UINT32_MAX;
-};
-
-// Every compiled entry, budget by budget: the best table-free codec and,
-// where a table codec beats it, the best table codec. For the tests and
-// `normpack frontier`.
-const std::vector<FrontierEntry>& frontier_table();
-
-// The comparison codecs' bounds (method "fibonacci", "octahedral-precise",
-// "octahedral": the convex-hull bound of every code, hull_certificate.hpp),
-// compiled in beside the table (src/codecs/frontier_reference.inc), for the budgets
-// where they were computed.
-const std::vector<FrontierEntry>& frontier_reference();
-
-// The candidates `normpack frontier --recompute` certifies at `bits`: every
-// registered normpack method on every catalogue base (those that do not fit
-// the budget fail to build and are skipped by the caller).
-std::vector<CodecSpec> frontier_candidates(unsigned bits);
+// The compiled table's rows, and the candidates behind them, are research
+// API: normpack/research/frontier.hpp.
 
 }  // namespace normpack

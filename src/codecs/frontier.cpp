@@ -1,6 +1,7 @@
 // The frontier of certified bounds: a compiled table (src/codecs/frontier_table.inc,
 // written by `normpack frontier --recompute`) and two lookups over it.
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 
 #include <cmath>
 #include <map>

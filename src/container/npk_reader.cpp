@@ -11,6 +11,7 @@
 
 #include "container/container_internal.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "util/quote_token.hpp"
 

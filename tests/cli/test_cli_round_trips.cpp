@@ -15,6 +15,7 @@
 #include "cli_run.hpp"
 #include "mesh_test_util.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 #include "normpack/mesh.hpp"
 #include "test_support.hpp"
 

@@ -14,6 +14,7 @@
 #include "normpack/codec.hpp"
 #include "normpack/research/dense.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 #include "test_support.hpp"
 
 using namespace normpack;

@@ -39,6 +39,7 @@
 #include "normpack/research/polyhedron.hpp"
 #include "normpack/research/refine.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/research/frontier.hpp"
 #include "util/once_isolated.hpp"
 
 namespace normpack {
