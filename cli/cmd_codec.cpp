@@ -193,8 +193,7 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
   }
   write_file_atomic(a.out, data.data(), data.size(), a.in, a.force);
   progress.done();
-  const std::string codec_name = c.info.spec.method + ":" + (c.info.spec.base.empty() ? "" : c.info.spec.base + ":") +
-                                 std::to_string(c.info.spec.bits);
+  const std::string codec_name = c.info.spec.name();
   if (a.json) {
     print_json({{"input", a.in},
                 {"output", a.out},

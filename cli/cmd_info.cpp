@@ -34,8 +34,7 @@ void setup_info(CLI::App* cmd) {
       const auto bytes = read_file(f);
       bool checked = false;
       const NpkInfo info = inspect_npk_file(f, bytes, read, checked);
-      const std::string codec = info.spec.method + ":" + (info.spec.base.empty() ? "" : info.spec.base + ":") +
-                                std::to_string(info.spec.bits);
+      const std::string codec = info.spec.name();
       if (json) {
         char fp[24];
         std::snprintf(fp, sizeof fp, "%016llx", static_cast<unsigned long long>(info.base_fingerprint));

@@ -96,8 +96,7 @@ nlohmann::json verify_npk(const std::string& path, const NpkReadOptions& read) {
   return {{"input", path},
           {"kind", "npk"},
           {"ok", true},
-          {"codec", c.info.spec.method + ":" + (c.info.spec.base.empty() ? "" : c.info.spec.base + ":") +
-                        std::to_string(c.info.spec.bits)},
+          {"codec", c.info.spec.name()},
           {"eps_max_deg", degrees(c.info.error_bound)},
           {"normals", c.info.normal_count},
           {"invalid_normals", c.info.invalid_count},

@@ -67,10 +67,7 @@ CodecSpec parse_codec_name(const std::string& name) {
 }
 
 bool costly_construction(const CodecSpec& spec) {
-  if (spec.bits < kCostlyBits) return false;
-  for (const FrontierEntry& e : frontier_table())
-    if (e.bits == spec.bits && spec.method == e.method && spec.base == e.base) return false;
-  return true;
+  return spec.bits >= kCostlyBits && !find_frontier_row(frontier_table(), spec);
 }
 
 std::unique_ptr<Codec> build_spec(CodecSpec spec) {
@@ -123,8 +120,7 @@ ChosenCodec choose_codec(const CodecRequest& r, const std::function<void(const s
         const auto best = best_codec(top, r.table_free);
         throw unreachable_error("no codec of up to " + std::to_string(kFrontierMaxBits) + " bits reaches " +
                                 fmt("%g", *r.max_error_deg) + " degrees" +
-                                (best ? "; for scale, " + best->spec.method + ":" + best->spec.base + ":" +
-                                            std::to_string(best->spec.bits) + ", is certified to " +
+                                (best ? "; for scale, " + best->spec.name() + ", is certified to " +
                                             fmt("%.6f", degrees(best->error_bound)) + " degrees"
                                       : std::string()));
       }

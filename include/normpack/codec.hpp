@@ -204,6 +204,10 @@ struct CodecSpec {
   std::string method;  // see codec_methods()
   std::string base;    // base polyhedron name, for methods that take one
   unsigned bits = 16;
+
+  // "method:base:bits", or "method:bits" without a base: Codec::name() of
+  // the codec make_codec builds from it.
+  std::string name() const;
 };
 
 struct MethodInfo {

@@ -16,9 +16,11 @@ namespace normpack {
 Codec::Codec(std::string method, std::string base, unsigned bits, std::uint64_t unique)
     : method_(std::move(method)), base_(std::move(base)), bits_(bits), unique_(unique) {}
 
-std::string Codec::name() const {
-  return method_ + ":" + (base_.empty() ? "" : base_ + ":") + std::to_string(bits_);
+std::string CodecSpec::name() const {
+  return method + ":" + (base.empty() ? "" : base + ":") + std::to_string(bits);
 }
+
+std::string Codec::name() const { return CodecSpec{method_, base_, bits_}.name(); }
 
 std::optional<Vec3> unit_direction(Vec3 v) {
   if (!std::isfinite(v.x) || !std::isfinite(v.y) || !std::isfinite(v.z)) return std::nullopt;

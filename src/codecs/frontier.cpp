@@ -77,6 +77,12 @@ const std::vector<FrontierEntry>& frontier_table() {
   return t;
 }
 
+const FrontierEntry* find_frontier_row(const std::vector<FrontierEntry>& rows, const CodecSpec& spec) {
+  for (const FrontierEntry& e : rows)
+    if (e.bits == spec.bits && spec.method == e.method && spec.base == e.base) return &e;
+  return nullptr;
+}
+
 std::optional<CodecChoice> best_codec(unsigned bits, bool table_free_only) {
   if (bits < kFrontierMinBits || bits > kFrontierMaxBits) return std::nullopt;
   const FrontierEntry* best = nullptr;

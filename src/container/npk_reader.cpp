@@ -218,15 +218,10 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
   c.mesh = std::move(m);
 }
 
-std::string codec_name(const CodecSpec& spec) {
-  return spec.method + ":" + (spec.base.empty() ? "" : spec.base + ":") + std::to_string(spec.bits);
-}
-
 // The compiled bound of spec, when a frontier table holds it.
 std::optional<double> compiled_bound(const CodecSpec& spec) {
   for (const auto* rows : {&frontier_table(), &frontier_reference()})
-    for (const FrontierEntry& e : *rows)
-      if (e.bits == spec.bits && spec.method == e.method && spec.base == e.base) return e.error_bound;
+    if (const FrontierEntry* e = find_frontier_row(*rows, spec)) return e->error_bound;
   return std::nullopt;
 }
 
@@ -256,7 +251,7 @@ double compare_bound(const NpkInfo& info, double certified, bool exact) {
   if (exact ? stated == certified : std::abs(stated - certified) <= 1e-11 * certified) return certified;
   char b[256];
   std::snprintf(b, sizeof b, "the file states a certified bound of %.9g degrees (%.17g rad), but %s", degrees(stated),
-                stated, codec_name(info.spec).c_str());
+                stated, info.spec.name().c_str());
   char c[128];
   std::snprintf(c, sizeof c, "'s certified bound is %.9g degrees (%.17g rad)", degrees(certified), certified);
   throw NpkError(40, std::string("error bound: ") + b + c + ": the stated bound is wrong");

@@ -35,6 +35,10 @@ const std::vector<FrontierEntry>& frontier_table();
 // where they were computed. O(1); thread-safe.
 const std::vector<FrontierEntry>& frontier_reference();
 
+// The row of `rows` (frontier_table() or frontier_reference()) that is
+// exactly `spec` (method, base and bits), or nullptr. O(rows); thread-safe.
+const FrontierEntry* find_frontier_row(const std::vector<FrontierEntry>& rows, const CodecSpec& spec);
+
 // The candidates `normpack frontier --recompute` certifies at `bits`: every
 // registered normpack method on every catalogue base (those that do not fit
 // the budget fail to build and are skipped by the caller). O(catalogue);

@@ -76,14 +76,11 @@ namespace {
 // base at the row's frequency: a polyhedron that merely shares the name gets
 // its own certificate.
 std::optional<double> compiled_bound(const Polyhedron& base, unsigned bits, std::uint32_t d) {
-  for (const FrontierEntry& e : frontier_table()) {
-    if (e.bits != bits || std::string_view(e.method) != "dense-barycentric" || base.name != e.base) continue;
-    if (dense_frequency_for_bits(base.faces.size(), bits) != d) return std::nullopt;
-    const Polyhedron own = make_polyhedron(e.base);
-    if (own.vertices != base.vertices || own.faces != base.faces) return std::nullopt;
-    return e.error_bound;
-  }
-  return std::nullopt;
+  const FrontierEntry* e = find_frontier_row(frontier_table(), {"dense-barycentric", base.name, bits});
+  if (!e || dense_frequency_for_bits(base.faces.size(), bits) != d) return std::nullopt;
+  const Polyhedron own = make_polyhedron(e->base);
+  if (own.vertices != base.vertices || own.faces != base.faces) return std::nullopt;
+  return e->error_bound;
 }
 
 class DenseBarycentricCodec final : public CodecCore {
