@@ -16,3 +16,6 @@ if(draco_FOUND)
   target_include_directories(normpack_bench PRIVATE ${draco_INCLUDE_DIRS} /usr/include)
   target_compile_definitions(normpack_bench PRIVATE NORMPACK_HAVE_DRACO=1)
 endif()
+
+# The large mesh of bench/tool-vs-cat.sh (the command line against cat).
+add_executable(make_big_mesh make_big_mesh.cpp)

@@ -25,6 +25,7 @@
 #include "normpack/codec.hpp"
 #include "npk_files.hpp"
 #include "progress.hpp"
+#include "mesh/ply_stream.hpp"
 
 namespace normpack::cli {
 namespace {
@@ -53,24 +54,46 @@ nlohmann::json raw_json(const Codec& c, std::size_t count) {
           {"count", count}};
 }
 
+// Raw files stream through in chunks of this many normals (12 MiB of
+// float32 x y z, 4 MiB of codes): memory stays the same for any file size.
+constexpr std::size_t kRawChunk = std::size_t{1} << 20;
+
+void check_whole_normals(const std::string& in, std::uint64_t bytes) {
+  if (bytes % 12 != 0)
+    throw input_error(in + ": " + std::to_string(bytes) + " bytes is not a whole number of 12-byte normals" +
+                      " (a partial normal starts at byte " + std::to_string(bytes / 12 * 12) + ")");
+}
+
 void encode_raw(const std::string& in, const std::string& out, const CodecRequest& req, bool json, bool force,
                 bool quiet) {
   const auto codec = raw_codec(req, quiet);
   certified_bound(*codec);  // printed at the end: a codec without one fails before the work
-  const auto bytes = read_file(in);
-  if (bytes.size() % 12 != 0)
-    throw input_error(in + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of 12-byte normals" +
-                      " (a partial normal starts at byte " + std::to_string(bytes.size() / 12 * 12) + ")");
-  const std::size_t n = bytes.size() / 12;
-  std::vector<Float3> normals(n);
-  if (n) std::memcpy(normals.data(), bytes.data(), bytes.size());
-  std::vector<std::uint32_t> codes(n);
-  const EncodeReport report = codec->encode(normals, codes);
-  if (!report.ok())
-    throw input_error(in + ": " + std::to_string(report.invalid_count) +
+  InputFile input(in);
+  check_whole_normals(in, input.size());
+  const std::size_t n = static_cast<std::size_t>(input.size() / 12);
+  OutputFile output(out, in, force);
+  Progress progress(quiet);
+  progress.stage("encoding " + in);
+  std::vector<Float3> normals(std::min(kRawChunk, n));
+  std::vector<std::uint32_t> codes(normals.size());
+  // Read to the end, so that the error says how many there are.
+  std::size_t invalid = 0, first_invalid = 0;
+  for (std::size_t at = 0; at < n; at += normals.size()) {
+    const std::size_t m = std::min(normals.size(), n - at);
+    input.read_next(std::as_writable_bytes(std::span(normals).first(m)));
+    const EncodeReport report =
+        codec->encode(std::span<const Float3>(normals).first(m), std::span(codes).first(m));
+    if (!report.ok() && invalid == 0) first_invalid = at + report.first_invalid;
+    invalid += report.invalid_count;
+    output.write(codes.data(), m * 4);
+    progress.update(static_cast<double>(at + m) / static_cast<double>(n));
+  }
+  if (invalid)
+    throw input_error(in + ": " + std::to_string(invalid) +
                       " normal(s) are zero-length, NaN or infinite; the first is normal " +
-                      std::to_string(report.first_invalid) + " at byte " + std::to_string(report.first_invalid * 12));
-  write_file_atomic(out, codes.data(), codes.size() * 4, in, force);
+                      std::to_string(first_invalid) + " at byte " + std::to_string(first_invalid * 12));
+  output.commit();
+  progress.done();
   if (json) print_json(raw_json(*codec, n));
   else if (!quiet)
     std::fprintf(stderr, "%zu normals -> %s (%s, certified bound %.4f degrees; decode with --codec %s)\n", n,
@@ -80,23 +103,39 @@ void encode_raw(const std::string& in, const std::string& out, const CodecReques
 void decode_raw(const std::string& in, const std::string& out, const CodecRequest& req, bool json, bool force,
                 bool quiet) {
   const auto codec = raw_codec(req, quiet);
-  const auto bytes = read_file(in);
-  if (bytes.size() % 4 != 0)
-    throw input_error(in + ": " + std::to_string(bytes.size()) + " bytes is not a whole number of 4-byte codes" +
-                      " (a partial code starts at byte " + std::to_string(bytes.size() / 4 * 4) + ")");
-  const std::size_t n = bytes.size() / 4;
-  std::vector<std::uint32_t> codes(n);
-  if (n) std::memcpy(codes.data(), bytes.data(), bytes.size());
-  std::vector<Float3> normals(n);
-  const DecodeReport report = codec->decode(codes, normals);
-  if (!report.ok()) {
-    char what[64];
-    std::snprintf(what, sizeof what, "0x%08x", codes[report.first_invalid]);
-    throw input_error(in + ": " + std::to_string(report.invalid_count) + " code(s) that " + codec->name() +
-                      " cannot produce; the first is code " + what + " at byte " +
-                      std::to_string(report.first_invalid * 4));
+  InputFile input(in);
+  if (input.size() % 4 != 0)
+    throw input_error(in + ": " + std::to_string(input.size()) + " bytes is not a whole number of 4-byte codes" +
+                      " (a partial code starts at byte " + std::to_string(input.size() / 4 * 4) + ")");
+  const std::size_t n = static_cast<std::size_t>(input.size() / 4);
+  OutputFile output(out, in, force);
+  Progress progress(quiet);
+  progress.stage("decoding " + in);
+  std::vector<std::uint32_t> codes(std::min(kRawChunk, n));
+  std::vector<Float3> normals(codes.size());
+  std::size_t invalid = 0, first_invalid = 0;
+  std::uint32_t first_code = 0;
+  for (std::size_t at = 0; at < n; at += codes.size()) {
+    const std::size_t m = std::min(codes.size(), n - at);
+    input.read_next(std::as_writable_bytes(std::span(codes).first(m)));
+    const DecodeReport report =
+        codec->decode(std::span<const std::uint32_t>(codes).first(m), std::span(normals).first(m));
+    if (!report.ok() && invalid == 0) {
+      first_invalid = at + report.first_invalid;
+      first_code = codes[report.first_invalid];
+    }
+    invalid += report.invalid_count;
+    output.write(normals.data(), m * sizeof(Float3));
+    progress.update(static_cast<double>(at + m) / static_cast<double>(n));
   }
-  write_file_atomic(out, normals.data(), normals.size() * 12, in, force);
+  if (invalid) {
+    char what[64];
+    std::snprintf(what, sizeof what, "0x%08x", first_code);
+    throw input_error(in + ": " + std::to_string(invalid) + " code(s) that " + codec->name() +
+                      " cannot produce; the first is code " + what + " at byte " + std::to_string(first_invalid * 4));
+  }
+  output.commit();
+  progress.done();
   if (json) print_json(raw_json(*codec, n));
   else if (!quiet) std::fprintf(stderr, "%zu codes -> %s (%s)\n", n, out.c_str(), codec->name().c_str());
 }
@@ -106,12 +145,42 @@ struct EncodeArgs {
   CodecRequest codec;
   bool normals_only = false, zstd = false, quiet = false, json = false, force = false, angle = false;
   int zstd_level = 19;
+  int format_version = kNpkVersion;
 };
+
+// Raw normals into an .npk, a chunk at a time.
+NpkInfo encode_raw_npk(const std::string& in, const Codec& codec, OutputFile& output, const NpkWriteOptions& opt,
+                       std::size_t& input_bytes) {
+  InputFile input(in);
+  check_whole_normals(in, input.size());
+  input_bytes = static_cast<std::size_t>(input.size());
+  const std::size_t n = static_cast<std::size_t>(input.size() / 12);
+  if (opt.version == 1) {  // a whole-file layout: built in memory
+    std::vector<Float3> normals(n);
+    input.read_next(std::as_writable_bytes(std::span(normals)));
+    const std::vector<std::byte> bytes = write_npk(codec, normals, opt);
+    output.append(bytes);
+    NpkReadOptions unlimited;  // the file just written: its sizes, not a limit
+    unlimited.max_memory = UINT64_MAX;
+    return inspect_npk(bytes, unlimited);
+  }
+  NpkWriter writer(codec, output, opt);
+  std::vector<Float3> normals(std::min(kRawChunk, n));
+  for (std::size_t at = 0; at < n; at += normals.size()) {
+    const std::size_t m = std::min(normals.size(), n - at);
+    input.read_next(std::as_writable_bytes(std::span(normals).first(m)));
+    writer.add(std::span<const Float3>(normals).first(m));
+    if (opt.progress) opt.progress(static_cast<double>(at + m) / static_cast<double>(n));
+  }
+  return writer.finish();
+}
 
 void encode_npk(const EncodeArgs& a) {
   Progress progress(a.quiet);
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
-  const LoadedInput in = load_input(a.in, weighting, progress);
+  const bool raw = extension_of(a.in) == ".f32";
+  LoadedInput in;
+  if (!raw) in = load_input(a.in, weighting, progress);
   progress.stage("building the codec");
   ChosenCodec chosen = choose_codec(a.codec, [&](const std::string& note) { progress.note(note); });
   const Codec& codec = *chosen.codec;
@@ -119,15 +188,23 @@ void encode_npk(const EncodeArgs& a) {
   NpkWriteOptions opt;
   opt.zstd = a.zstd;
   opt.zstd_level = a.zstd_level;
+  opt.version = static_cast<std::uint8_t>(a.format_version);
   progress.stage("encoding");
   opt.progress = [&](double f) { progress.update(f); };
-  const std::vector<std::byte> bytes = encode_input(in, codec, a.normals_only, opt);
+  OutputFile output(a.out, a.in, a.force);
+  NpkInfo info;
+  if (raw) {
+    in.path = a.in;
+    in.raw = true;
+    info = encode_raw_npk(a.in, codec, output, opt, in.file_bytes);
+    in.raw_count = info.normal_count;
+    in.raw_invalid = info.invalid_count;
+  } else {
+    info = encode_input(in, codec, a.normals_only, output, opt);
+  }
   progress.stage("writing " + a.out);
-  write_file_atomic(a.out, bytes.data(), bytes.size(), a.in, a.force);
+  output.commit();
   progress.done();
-  NpkReadOptions unlimited;  // the file just written: its sizes, not a limit
-  unlimited.max_memory = UINT64_MAX;
-  const NpkInfo info = inspect_npk(bytes, unlimited);
   if (a.json) {
     nlohmann::json j{{"input", input_json(in, weighting)},
                      {"output", a.out},
@@ -136,6 +213,7 @@ void encode_npk(const EncodeArgs& a) {
                      {"normals", info.normal_count},
                      {"invalid_normals", info.invalid_count},
                      {"mesh_section", info.has_mesh},
+                     {"format_version", info.version},
                      {"sizes", sizes_json(info, in.file_bytes)}};
     if (a.codec.max_error_deg) j["max_error_deg"] = *a.codec.max_error_deg;
     print_json(j);
@@ -155,7 +233,7 @@ struct DecodeArgs {
   NpkReadOptions read;
 };
 
-void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
+void decode_npk(const DecodeArgs& a, const InputFile& input) {
   const std::string ext = extension_of(a.out);
   if (ext != ".ply" && ext != ".obj" && ext != ".f32")
     throw usage_error(a.out + ": the output must be .ply, .obj or .f32 (raw float32 x y z)");
@@ -168,45 +246,88 @@ void decode_npk(const DecodeArgs& a, const std::vector<std::uint8_t>& bytes) {
   }
   Progress progress(a.quiet);
   progress.stage("decoding " + a.in);
-  const NpkContent c = read_npk_file(a.in, bytes, a.read);
-  std::string data;
-  if (ext == ".f32") {
-    data.assign(reinterpret_cast<const char*>(c.normals.data()), c.normals.size() * sizeof(Float3));
-  } else {
-    if (!c.mesh)
-      throw usage_error(a.in + " holds normals only (no mesh section: raw input or --normals-only); decode it to .f32");
-    progress.stage("writing " + a.out);
-    if (ext == ".ply") {
-      data = write_ply_to_string(*c.mesh, enc.value_or(c.mesh->ply_encoding));
-    } else {
-      std::ostringstream s;
-      write_obj(*c.mesh, s);
-      data = std::move(s).str();
-      // OBJ has no place for some of what a PLY holds: say what is left out.
-      if (const std::vector<std::string> lost = obj_omissions(*c.mesh); !lost.empty() && !a.quiet) {
-        std::string list;
-        for (const std::string& l : lost) list += (list.empty() ? "" : ", ") + l;
-        std::fprintf(stderr, "warning: %s has no place in OBJ for %s (decode to .ply to keep them)\n", a.out.c_str(),
-                     list.c_str());
+  const NpkInfo* info = nullptr;
+  bool with_mesh = false;
+  std::uint64_t written = 0;
+  try {
+    NpkReader reader(input, a.read);
+    info = &reader.info();
+    const double count = static_cast<double>(std::max<std::uint64_t>(1, info->normal_count));
+    std::vector<Float3> chunk;
+    if (ext == ".f32") {
+      // Chunk by chunk straight to the output: memory of one chunk.
+      OutputFile output(a.out, a.in, a.force);
+      std::uint64_t done = 0;
+      while (reader.next(chunk)) {
+        output.write(chunk.data(), chunk.size() * sizeof(Float3));
+        done += chunk.size();
+        progress.update(static_cast<double>(done) / count);
       }
+      output.commit();
+      written = output.bytes_written();
+    } else {
+      if (!info->has_mesh)
+        throw usage_error(a.in +
+                          " holds normals only (no mesh section: raw input or --normals-only); decode it to .f32");
+      if (info->decode_memory > a.read.max_memory)
+        throw input_error(npk_error_message(
+            a.in, NpkError(16, "decoding it with its mesh needs about " +
+                                   std::to_string(info->decode_memory >> 20) + " MiB, over the memory limit of " +
+                                   std::to_string(a.read.max_memory >> 20) +
+                                   " MiB (a file this large needs a larger limit: --max-memory)")));
+      std::vector<Float3> normals;
+      normals.reserve(static_cast<std::size_t>(info->normal_count));
+      while (reader.next(chunk)) {
+        normals.insert(normals.end(), chunk.begin(), chunk.end());
+        progress.update(0.5 * static_cast<double>(normals.size()) / count);
+      }
+      std::optional<Mesh> mesh = reader.mesh(normals);
+      normals = {};
+      with_mesh = true;
+      progress.stage("writing " + a.out);
+      OutputFile output(a.out, a.in, a.force);
+      if (ext == ".ply") {
+        mesh_detail::write_ply_pieces(*mesh, enc.value_or(mesh->ply_encoding),
+                                      [&](std::string_view piece) { output.write(piece.data(), piece.size()); });
+      } else {
+        std::ostringstream s;
+        write_obj(*mesh, s);
+        const std::string data = std::move(s).str();
+        output.write(data.data(), data.size());
+        // OBJ has no place for some of what a PLY holds: say what is left out.
+        if (const std::vector<std::string> lost = obj_omissions(*mesh); !lost.empty() && !a.quiet) {
+          std::string list;
+          for (const std::string& l : lost) list += (list.empty() ? "" : ", ") + l;
+          std::fprintf(stderr, "warning: %s has no place in OBJ for %s (decode to .ply to keep them)\n",
+                       a.out.c_str(), list.c_str());
+        }
+      }
+      output.commit();
+      written = output.bytes_written();
     }
-  }
-  write_file_atomic(a.out, data.data(), data.size(), a.in, a.force);
-  progress.done();
-  const std::string codec_name = c.info.spec.name();
-  if (a.json) {
-    print_json({{"input", a.in},
-                {"output", a.out},
-                {"codec", codec_name},
-                {"eps_max_deg", degrees(c.info.error_bound)},
-                {"normals", c.info.normal_count},
-                {"invalid_normals", c.info.invalid_count},
-                {"mesh", c.mesh.has_value()},
-                {"output_bytes", data.size()}});
-  } else if (!a.quiet) {
-    std::fprintf(stderr, "%s -> %s: %llu normals (%s, certified bound %.6f degrees)%s\n", a.in.c_str(),
-                 a.out.c_str(), static_cast<unsigned long long>(c.info.normal_count), codec_name.c_str(),
-                 degrees(c.info.error_bound), c.mesh && ext != ".f32" ? ", with the mesh" : "");
+    progress.done();
+    const std::string codec_name = info->spec.name();
+    if (a.json) {
+      print_json({{"input", a.in},
+                  {"output", a.out},
+                  {"codec", codec_name},
+                  {"eps_max_deg", degrees(info->error_bound)},
+                  {"bound_checked", info->bound_checked},
+                  {"normals", info->normal_count},
+                  {"invalid_normals", info->invalid_count},
+                  {"mesh", info->has_mesh},
+                  {"output_bytes", written}});
+    } else if (!a.quiet) {
+      std::fprintf(stderr, "%s -> %s: %llu normals (%s, %s bound %.6f degrees%s)%s\n", a.in.c_str(), a.out.c_str(),
+                   static_cast<unsigned long long>(info->normal_count), codec_name.c_str(),
+                   info->bound_checked ? "certified" : "stated", degrees(info->error_bound),
+                   info->bound_checked ? "" : ", not checked: the file holds no codes",
+                   with_mesh ? ", with the mesh" : "");
+    }
+  } catch (const NpkError& e) {
+    throw input_error(npk_error_message(a.in, e));
+  } catch (const std::invalid_argument& e) {
+    throw input_error(a.in + ": " + e.what());  // a decoded mesh that PLY or OBJ cannot hold
   }
 }
 
@@ -223,8 +344,10 @@ void setup_encode(CLI::App* cmd) {
       std::to_string(kCostlyBits) +
       " bits or more builds its tables and certifies its bound when run, which can take minutes and gigabytes "
       "(a note on stderr says so first).\n"
+      "Raw input (.f32) is read and written a chunk of a million normals at a time, so files larger than memory "
+      "encode in a few tens of MiB; a mesh is held whole (about its own size again).\n"
       "Exit codes: 0 done, 1 usage (bad options, or a codec that cannot be built: no such method, base or bits), "
-      "2 bad input, 3 --max-error not reachable, 4 output failed.");
+      "2 bad input (out of memory too, naming the input), 3 --max-error not reachable, 4 output failed.");
   static EncodeArgs a;
   cmd->add_option("input", a.in, "Input mesh (.ply .off .obj) or raw normals (.f32: float32 x y z)")->required();
   cmd->add_option("-o,--output", a.out, "Output .npk file (or .u32 raw codes)")->required();
@@ -239,24 +362,40 @@ void setup_encode(CLI::App* cmd) {
       ->check(CLI::Range(1, 22))
       ->capture_default_str()
       ->group("Contents");
+  cmd->add_option("--format-version", a.format_version,
+                  "2 (chunked: streamed in constant memory, read chunk by chunk) or 1 (for normpack 0.5 and older "
+                  "readers; held whole in memory while written)")
+      ->check(CLI::Range(1, 2))
+      ->capture_default_str()
+      ->group("Contents");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
   cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
     if (extension_of(a.out) == ".u32") {
-      if (a.normals_only || a.zstd || a.angle)  // a.zstd: --zstd-level sets it too
-        throw usage_error("--normals-only, --angle-weighted and --zstd are for .npk output, not raw .u32 codes");
+      if (a.normals_only || a.zstd || a.angle || cmd->count("--format-version"))  // a.zstd: --zstd-level sets it too
+        throw usage_error(
+            "--normals-only, --angle-weighted, --zstd and --format-version are for .npk output, not raw .u32 codes");
       // Raw codes come from raw normals only: a mesh read as floats would
       // encode its bytes.
       if (extension_of(a.in) != ".f32")
         throw usage_error(a.in + ": raw codes (.u32 output) are encoded from raw float32 normals (.f32 input); "
                           "encode a mesh to .npk");
-      encode_raw(a.in, a.out, a.codec, a.json, a.force, a.quiet);
+      try {
+        encode_raw(a.in, a.out, a.codec, a.json, a.force, a.quiet);
+      } catch (const std::bad_alloc&) {
+        throw input_error(a.in + ": out of memory encoding it into " + a.out);
+      }
       return;
     }
     if (extension_of(a.out) != ".npk") throw usage_error(a.out + ": the output must be .npk (or .u32 raw codes)");
-    encode_npk(a);
+    try {
+      encode_npk(a);
+    } catch (const std::bad_alloc&) {
+      // A mesh is held whole while it is encoded (a raw file is streamed).
+      throw input_error(a.in + ": out of memory encoding it into " + a.out);
+    }
   });
 }
 
@@ -279,8 +418,10 @@ void setup_decode(CLI::App* cmd) {
   cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   add_max_memory_option(cmd, a.read);
   cmd->callback([] {
-    const auto bytes = read_file(a.in);
-    const bool container = extension_of(a.in) == ".npk" || is_npk(std::as_bytes(std::span(bytes)));
+    const InputFile input(a.in);
+    std::byte magic[8] = {};
+    if (input.size() >= 8) input.read(0, magic);
+    const bool container = extension_of(a.in) == ".npk" || is_npk(std::span<const std::byte>(magic, 8));
     if (!container) {
       // Raw codes decode to raw normals only, and nothing else is read as
       // codes: a file that is neither is refused, not decoded as bytes.
@@ -295,7 +436,7 @@ void setup_decode(CLI::App* cmd) {
       throw usage_error(
           "an .npk file names its own codec: --codec, --bits, --max-error, --method, --base are for .u32 input");
     try {
-      decode_npk(a, bytes);
+      decode_npk(a, input);
     } catch (const std::bad_alloc&) {
       throw input_error(a.in + ": out of memory decoding it or writing " + a.out);
     }

@@ -31,9 +31,8 @@ void setup_info(CLI::App* cmd) {
   cmd->callback([] {
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& f : files) {
-      const auto bytes = read_file(f);
       bool checked = false;
-      const NpkInfo info = inspect_npk_file(f, bytes, read, checked);
+      const NpkInfo info = inspect_npk_file(f, read, checked);
       const std::string codec = info.spec.name();
       if (json) {
         char fp[24];
@@ -53,6 +52,8 @@ void setup_info(CLI::App* cmd) {
                        {"mesh_section", info.has_mesh},
                        {"normals_computed", info.normals_computed},
                        {"decode_memory_bytes", info.decode_memory},
+                       {"stream_memory_bytes", info.stream_memory},
+                       {"chunk_normals", info.chunk_normals},
                        {"sizes", sizes_json(info, 0)}});
         continue;
       }

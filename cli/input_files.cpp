@@ -62,16 +62,18 @@ std::size_t face_count(const Mesh& m) {
   const MeshElement* f = m.find("face");
   return f ? f->count : 0;
 }
-std::size_t invalid_in(const std::vector<Float3>& v) {
+std::size_t invalid_in(const LoadedInput& in) {
+  if (in.raw_invalid) return *in.raw_invalid;
   return static_cast<std::size_t>(
-      std::count_if(v.begin(), v.end(), [](Float3 n) { return !unit_direction(to_vec3(n)); }));
+      std::count_if(in.normals.begin(), in.normals.end(), [](Float3 n) { return !unit_direction(to_vec3(n)); }));
 }
+std::size_t count_of(const LoadedInput& in) { return in.raw_count.value_or(in.normals.size()); }
 }  // namespace
 
 std::string describe_input(const LoadedInput& in, NormalWeighting weighting) {
   std::string s = in.path + ": ";
   if (in.raw) {
-    s += std::to_string(in.normals.size()) + " raw normals";
+    s += std::to_string(count_of(in)) + " raw normals";
   } else {
     s += std::to_string(in.mesh->vertex_count()) + " vertices, " + std::to_string(face_count(*in.mesh)) + " faces; ";
     if (in.computed) {
@@ -82,7 +84,7 @@ std::string describe_input(const LoadedInput& in, NormalWeighting weighting) {
       s += std::to_string(in.normals.size()) + " normals from the file";
     }
   }
-  const std::size_t bad = invalid_in(in.normals);
+  const std::size_t bad = invalid_in(in);
   if (bad)
     s += "; " + std::to_string(bad) + " normal(s) without a direction (zero, NaN or infinite), kept as they are";
   return s;
@@ -92,8 +94,8 @@ nlohmann::json input_json(const LoadedInput& in, NormalWeighting weighting) {
   nlohmann::json j{{"path", in.path},
                    {"bytes", in.file_bytes},
                    {"kind", in.raw ? "raw" : "mesh"},
-                   {"normals", in.normals.size()},
-                   {"invalid_normals", invalid_in(in.normals)}};
+                   {"normals", count_of(in)},
+                   {"invalid_normals", invalid_in(in)}};
   if (!in.raw) {
     j["vertices"] = in.mesh->vertex_count();
     j["faces"] = face_count(*in.mesh);
@@ -120,6 +122,19 @@ std::vector<std::byte> encode_input(const LoadedInput& in, const Codec& codec, b
   if (in.raw) return write_npk(codec, in.normals, options);
   if (in.computed) return write_npk(codec, *in.mesh, in.normals, !normals_only, options);
   return write_npk(codec, *in.mesh, {}, !normals_only, options);
+}
+
+NpkInfo encode_input(const LoadedInput& in, const Codec& codec, bool normals_only, NpkSink& sink,
+                     const NpkWriteOptions& options) {
+  if (in.raw) {
+    const std::vector<std::byte> bytes = write_npk(codec, in.normals, options);
+    sink.append(bytes);
+    NpkReadOptions unlimited;  // the file just written: its sizes, not a limit
+    unlimited.max_memory = UINT64_MAX;
+    return inspect_npk(bytes, unlimited);
+  }
+  return write_npk(codec, *in.mesh, in.computed ? std::span<const Float3>(in.normals) : std::span<const Float3>{},
+                   !normals_only, sink, options);
 }
 
 }  // namespace normpack::cli

@@ -24,6 +24,9 @@ struct LoadedInput {
   std::optional<Mesh> mesh;
   bool computed = false;         // normals computed from the faces
   std::size_t degenerate_faces = 0, zero_normals = 0;
+  // Raw normals streamed by encode rather than loaded: how many, and how
+  // many without a direction (`normals` is then empty).
+  std::optional<std::size_t> raw_count, raw_invalid;
 };
 
 // Reads .f32 raw normals (by extension) or a mesh (.ply .off .obj, by
@@ -38,8 +41,11 @@ nlohmann::json input_json(const LoadedInput& in, NormalWeighting weighting);
 // "warning: ..." line for stderr; empty when nothing was.
 std::string describe_not_kept(const LoadedInput& in);
 
-// Encodes a loaded input into .npk bytes.
+// Encodes a loaded input into .npk bytes, or into a sink (the mesh section
+// streamed from the mesh).
 std::vector<std::byte> encode_input(const LoadedInput& in, const Codec& codec, bool normals_only,
                                     const NpkWriteOptions& options);
+NpkInfo encode_input(const LoadedInput& in, const Codec& codec, bool normals_only, NpkSink& sink,
+                     const NpkWriteOptions& options);
 
 }  // namespace normpack::cli

@@ -10,13 +10,27 @@
 
 namespace normpack::cli {
 
+namespace {
+
+// Stored bytes of the normals: CODE (version 1), or every NRML section
+// (version 2, which holds the invalid normals too).
+std::uint64_t normal_bytes(const NpkInfo& info) {
+  if (info.version == 1) return info.sections.empty() ? 0 : info.sections[0].stored_bytes;
+  std::uint64_t n = 0;
+  for (const NpkSection& s : info.sections)
+    if (s.tag == "NRML") n += s.stored_bytes;
+  return n;
+}
+
+}  // namespace
+
 nlohmann::json sizes_json(const NpkInfo& info, std::size_t input_bytes) {
   nlohmann::json sections = nlohmann::json::array();
   for (const NpkSection& s : info.sections)
     sections.push_back({{"tag", s.tag}, {"offset", s.offset}, {"stored_bytes", s.stored_bytes},
                         {"raw_bytes", s.raw_bytes}, {"zstd", s.zstd}});
   const double n = static_cast<double>(info.normal_count);
-  std::uint64_t codes_stored = info.sections.empty() ? 0 : info.sections[0].stored_bytes;
+  const std::uint64_t codes_stored = normal_bytes(info);
   nlohmann::json j{{"file_bytes", info.file_bytes},
                    {"sections", sections},
                    {"raw_normals_bytes", 12 * info.normal_count},
@@ -30,10 +44,22 @@ std::string describe_sizes(const NpkInfo& info, std::size_t input_bytes) {
   std::string s;
   std::snprintf(b, sizeof b, "  %-6s %12s %12s\n", "", "stored", "raw");
   s += b;
-  for (const NpkSection& sec : info.sections) {
-    std::snprintf(b, sizeof b, "  %-6s %12llu %12llu%s\n", sec.tag.c_str(),
-                  static_cast<unsigned long long>(sec.stored_bytes), static_cast<unsigned long long>(sec.raw_bytes),
-                  sec.zstd ? "  (zstd)" : "");
+  // Sections of one tag on one line: a large version-2 file has a chunk
+  // section per million normals.
+  for (std::size_t i = 0; i < info.sections.size();) {
+    const NpkSection& first = info.sections[i];
+    std::uint64_t stored = 0, raw = 0;
+    std::size_t count = 0, zstd = 0;
+    for (; i < info.sections.size() && info.sections[i].tag == first.tag; ++i, ++count) {
+      stored += info.sections[i].stored_bytes;
+      raw += info.sections[i].raw_bytes;
+      zstd += info.sections[i].zstd;
+    }
+    std::string note = count > 1 ? "  (" + std::to_string(count) + " chunks" : "";
+    if (zstd) note += note.empty() ? "  (zstd" : ", " + std::to_string(zstd) + " zstd";
+    if (!note.empty()) note += ")";
+    std::snprintf(b, sizeof b, "  %-6s %12llu %12llu%s\n", first.tag.c_str(), static_cast<unsigned long long>(stored),
+                  static_cast<unsigned long long>(raw), note.c_str());
     s += b;
   }
   const unsigned long long raw = 12 * info.normal_count;
@@ -45,7 +71,7 @@ std::string describe_sizes(const NpkInfo& info, std::size_t input_bytes) {
     s += b;
   }
   if (info.normal_count) {
-    const double code_bytes = info.sections.empty() ? 0 : static_cast<double>(info.sections[0].stored_bytes);
+    const double code_bytes = static_cast<double>(normal_bytes(info));
     std::snprintf(b, sizeof b, "; normals %.2f bits each, %.1f%% of float32 xyz (%llu bytes)",
                   8.0 * code_bytes / static_cast<double>(info.normal_count),
                   100.0 * code_bytes / static_cast<double>(raw), raw);
@@ -98,16 +124,16 @@ NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t
   }
 }
 
-NpkInfo inspect_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
-                         const NpkReadOptions& options, bool& bound_checked) {
+NpkInfo inspect_npk_file(const std::string& path, const NpkReadOptions& options, bool& bound_checked) {
+  const InputFile input(path);
   try {
-    const NpkInfo info = inspect_npk(std::as_bytes(std::span(bytes)), options);
+    const NpkInfo info = inspect_npk(input, options);
     bound_checked = check_npk_bound(info, options).has_value();
     return info;
   } catch (const NpkError& e) {
     throw input_error(npk_error_message(path, e));
   } catch (const std::bad_alloc&) {
-    throw out_of_memory(path, bytes);
+    throw input_error(path + ": out of memory inspecting it");
   }
 }
 

@@ -25,8 +25,9 @@ NpkContent read_npk_file(const std::string& path, const std::vector<std::uint8_t
                          const NpkReadOptions& options = {});
 // inspect_npk and check_npk_bound (what `info` reports), errors as above;
 // `bound_checked` says whether the bound could be checked under options.
-NpkInfo inspect_npk_file(const std::string& path, const std::vector<std::uint8_t>& bytes,
-                         const NpkReadOptions& options, bool& bound_checked);
+// Reads the file a piece at a time (every checksum checked, memory of one
+// piece).
+NpkInfo inspect_npk_file(const std::string& path, const NpkReadOptions& options, bool& bound_checked);
 
 // --max-memory SIZE (decode, info, verify): bytes, with an optional K, M or
 // G suffix (powers of 1024), into options.max_memory.

@@ -17,6 +17,8 @@ packages=(
   libtbb-dev            # parallel batches and certification
   libhealpix-cxx-dev    # HEALPix codec
   libzstd-dev           # optional entropy stage of the file format
+  libxxhash-dev         # the file format's checksums (XXH3-64, format version 2)
+  zlib1g-dev            # CRC-32 of format version 1 files
   libtinyobjloader-dev  # OBJ reader
   libpng-dev            # frontier plot
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)

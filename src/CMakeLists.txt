@@ -53,6 +53,12 @@ list(APPEND normpack_private_deps PkgConfig::healpix_cxx)
 pkg_check_modules(zstd REQUIRED libzstd)
 target_include_directories(normpack_objects PRIVATE ${zstd_INCLUDE_DIRS})
 list(APPEND normpack_private_deps ${zstd_LINK_LIBRARIES})
+# The .npk checksums: XXH3-64 (format version 2) from Debian's libxxhash, and
+# CRC-32 (version 1) from zlib, both through pkg-config.
+pkg_check_modules(xxhash REQUIRED libxxhash)
+pkg_check_modules(zlib REQUIRED zlib)
+target_include_directories(normpack_objects PRIVATE ${xxhash_INCLUDE_DIRS} ${zlib_INCLUDE_DIRS})
+list(APPEND normpack_private_deps ${xxhash_LINK_LIBRARIES} ${zlib_LINK_LIBRARIES})
 target_link_libraries(normpack_objects PRIVATE ${normpack_private_deps})
 
 # Both named libnormpack; the shared one's SONAME carries major.minor, the

@@ -15,6 +15,7 @@ endif()
 # on time (linear parsing of huge headers), and fail by running past it.
 set(test_timeout_test_mesh_large_headers 20)
 set(test_timeout_test_cli_choices 60)
+set(test_timeout_test_cli_streaming 240)
 file(GLOB_RECURSE test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*/test_*.cpp)
 foreach(src IN LISTS test_sources)
   get_filename_component(name ${src} NAME_WE)

@@ -12,6 +12,10 @@
 //
 // Compatibility: a reader of format version V decodes every version <= V.
 // tests/data/golden/ holds files of each version with their expected output.
+// Version 2 (written by default) holds the normals in chunks, each checked
+// and decoded on its own, so that NpkWriter and NpkReader stream files of
+// any size in memory proportional to one chunk; version 1 (a whole-file
+// layout that normpack 0.4 and 0.5 read) is still written on request.
 //
 // Thread safety: every function here is reentrant.
 #pragma once
@@ -33,8 +37,13 @@
 
 namespace normpack {
 
-// The format version this build writes (and the newest it reads).
-constexpr std::uint8_t kNpkVersion = 1;
+namespace npk_detail {
+class StreamWriter;
+struct StreamReader;
+}  // namespace npk_detail
+
+// The format version this build writes by default (and the newest it reads).
+constexpr std::uint8_t kNpkVersion = 2;
 
 // The first 8 bytes of every .npk file: "\x89NPK\r\n\x1a\n" (as PNG's, they
 // catch text-mode transfers and truncation at the first newline).
@@ -59,14 +68,23 @@ class NpkError : public std::invalid_argument {
 // std::invalid_argument for an unknown name. Cached per name; thread-safe.
 std::uint64_t base_fingerprint(std::string_view base);
 
-// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320), as zlib's crc32().
+// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320): zlib's crc32(), the
+// checksum of format version 1.
 std::uint32_t crc32(std::span<const std::byte> bytes, std::uint32_t crc = 0);
+// XXH3-64 with seed 0 (libxxhash's XXH3_64bits), the checksum of version 2.
+std::uint64_t xxh3_64(std::span<const std::byte> bytes);
 
 struct NpkWriteOptions {
   // Compress each section with zstd when that makes it smaller (a section
   // that zstd does not shrink is stored as it is).
   bool zstd = false;
   int zstd_level = 19;  // 1..22 (std::invalid_argument outside)
+  // 2 (chunked, streamable) or 1 (for readers older than normpack 0.6; held
+  // whole in memory while written).
+  std::uint8_t version = kNpkVersion;
+  // Version 2: normals per chunk, 1..2^24 (the last chunk holds the rest).
+  // A reader holds about 32 bytes per chunk normal at a time.
+  std::uint32_t chunk_normals = std::uint32_t{1} << 20;
   // Called now and then from the calling thread with the fraction of the
   // coding done (0 to 1), for progress bars. May be empty.
   std::function<void(double)> progress;
@@ -74,7 +92,7 @@ struct NpkWriteOptions {
 
 // One stored section, as inspect_npk and the writers report it.
 struct NpkSection {
-  std::string tag;              // "CODE", "INVL", "MESH"
+  std::string tag;              // "NRML", "MESH" (version 2); "CODE", "INVL", "MESH" (version 1)
   std::size_t offset = 0;       // of its 24-byte section header
   std::uint64_t stored_bytes = 0;  // payload as stored (after zstd, if any)
   std::uint64_t raw_bytes = 0;     // payload before zstd
@@ -85,6 +103,7 @@ struct NpkSection {
 // nothing decompressed or decoded).
 struct NpkInfo {
   std::uint8_t version = kNpkVersion;
+  std::uint32_t chunk_normals = 0;   // version 2: normals per NRML section (0 in version 1)
   CodecSpec spec;                    // make_codec(spec) decodes it
   std::uint64_t base_fingerprint = 0;
   double error_bound = 0;            // radians: the codec's error_bound(), as written
@@ -97,6 +116,13 @@ struct NpkInfo {
   // What read_npk would hold to decode it, estimated from the header and the
   // section table (docs/format.md, "What the reader checks"), in bytes.
   std::uint64_t decode_memory = 0;
+  // What NpkReader holds to stream it (one chunk at a time, the codec, and
+  // for a file with a mesh the mesh section), estimated the same way.
+  std::uint64_t stream_memory = 0;
+  // Set by read_npk and NpkReader: the stated bound was checked against the
+  // codec's certified one. False only for a file without codes (every
+  // normal invalid), whose codec is not built, above 20 bits.
+  bool bound_checked = false;
 };
 
 // A decoded file.
@@ -187,5 +213,114 @@ std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions&
 
 // True when `bytes` begins with kNpkMagic.
 bool is_npk(std::span<const std::byte> bytes);
+
+// ---- streaming ---------------------------------------------------------------
+
+// Where a streaming writer puts a file: bytes appended in order, and a few
+// rewritten in place once known (the header's counts, a streamed section's
+// sizes), so the destination must be able to seek, as a file can.
+class NpkSink {
+ public:
+  virtual ~NpkSink() = default;
+  virtual void append(std::span<const std::byte> bytes) = 0;
+  // Bytes [offset, offset + size) were appended before.
+  virtual void overwrite(std::uint64_t offset, std::span<const std::byte> bytes) = 0;
+};
+
+// An NpkSink into memory.
+class NpkMemorySink final : public NpkSink {
+ public:
+  void append(std::span<const std::byte> bytes) override;
+  void overwrite(std::uint64_t offset, std::span<const std::byte> bytes) override;
+  std::vector<std::byte> bytes;
+};
+
+// Writes a file of format version 2 as its normals arrive: each full chunk
+// is coded, checked and appended at once, so memory is O(chunk_normals)
+// whatever the file's size; finish() then writes the header's counts.
+// Produces the very bytes write_npk(codec, normals) gives for the same
+// normals, however they are split into add() calls. Not thread-safe; the
+// codec must outlive the writer. Throws std::invalid_argument for bad
+// options (version 1 cannot be streamed) and what the sink throws.
+class NpkWriter {
+ public:
+  NpkWriter(const Codec& codec, NpkSink& sink, const NpkWriteOptions& options = {});
+  ~NpkWriter();
+  NpkWriter(const NpkWriter&) = delete;
+  NpkWriter& operator=(const NpkWriter&) = delete;
+  // O(normals.size()).
+  void add(std::span<const Float3> normals);
+  // Writes the last chunk and the header; returns what the file holds
+  // (decode_memory and stream_memory as a reader would estimate them).
+  NpkInfo finish();
+
+ private:
+  std::unique_ptr<npk_detail::StreamWriter> impl_;
+};
+
+// write_npk of a mesh, into a sink: the mesh section is streamed from the
+// mesh, never copied whole. Same arguments and errors as write_npk.
+NpkInfo write_npk(const Codec& codec, const Mesh& mesh, std::span<const Float3> computed, bool with_mesh,
+                  NpkSink& sink, const NpkWriteOptions& options = {});
+
+// Bytes a reader reads at will: a file (pread) or memory.
+class NpkSource {
+ public:
+  virtual ~NpkSource() = default;
+  virtual std::uint64_t size() const = 0;
+  // Exactly out.size() bytes from `offset`; the reader asks only within
+  // size(). Throws std::runtime_error when the bytes cannot be read.
+  virtual void read(std::uint64_t offset, std::span<std::byte> out) const = 0;
+};
+
+class NpkMemorySource final : public NpkSource {
+ public:
+  explicit NpkMemorySource(std::span<const std::byte> bytes) : bytes_(bytes) {}
+  std::uint64_t size() const override { return bytes_.size(); }
+  void read(std::uint64_t offset, std::span<std::byte> out) const override;
+
+ private:
+  std::span<const std::byte> bytes_;
+};
+
+// Reads a file chunk by chunk. The constructor checks the header, walks the
+// section table (sizes and order, not yet the payloads' checksums), checks
+// stream_memory against options.max_memory, the codec's base fingerprint and
+// the stated bound (check_npk_bound), and builds the codec. next() then
+// checks and decodes one chunk at a time, so a corrupted chunk is reported
+// (NpkError) when it is reached; a caller that writes as it reads should
+// keep its output from being seen until the last chunk is read (as the CLI's
+// atomic outputs do). Memory O(chunk) for version 2; a version-1 file has one
+// chunk, the whole file (read_npk's memory). Safe on untrusted input, as
+// read_npk. Not thread-safe; the source must outlive the reader.
+class NpkReader {
+ public:
+  explicit NpkReader(const NpkSource& source, const NpkReadOptions& options = {});
+  ~NpkReader();
+  NpkReader(const NpkReader&) = delete;
+  NpkReader& operator=(const NpkReader&) = delete;
+
+  const NpkInfo& info() const;
+  // The file's codec; for a file without codes (every normal invalid) it is
+  // built only when first asked for.
+  const Codec& codec() const;
+  // The next chunk's normals, replacing `normals`: each valid one decoded,
+  // each invalid one as it was, rounded to float; the file-wide indices of
+  // the invalid ones are appended to `invalid` when given. False, leaving
+  // `normals` empty, once every chunk has been read.
+  bool next(std::vector<Float3>& normals, std::vector<std::size_t>* invalid = nullptr);
+  // After the last chunk: the mesh of a file with a MESH section, with
+  // `normals` (all of the file's, in order, as next() gave them) in place and
+  // the invalid ones restored bit for bit (NpkContent::mesh); nullopt for a
+  // file without one. O(mesh size).
+  std::optional<Mesh> mesh(std::span<const Float3> normals);
+
+ private:
+  std::unique_ptr<npk_detail::StreamReader> impl_;
+};
+
+// inspect_npk of a source: the header, the section table and every
+// section's checksum, read a piece at a time. O(size) time, O(chunk) memory.
+NpkInfo inspect_npk(const NpkSource& source, const NpkReadOptions& options = {});
 
 }  // namespace normpack

@@ -4,7 +4,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <array>
 #include <cstring>
+#include <memory>
 #include <span>
 #include <string>
 #include <string_view>
@@ -27,20 +29,22 @@ constexpr std::uint8_t kStoreRaw = 0, kStoreZstd = 1;
 struct ByteWriter {
   std::vector<std::byte> out;
   void u8(std::uint8_t v) { out.push_back(static_cast<std::byte>(v)); }
-  void u32(std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
-  void u64(std::uint64_t v) {
-    for (int i = 0; i < 8; ++i) u8(static_cast<std::uint8_t>(v >> (8 * i)));
-  }
+  void u32(std::uint32_t v) { le(v); }
+  void u64(std::uint64_t v) { le(v); }
   void f64(double v) {
     std::uint64_t b;
     std::memcpy(&b, &v, 8);
     u64(b);
   }
   void bytes(std::span<const std::byte> b) { out.insert(out.end(), b.begin(), b.end()); }
-  void text(std::string_view s) {
-    for (char c : s) u8(static_cast<std::uint8_t>(c));
+  void text(std::string_view s) { bytes(std::as_bytes(std::span(s.data(), s.size()))); }
+
+ private:
+  template <class T>
+  void le(T v) {
+    std::byte b[sizeof(T)];
+    for (std::size_t i = 0; i < sizeof(T); ++i) b[i] = static_cast<std::byte>(v >> (8 * i));
+    out.insert(out.end(), b, b + sizeof(T));
   }
 };
 
@@ -132,8 +136,85 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options);
 // A stored payload as raw bytes (decompressed if need be).
 std::vector<std::byte> section_raw(const NpkSection& s, std::span<const std::byte> payload);
 
-// Encodes the header of a file.
+// Encodes the header of a version-1 file.
 void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
                    std::uint32_t flags);
+
+// ---- shared by both versions' readers (npk_reader.cpp) ----------------------
+
+// Invalid normals: their types, file-wide indices, and original values
+// (index.size() * value_size bytes, little-endian, in their types).
+struct Invalid {
+  std::array<ScalarType, 3> type{};
+  std::vector<std::size_t> index;
+  std::span<const std::byte> values;
+  std::size_t value_size = 0;
+};
+// Component k of invalid value j, rounded to float (out-of-range values to
+// infinity, NaN kept).
+float component_value(const Invalid& inv, std::size_t j, int k);
+bool is_float_type(std::uint8_t t);
+// The MESH section's raw payload, decoded into the mesh with `normals` put
+// in place and the invalid ones restored from `inv` (may be null).
+Mesh decode_mesh(const NpkInfo& info, std::span<const Float3> normals, const NpkSection& sec,
+                 std::span<const std::byte> raw, const Invalid* inv);
+// Offset to report for byte `at` of a section's raw payload (exact when it
+// is stored raw), and the words that say where in a zstd payload it is.
+std::size_t raw_offset(const NpkSection& s, std::uint64_t at);
+std::string where(const NpkSection& s, std::uint64_t at);
+// The codec a file names: options.codec when it is the file's, else one
+// built into `built`; nullptr, nothing built, for a file without codes (every
+// normal invalid). Checks max_bits, the base fingerprint and the bound, and
+// sets info.bound_checked.
+const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::unique_ptr<Codec>& built);
+// make_codec(info.spec), its failure an NpkError.
+std::unique_ptr<Codec> build_file_codec(const NpkInfo& info);
+// "section CODE: N code(s) that CODEC cannot produce; the first is ...".
+[[noreturn]] void throw_bad_codes(const NpkSection& sec, std::uint64_t raw_at_first_code, const Codec& codec,
+                                  std::span<const std::uint32_t> codes, const DecodeReport& report);
+
+// Version 1, whole files in memory (npk_reader.cpp).
+NpkContent read_v1(std::span<const std::byte> bytes, const NpkReadOptions& options, std::unique_ptr<Codec>* codec_out);
+
+// ---- memory estimates (docs/format.md, "What the reader checks") ------------
+
+struct MemoryTerm {
+  std::string what;
+  std::uint64_t bytes;
+  std::size_t offset;  // where the file states what costs it
+};
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b);
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b);
+// The sum of the terms; NpkError at the largest term's offset when it is
+// over `limit`, naming it.
+std::uint64_t check_memory_terms(const std::vector<MemoryTerm>& terms, std::uint64_t limit);
+// 48 bytes a code for a codec that decodes through a table (subdivision,
+// geodesic, table), else 0.
+std::uint64_t table_bytes(const CodecSpec& spec);
+
+// ---- version 2 ---------------------------------------------------------------
+
+constexpr std::size_t kV2HeaderTail = 4 + 8;  // chunk normals, XXH3-64
+constexpr std::size_t kSectionChecksumV2 = 8;
+constexpr std::uint32_t kMaxChunkNormals = std::uint32_t{1} << 24;
+// A section's checksum: XXH3-64 of its 24-byte header followed by the XXH3-64
+// of its stored payload (8 bytes, little-endian): computable when the
+// payload was streamed before its header's sizes were known.
+std::uint64_t section_checksum_v2(std::span<const std::byte> section_header, std::uint64_t payload_hash);
+// A header of version 2 (normal and invalid counts as given).
+std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
+                                 std::uint32_t flags, std::uint32_t chunk_normals);
+// A 24-byte section header.
+std::vector<std::byte> section_header(std::string_view tag, bool zstd, std::uint64_t stored, std::uint64_t raw);
+// Normals in chunk j (0-based) of a file of n normals in chunks of c.
+std::uint64_t chunk_size(std::uint64_t n, std::uint32_t c, std::uint64_t j);
+// The header and the section table of a version-2 file (checksums of the
+// header only), with both memory estimates; stream_memory checked against
+// options.max_memory. For inspect and the reader.
+NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options);
+// Fills info.decode_memory and info.stream_memory of a version-2 file from
+// its header and section table; with `check`, refuses stream_memory over
+// check->max_memory (NpkError naming the largest term).
+void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check);
 
 }  // namespace normpack::npk_detail

@@ -7,6 +7,8 @@
 #include <memory>
 #include <mutex>
 
+#include <xxhash.h>
+#include <zlib.h>
 #include <zstd.h>
 
 #include "container/container_internal.hpp"
@@ -22,17 +24,6 @@ NpkError::NpkError(std::size_t byte_offset, std::string what)
 
 namespace {
 
-constexpr std::array<std::uint32_t, 256> make_crc_table() {
-  std::array<std::uint32_t, 256> t{};
-  for (std::uint32_t i = 0; i < 256; ++i) {
-    std::uint32_t c = i;
-    for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
-    t[i] = c;
-  }
-  return t;
-}
-constexpr auto kCrcTable = make_crc_table();
-
 std::string hex32(std::uint32_t v) {
   char b[16];
   std::snprintf(b, sizeof b, "0x%08x", v);
@@ -42,9 +33,33 @@ std::string hex32(std::uint32_t v) {
 }  // namespace
 
 std::uint32_t crc32(std::span<const std::byte> bytes, std::uint32_t crc) {
-  crc = ~crc;
-  for (std::byte b : bytes) crc = kCrcTable[(crc ^ static_cast<std::uint8_t>(b)) & 0xffu] ^ (crc >> 8);
-  return ~crc;
+  // zlib takes lengths as uInt: a span over 4 GiB goes in pieces.
+  const auto* p = reinterpret_cast<const Bytef*>(bytes.data());
+  std::size_t left = bytes.size();
+  uLong c = crc;
+  while (left > 0) {
+    const std::size_t n = std::min<std::size_t>(left, std::size_t{1} << 30);
+    c = ::crc32(c, p, static_cast<uInt>(n));
+    p += n;
+    left -= n;
+  }
+  return static_cast<std::uint32_t>(c);
+}
+
+std::uint64_t xxh3_64(std::span<const std::byte> bytes) { return XXH3_64bits(bytes.data(), bytes.size()); }
+
+void NpkMemorySink::append(std::span<const std::byte> b) { bytes.insert(bytes.end(), b.begin(), b.end()); }
+
+void NpkMemorySink::overwrite(std::uint64_t offset, std::span<const std::byte> b) {
+  if (offset > bytes.size() || b.size() > bytes.size() - offset)
+    throw std::out_of_range("NpkMemorySink::overwrite: past the bytes appended");
+  std::copy(b.begin(), b.end(), bytes.begin() + static_cast<std::ptrdiff_t>(offset));
+}
+
+void NpkMemorySource::read(std::uint64_t offset, std::span<std::byte> out) const {
+  if (offset > bytes_.size() || out.size() > bytes_.size() - offset)
+    throw std::out_of_range("NpkMemorySource::read: past the end");
+  std::memcpy(out.data(), bytes_.data() + offset, out.size());
 }
 
 std::uint64_t base_fingerprint(std::string_view base) {
@@ -191,7 +206,7 @@ void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count
                    std::uint32_t flags) {
   const std::size_t start = w.out.size();
   w.bytes(std::as_bytes(std::span(kNpkMagic)));
-  w.u8(kNpkVersion);
+  w.u8(1);  // this layout is version 1
   w.u8(static_cast<std::uint8_t>(codec.bits()));
   w.u8(static_cast<std::uint8_t>(codec.method().size()));
   w.u8(static_cast<std::uint8_t>(codec.base().size()));
@@ -205,6 +220,84 @@ void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count
   w.u32(crc32(std::span<const std::byte>(w.out).subspan(start)));
 }
 
+std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) { return a > UINT64_MAX - b ? UINT64_MAX : a + b; }
+std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) {
+  return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
+}
+
+namespace {
+std::string mib(std::uint64_t bytes) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
+  return b;
+}
+}  // namespace
+
+std::uint64_t check_memory_terms(const std::vector<MemoryTerm>& terms, std::uint64_t limit) {
+  std::uint64_t total = 0;
+  const MemoryTerm* largest = nullptr;
+  for (const MemoryTerm& t : terms) {
+    total = saturating_add(total, t.bytes);
+    if (!largest || t.bytes > largest->bytes) largest = &t;
+  }
+  if (largest && total > limit)
+    throw NpkError(largest->offset, "decoding needs about " + mib(total) + ", over the reader's memory limit of " +
+                                        mib(limit) + "; the most is for " + largest->what + ": " +
+                                        mib(largest->bytes) +
+                                        " (a file this large needs a larger limit: --max-memory)");
+  return total;
+}
+
+std::uint64_t table_bytes(const CodecSpec& spec) {
+  const std::string& m = spec.method;
+  if (m == "subdivision" || m == "geodesic" || m == "table") return saturating_mul(48, std::uint64_t{1} << spec.bits);
+  return 0;
+}
+
+std::uint64_t section_checksum_v2(std::span<const std::byte> section_header, std::uint64_t payload_hash) {
+  std::byte b[kSectionHeader + 8];
+  std::memcpy(b, section_header.data(), kSectionHeader);
+  for (int i = 0; i < 8; ++i) b[kSectionHeader + i] = static_cast<std::byte>(payload_hash >> (8 * i));
+  return XXH3_64bits(b, sizeof b);
+}
+
+std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
+                                 std::uint32_t flags, std::uint32_t chunk_normals) {
+  ByteWriter w;
+  w.bytes(std::as_bytes(std::span(kNpkMagic)));
+  w.u8(2);
+  w.u8(static_cast<std::uint8_t>(codec.bits()));
+  w.u8(static_cast<std::uint8_t>(codec.method().size()));
+  w.u8(static_cast<std::uint8_t>(codec.base().size()));
+  w.u32(flags);
+  w.u64(normal_count);
+  w.u64(invalid_count);
+  w.u64(base_fingerprint(codec.base()));
+  w.f64(codec.error_bound());
+  w.text(codec.method());
+  w.text(codec.base());
+  w.u32(chunk_normals);
+  w.u64(xxh3_64(w.out));
+  return std::move(w.out);
+}
+
+std::vector<std::byte> section_header(std::string_view tag, bool zstd, std::uint64_t stored, std::uint64_t raw) {
+  ByteWriter w;
+  w.text(tag);
+  w.u8(zstd ? kStoreZstd : kStoreRaw);
+  w.u8(0);
+  w.u8(0);
+  w.u8(0);
+  w.u64(stored);
+  w.u64(raw);
+  return std::move(w.out);
+}
+
+std::uint64_t chunk_size(std::uint64_t n, std::uint32_t c, std::uint64_t j) {
+  const std::uint64_t start = j * c;
+  return start >= n ? 0 : std::min<std::uint64_t>(c, n - start);
+}
+
 namespace {
 
 bool is_name(const std::string& s) {
@@ -215,18 +308,6 @@ bool is_name(const std::string& s) {
 // until read: the fixed part (3 type bytes and the bitmap).
 std::uint64_t bitmap_bytes(std::uint64_t n) { return (n + 7) / 8; }
 
-std::uint64_t saturating_add(std::uint64_t a, std::uint64_t b) {
-  return a > UINT64_MAX - b ? UINT64_MAX : a + b;
-}
-std::uint64_t saturating_mul(std::uint64_t a, std::uint64_t b) {
-  return b != 0 && a > UINT64_MAX / b ? UINT64_MAX : a * b;
-}
-
-std::string mib(std::uint64_t bytes) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.1f MiB", static_cast<double>(bytes) / (1024.0 * 1024.0));
-  return b;
-}
 
 // The estimate of docs/format.md ("What the reader checks"): per normal,
 // its code (4 bytes), its decoded direction (12) and its place in the result
@@ -236,12 +317,7 @@ std::string mib(std::uint64_t bytes) {
 // the stated counts, so that the file is refused before any of it is.
 void check_memory(NpkInfo& info, const NpkReadOptions& options) {
   const std::uint64_t nvalid = info.normal_count - info.invalid_count;
-  struct Term {
-    std::string what;
-    std::uint64_t bytes;
-    std::size_t offset;  // where the file states what costs it
-  };
-  std::vector<Term> terms;
+  std::vector<MemoryTerm> terms;
   terms.push_back({"section CODE (at byte " + std::to_string(info.sections[0].offset) + ", " +
                        std::to_string(info.sections[0].stored_bytes) + " bytes stored) for " +
                        std::to_string(info.normal_count) + " normals",
@@ -256,22 +332,12 @@ void check_memory(NpkInfo& info, const NpkReadOptions& options) {
                          std::to_string(s.stored_bytes) + " bytes stored, " + std::to_string(s.raw_bytes) + " raw)",
                      b, s.offset});
   }
-  const std::string& m = info.spec.method;
-  if (m == "subdivision" || m == "geodesic" || m == "table")
-    terms.push_back({"the codec's table of directions (" + m + " at " + std::to_string(info.spec.bits) + " bits)",
-                     saturating_mul(48, std::uint64_t{1} << info.spec.bits), 9});
-  std::uint64_t total = 0;
-  const Term* largest = &terms[0];
-  for (const Term& t : terms) {
-    total = saturating_add(total, t.bytes);
-    if (t.bytes > largest->bytes) largest = &t;
-  }
-  info.decode_memory = total;
-  if (total > options.max_memory)
-    throw NpkError(largest->offset,
-                   "decoding needs about " + mib(total) + ", over the reader's memory limit of " +
-                       mib(options.max_memory) + "; the most is for " + largest->what + ": " + mib(largest->bytes) +
-                       " (a file this large needs a larger limit: --max-memory)");
+  if (const std::uint64_t t = nvalid > 0 ? table_bytes(info.spec) : 0)
+    terms.push_back({"the codec's table of directions (" + info.spec.method + " at " + std::to_string(info.spec.bits) +
+                         " bits)",
+                     t, 9});
+  info.decode_memory = check_memory_terms(terms, options.max_memory);
+  info.stream_memory = info.decode_memory;  // a version-1 file is read whole
 }
 
 }  // namespace

@@ -19,26 +19,10 @@ namespace normpack {
 namespace {
 
 using npk_detail::ByteReader;
-
-bool is_float_type(std::uint8_t t) {
-  return t == static_cast<std::uint8_t>(ScalarType::float32) || t == static_cast<std::uint8_t>(ScalarType::float64);
-}
-
-// Offset to report for a byte inside a section's raw payload: exact when
-// the section is stored uncompressed, else the start of its payload.
-std::size_t raw_offset(const NpkSection& s, std::uint64_t at) {
-  return s.offset + npk_detail::kSectionHeader + (s.zstd ? 0 : static_cast<std::size_t>(at));
-}
-std::string where(const NpkSection& s, std::uint64_t at) {
-  return s.zstd ? " (byte " + std::to_string(at) + " of the decompressed payload)" : "";
-}
-
-struct Invalid {
-  std::array<ScalarType, 3> type{};
-  std::vector<std::size_t> index;
-  std::span<const std::byte> values;  // index.size() * (sizes of type) bytes
-  std::size_t value_size = 0;
-};
+using npk_detail::Invalid;
+using npk_detail::is_float_type;
+using npk_detail::raw_offset;
+using npk_detail::where;
 
 Invalid parse_invalid(const NpkInfo& info, const NpkSection& sec, std::span<const std::byte> raw) {
   Invalid inv;
@@ -87,6 +71,60 @@ void load_component(const Invalid& inv, std::size_t j, int k, std::byte* p) {
   if constexpr (std::endian::native == std::endian::big) std::reverse(p, p + s);
 }
 
+// The compiled bound of spec, when a frontier table holds it.
+std::optional<double> compiled_bound(const CodecSpec& spec) {
+  for (const auto* rows : {&frontier_table(), &frontier_reference()})
+    if (const FrontierEntry* e = find_frontier_row(*rows, spec)) return e->error_bound;
+  return std::nullopt;
+}
+
+void check_max_bits(const NpkInfo& info, const NpkReadOptions& options) {
+  if (info.spec.bits > options.max_bits)
+    throw NpkError(9, std::to_string(info.spec.bits) + " bits is over this reader's limit of " +
+                          std::to_string(options.max_bits));
+}
+
+std::unique_ptr<Codec> build_codec(const NpkInfo& info) {
+  try {
+    return make_codec(info.spec);
+  } catch (const std::invalid_argument& e) {
+    throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
+  }
+}
+
+bool is_files_codec(const Codec* codec, const CodecSpec& spec) {
+  return codec && codec->method() == spec.method && codec->base() == spec.base && codec->bits() == spec.bits;
+}
+
+double compare_bound(const NpkInfo& info, double certified, bool exact) {
+  // The compiled table holds run-time certificates to within 1e-11
+  // (tests/codecs/test_frontier.cpp); a built codec's bound is the very
+  // value the writer stored.
+  const double stated = info.error_bound;
+  if (exact ? stated == certified : std::abs(stated - certified) <= 1e-11 * certified) return certified;
+  char b[256];
+  std::snprintf(b, sizeof b, "the file states a certified bound of %.9g degrees (%.17g rad), but %s", degrees(stated),
+                stated, info.spec.name().c_str());
+  char c[128];
+  std::snprintf(c, sizeof c, "'s certified bound is %.9g degrees (%.17g rad)", degrees(certified), certified);
+  throw NpkError(40, std::string("error bound: ") + b + c + ": the stated bound is wrong");
+}
+
+}  // namespace
+
+namespace npk_detail {
+
+bool is_float_type(std::uint8_t t) {
+  return t == static_cast<std::uint8_t>(ScalarType::float32) || t == static_cast<std::uint8_t>(ScalarType::float64);
+}
+
+std::size_t raw_offset(const NpkSection& s, std::uint64_t at) {
+  return s.offset + kSectionHeader + (s.zstd ? 0 : static_cast<std::size_t>(at));
+}
+std::string where(const NpkSection& s, std::uint64_t at) {
+  return s.zstd ? " (byte " + std::to_string(at) + " of the decompressed payload)" : "";
+}
+
 // Component k of invalid value j, rounded to float (out-of-range values to
 // infinity, NaN kept).
 float component_value(const Invalid& inv, std::size_t j, int k) {
@@ -105,8 +143,8 @@ float component_value(const Invalid& inv, std::size_t j, int k) {
   return static_cast<float>(d);
 }
 
-void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte> raw, const Invalid* inv) {
-  const NpkInfo& info = c.info;
+Mesh decode_mesh(const NpkInfo& info, std::span<const Float3> normals, const NpkSection& sec,
+                 std::span<const std::byte> raw, const Invalid* inv) {
   ByteReader r(raw, raw_offset(sec, 0), "section MESH");
   auto fail = [&](std::size_t at, const std::string& why) -> void {
     throw NpkError(raw_offset(sec, at), "section MESH: " + why + where(sec, at));
@@ -204,7 +242,7 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
     if (m.find("vertex")->find("nx") || m.find("vertex")->find("ny") || m.find("vertex")->find("nz"))
       fail(2, "the vertex element already has a property nx, ny or nz");
   }
-  m.set_normals(c.normals);
+  m.set_normals(normals);
   if (inv && !inv->index.empty()) {
     MeshElement& e = placement == 1 ? m.elements[element] : *m.find("vertex");
     const char* names[3] = {"nx", "ny", "nz"};
@@ -215,77 +253,19 @@ void decode_mesh(NpkContent& c, const NpkSection& sec, std::span<const std::byte
       for (std::size_t j = 0; j < inv->index.size(); ++j) load_component(*inv, j, k, p.data.data() + inv->index[j] * s);
     }
   }
-  c.mesh = std::move(m);
+  return m;
 }
 
-// The compiled bound of spec, when a frontier table holds it.
-std::optional<double> compiled_bound(const CodecSpec& spec) {
-  for (const auto* rows : {&frontier_table(), &frontier_reference()})
-    if (const FrontierEntry* e = find_frontier_row(*rows, spec)) return e->error_bound;
-  return std::nullopt;
-}
 
-void check_max_bits(const NpkInfo& info, const NpkReadOptions& options) {
-  if (info.spec.bits > options.max_bits)
-    throw NpkError(9, std::to_string(info.spec.bits) + " bits is over this reader's limit of " +
-                          std::to_string(options.max_bits));
-}
-
-std::unique_ptr<Codec> build_codec(const NpkInfo& info) {
-  try {
-    return make_codec(info.spec);
-  } catch (const std::invalid_argument& e) {
-    throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
-  }
-}
-
-bool is_files_codec(const Codec* codec, const CodecSpec& spec) {
-  return codec && codec->method() == spec.method && codec->base() == spec.base && codec->bits() == spec.bits;
-}
-
-double compare_bound(const NpkInfo& info, double certified, bool exact) {
-  // The compiled table holds run-time certificates to within 1e-11
-  // (tests/codecs/test_frontier.cpp); a built codec's bound is the very
-  // value the writer stored.
-  const double stated = info.error_bound;
-  if (exact ? stated == certified : std::abs(stated - certified) <= 1e-11 * certified) return certified;
-  char b[256];
-  std::snprintf(b, sizeof b, "the file states a certified bound of %.9g degrees (%.17g rad), but %s", degrees(stated),
-                stated, info.spec.name().c_str());
-  char c[128];
-  std::snprintf(c, sizeof c, "'s certified bound is %.9g degrees (%.17g rad)", degrees(certified), certified);
-  throw NpkError(40, std::string("error bound: ") + b + c + ": the stated bound is wrong");
-}
-
-}  // namespace
-
-std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions& options) {
-  if (const auto compiled = compiled_bound(info.spec)) return compare_bound(info, *compiled, false);
-  if (is_files_codec(options.codec, info.spec)) return compare_bound(info, options.codec->error_bound(), true);
+const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::unique_ptr<Codec>& built) {
   check_max_bits(info, options);
-  if (info.spec.bits > options.max_bound_build_bits) return std::nullopt;
-  return compare_bound(info, build_codec(info)->error_bound(), true);
-}
-
-NpkInfo inspect_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
-  return npk_detail::parse(bytes, options).info;
-}
-
-NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
-  npk_detail::Parsed parsed = npk_detail::parse(bytes, options);
-  NpkContent c;
-  c.info = std::move(parsed.info);
-  const NpkInfo& info = c.info;
-  check_max_bits(info, options);
-  // The codec, and the base it is built on.
-  std::unique_ptr<Codec> built;
-  const Codec* codec = options.codec;
-  if (!is_files_codec(codec, info.spec)) {
-    built = build_codec(info);
-    codec = built.get();
-  }
   if (!info.spec.base.empty()) {
-    const std::uint64_t fp = base_fingerprint(info.spec.base);
+    std::uint64_t fp = 0;
+    try {
+      fp = base_fingerprint(info.spec.base);
+    } catch (const std::invalid_argument& e) {
+      throw NpkError(9, std::string("the file's codec cannot be built: ") + e.what());
+    }
     if (fp != info.base_fingerprint) {
       char b[64];
       std::snprintf(b, sizeof b, "0x%016llx, this build's is 0x%016llx",
@@ -294,19 +274,54 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
                              ": its vertices differ, so the codes would decode to wrong directions");
     }
   }
-  {
-    NpkReadOptions with_codec = options;
-    with_codec.codec = codec;  // so that it is always checked
-    check_npk_bound(info, with_codec);
+  const Codec* codec = options.codec;
+  if (info.normal_count == info.invalid_count && !is_files_codec(codec, info.spec)) {
+    // No code to decode: the codec (a table codec's 2^bits directions) is
+    // not built for nothing. The bound is checked as `info` checks it.
+    NpkReadOptions cheap = options;
+    cheap.max_bound_build_bits = std::min(options.max_bound_build_bits, 20u);
+    info.bound_checked = check_npk_bound(info, cheap).has_value();
+    return nullptr;
   }
+  if (!is_files_codec(codec, info.spec)) {
+    built = build_codec(info);
+    codec = built.get();
+  }
+  NpkReadOptions with_codec = options;
+  with_codec.codec = codec;  // so that it is always checked
+  check_npk_bound(info, with_codec);
+  info.bound_checked = true;
+  return codec;
+}
+
+std::unique_ptr<Codec> build_file_codec(const NpkInfo& info) { return build_codec(info); }
+
+void throw_bad_codes(const NpkSection& sec, std::uint64_t raw_at_first_code, const Codec& codec,
+                     std::span<const std::uint32_t> codes, const DecodeReport& report) {
+  const std::uint64_t at = raw_at_first_code + static_cast<std::uint64_t>(report.first_invalid) * codec.bits() / 8;
+  char b[16];
+  std::snprintf(b, sizeof b, "0x%x", codes[report.first_invalid]);
+  throw NpkError(raw_offset(sec, at), "section " + sec.tag + ": " + std::to_string(report.invalid_count) +
+                                          " code(s) that " + codec.name() + " cannot produce; the first is code " + b +
+                                          " (code " + std::to_string(report.first_invalid) + ")" +
+                                          where(sec, at));
+}
+
+NpkContent read_v1(std::span<const std::byte> bytes, const NpkReadOptions& options, std::unique_ptr<Codec>* codec_out) {
+  Parsed parsed = parse(bytes, options);
+  NpkContent c;
+  c.info = std::move(parsed.info);
+  NpkInfo& info = c.info;
+  std::unique_ptr<Codec> built;
+  const Codec* codec = file_codec(info, options, built);
   // Codes.
   const NpkSection& code_sec = info.sections[0];
-  const std::vector<std::byte> packed = npk_detail::section_raw(code_sec, parsed.payloads[0]);
+  const std::vector<std::byte> packed = section_raw(code_sec, parsed.payloads[0]);
   const std::uint64_t nvalid = info.normal_count - info.invalid_count;
-  if (packed.size() != npk_detail::packed_bytes(nvalid, info.spec.bits))
+  if (packed.size() != packed_bytes(nvalid, info.spec.bits))
     throw NpkError(raw_offset(code_sec, 0), "section CODE: wrong size");
   std::vector<std::uint32_t> codes(static_cast<std::size_t>(nvalid));
-  if (!npk_detail::unpack_codes(packed, info.spec.bits, codes))
+  if (!unpack_codes(packed, info.spec.bits, codes))
     throw NpkError(raw_offset(code_sec, packed.size() - 1), "section CODE: padding bits after the last code are not 0" +
                                                                where(code_sec, packed.size() - 1));
   // Invalid normals.
@@ -315,22 +330,15 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
   std::size_t next = 1;
   if (info.invalid_count > 0) {
     const NpkSection& s = info.sections[next];
-    inv_raw = npk_detail::section_raw(s, parsed.payloads[next]);
+    inv_raw = section_raw(s, parsed.payloads[next]);
     inv = parse_invalid(info, s, inv_raw);
     ++next;
   }
   // Directions: valid codes fill the positions the bitmap leaves free.
   std::vector<Float3> decoded(codes.size());
-  const DecodeReport report = codec->decode(codes, decoded);
-  if (!report.ok()) {
-    const std::uint64_t bit = static_cast<std::uint64_t>(report.first_invalid) * info.spec.bits;
-    char b[16];
-    std::snprintf(b, sizeof b, "0x%x", codes[report.first_invalid]);
-    throw NpkError(raw_offset(code_sec, bit / 8), "section CODE: " + std::to_string(report.invalid_count) +
-                                                      " code(s) that " + codec->name() +
-                                                      " cannot produce; the first is code " + b + " (code " +
-                                                      std::to_string(report.first_invalid) + ")" +
-                                                      where(code_sec, bit / 8));
+  if (!codes.empty()) {  // a codec is built whenever there are codes (nvalid > 0)
+    const DecodeReport report = codec->decode(codes, decoded);
+    if (!report.ok()) throw_bad_codes(code_sec, 0, *codec, codes, report);
   }
   c.normals.resize(static_cast<std::size_t>(info.normal_count));
   c.invalid = inv.index;
@@ -347,9 +355,41 @@ NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& opti
   }
   if (info.has_mesh) {
     const NpkSection& s = info.sections[next];
-    decode_mesh(c, s, npk_detail::section_raw(s, parsed.payloads[next]), info.invalid_count ? &inv : nullptr);
+    c.mesh = decode_mesh(info, c.normals, s, section_raw(s, parsed.payloads[next]), info.invalid_count ? &inv : nullptr);
   }
+  if (codec_out) *codec_out = built ? std::move(built) : nullptr;
   return c;
+}
+
+}  // namespace npk_detail
+
+std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions& options) {
+  if (const auto compiled = compiled_bound(info.spec)) return compare_bound(info, *compiled, false);
+  if (is_files_codec(options.codec, info.spec)) return compare_bound(info, options.codec->error_bound(), true);
+  check_max_bits(info, options);
+  if (info.spec.bits > options.max_bound_build_bits) return std::nullopt;
+  return compare_bound(info, build_codec(info)->error_bound(), true);
+}
+
+NpkInfo inspect_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
+  if (bytes.size() > 8 && static_cast<std::uint8_t>(bytes[8]) == 2) return inspect_npk(NpkMemorySource(bytes), options);
+  return npk_detail::parse(bytes, options).info;
+}
+
+NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
+  if (bytes.size() > 8 && static_cast<std::uint8_t>(bytes[8]) == 2) {
+    const NpkMemorySource source(bytes);
+    NpkReader reader(source, options);
+    NpkContent c;
+    c.info = reader.info();
+    npk_detail::check_memory_terms({{"decoding the whole file", c.info.decode_memory, 16}}, options.max_memory);
+    c.normals.reserve(static_cast<std::size_t>(c.info.normal_count));
+    std::vector<Float3> chunk;
+    while (reader.next(chunk, &c.invalid)) c.normals.insert(c.normals.end(), chunk.begin(), chunk.end());
+    c.mesh = reader.mesh(c.normals);
+    return c;
+  }
+  return npk_detail::read_v1(bytes, options, nullptr);
 }
 
 }  // namespace normpack

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "mesh/mesh_internal.hpp"
+#include "mesh/ply_stream.hpp"
 
 namespace normpack {
 namespace {
@@ -69,7 +70,29 @@ void check_header(const Mesh& m) {
   }
 }
 
-void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
+// An element as written: its properties less the skipped ones.
+struct ElementView {
+  const MeshElement* element;
+  std::vector<const MeshProperty*> properties;
+};
+
+std::vector<ElementView> views_of(const Mesh& m, const mesh_detail::PlySkip& skip) {
+  std::vector<ElementView> v;
+  v.reserve(m.elements.size());
+  for (std::size_t ei = 0; ei < m.elements.size(); ++ei) {
+    ElementView e{&m.elements[ei], {}};
+    e.properties.reserve(m.elements[ei].properties.size());
+    for (std::size_t pi = 0; pi < m.elements[ei].properties.size(); ++pi) {
+      if (ei == skip.element && std::find(skip.properties.begin(), skip.properties.end(), pi) != skip.properties.end())
+        continue;
+      e.properties.push_back(&m.elements[ei].properties[pi]);
+    }
+    v.push_back(std::move(e));
+  }
+  return v;
+}
+
+void append_header(std::string& out, const Mesh& m, const std::vector<ElementView>& views, PlyEncoding enc) {
   const std::string& le = m.line_ending;
   const std::size_t ne = m.elements.size();
   // Each comment's place, found once: slot[e][k] lists, in file order, the
@@ -81,7 +104,7 @@ void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   std::vector<std::vector<std::vector<std::size_t>>> slot(ne + 2);
   slot[0].resize(1);
   slot[ne + 1].resize(1);
-  for (std::size_t ei = 0; ei < ne; ++ei) slot[ei + 1].resize(m.elements[ei].properties.size() + 1);
+  for (std::size_t ei = 0; ei < ne; ++ei) slot[ei + 1].resize(views[ei].properties.size() + 1);
   for (std::size_t i = 0; i < m.comments.size(); ++i) {
     const MeshComment& c = m.comments[i];
     if (c.element == 0 || c.element > ne) {
@@ -106,11 +129,11 @@ void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   out += "format " + std::string(encoding_name(enc)) + " " + m.ply_version + le;
   comments_at(slot[0][0]);
   for (std::size_t ei = 0; ei < ne; ++ei) {
-    const MeshElement& e = m.elements[ei];
+    const MeshElement& e = *views[ei].element;
     out += "element " + e.name + " " + std::to_string(e.count) + le;
     comments_at(slot[ei + 1][0]);
-    for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
-      const MeshProperty& p = e.properties[pi];
+    for (std::size_t pi = 0; pi < views[ei].properties.size(); ++pi) {
+      const MeshProperty& p = *views[ei].properties[pi];
       if (p.is_list) {
         out += "property list " + spelling(p.count_spelling, p.count_type) + " " + spelling(p.type_spelling, p.type) +
                " " + p.name + le;
@@ -124,6 +147,21 @@ void append_header(std::string& out, const Mesh& m, PlyEncoding enc) {
   out += "end_header" + le;
 }
 
+constexpr std::size_t kPieceBytes = std::size_t{1} << 20;
+
+// Pieces of output: `text` fills up to kPieceBytes, then goes out.
+struct Pieces {
+  const mesh_detail::PlyOut& out;
+  std::string text;
+  void maybe_flush() {
+    if (text.size() >= kPieceBytes) flush();
+  }
+  void flush() {
+    if (!text.empty()) out(text);
+    text.clear();
+  }
+};
+
 void append_binary(std::string& out, const std::byte* p, std::size_t s, bool swap) {
   char b[8];
   std::memcpy(b, p, s);
@@ -131,22 +169,64 @@ void append_binary(std::string& out, const std::byte* p, std::size_t s, bool swa
   out.append(b, s);
 }
 
-void append_data(std::string& out, const Mesh& m, PlyEncoding enc) {
+// Rows of an element whose properties are all scalars, in the host's byte
+// order: each row's values copied side by side into whole pieces, the bulk
+// of a binary mesh (vertices).
+void append_scalar_rows(Pieces& pieces, const ElementView& v) {
+  struct Column {
+    const std::byte* data;
+    std::size_t size;
+  };
+  std::vector<Column> cols;
+  std::size_t row_bytes = 0;
+  for (const MeshProperty* p : v.properties) {
+    cols.push_back({p->data.data(), size_of(p->type)});
+    row_bytes += size_of(p->type);
+  }
+  const std::size_t rows_per_piece = std::max<std::size_t>(1, kPieceBytes / row_bytes);
+  for (std::size_t r0 = 0; r0 < v.element->count; r0 += rows_per_piece) {
+    const std::size_t rows = std::min(rows_per_piece, v.element->count - r0);
+    const std::size_t at = pieces.text.size();
+    pieces.text.resize(at + rows * row_bytes);
+    char* dst = pieces.text.data() + at;
+    for (std::size_t r = r0; r < r0 + rows; ++r)
+      for (const Column& c : cols) {
+        switch (c.size) {  // constant sizes: the copies compile to single moves
+          case 1: std::memcpy(dst, c.data + r, 1); break;
+          case 2: std::memcpy(dst, c.data + 2 * r, 2); break;
+          case 4: std::memcpy(dst, c.data + 4 * r, 4); break;
+          default: std::memcpy(dst, c.data + 8 * r, 8); break;
+        }
+        dst += c.size;
+      }
+    pieces.flush();
+  }
+}
+
+void append_data(Pieces& pieces, const Mesh& m, const std::vector<ElementView>& views, PlyEncoding enc) {
   const bool ascii = enc == PlyEncoding::ascii;
   const bool swap = (enc == PlyEncoding::binary_big_endian) != (std::endian::native == std::endian::big);
-  for (const MeshElement& e : m.elements) {
-    if (e.properties.empty()) continue;
+  std::string& out = pieces.text;
+  for (const ElementView& v : views) {
+    const MeshElement& e = *v.element;
+    if (v.properties.empty()) continue;
+    if (!ascii && !swap &&
+        std::none_of(v.properties.begin(), v.properties.end(), [](const MeshProperty* p) { return p->is_list; })) {
+      append_scalar_rows(pieces, v);
+      continue;
+    }
     for (std::size_t r = 0; r < e.count; ++r) {
       bool first = true;
-      for (const MeshProperty& p : e.properties) {
+      for (const MeshProperty* pp : v.properties) {
+        const MeshProperty& p = *pp;
         const std::size_t s = size_of(p.type);
         if (!p.is_list) {
-          const std::byte* v = p.data.data() + r * s;
+          const std::byte* val = p.data.data() + r * s;
           if (ascii) {
             if (!first) out += ' ';
-            append_scalar_text(out, p.type, v);
+            append_scalar_text(out, p.type, val);
           } else {
-            append_binary(out, v, s, swap);
+            append_binary(out, val, s, swap);
           }
           first = false;
           continue;
@@ -175,24 +255,38 @@ void append_data(std::string& out, const Mesh& m, PlyEncoding enc) {
         if (e.ascii_trailing_space) out += ' ';
         out += m.line_ending;
       }
+      pieces.maybe_flush();
     }
   }
 }
 
 }  // namespace
 
-std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding) {
-  mesh_detail::check_consistent(mesh);
+namespace mesh_detail {
+
+void write_ply_pieces(const Mesh& mesh, PlyEncoding encoding, const PlyOut& out, const PlySkip& skip) {
+  check_consistent(mesh);
   check_header(mesh);
-  std::string out;
-  append_header(out, mesh, encoding);
-  append_data(out, mesh, encoding);
-  return out;
+  const std::vector<ElementView> views = views_of(mesh, skip);
+  Pieces pieces{out, {}};
+  pieces.text.reserve(kPieceBytes + 4096);
+  append_header(pieces.text, mesh, views, encoding);
+  append_data(pieces, mesh, views, encoding);
+  pieces.flush();
+}
+
+}  // namespace mesh_detail
+
+std::string write_ply_to_string(const Mesh& mesh, PlyEncoding encoding) {
+  std::string s;
+  mesh_detail::write_ply_pieces(mesh, encoding, [&](std::string_view piece) { s.append(piece); });
+  return s;
 }
 
 void write_ply(const Mesh& mesh, std::ostream& out, PlyEncoding encoding) {
-  const std::string s = write_ply_to_string(mesh, encoding);
-  out.write(s.data(), static_cast<std::streamsize>(s.size()));
+  mesh_detail::write_ply_pieces(mesh, encoding, [&](std::string_view piece) {
+    out.write(piece.data(), static_cast<std::streamsize>(piece.size()));
+  });
 }
 
 }  // namespace normpack

@@ -99,35 +99,30 @@ std::string write_all(int fd, const void* data, std::size_t size, const std::str
   return {};
 }
 
-void write_in_place(const std::string& path, const void* data, std::size_t size) {
-  const int fd = ::open(path.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) throw WriteError(why(path, "cannot open", errno));
-  const std::string err = write_all(fd, data, size, path);
-  const int close_rc = ::close(fd);
-  if (!err.empty()) throw WriteError(err);
-  if (close_rc != 0) throw WriteError(why(path, "write failed", errno));
-}
-
 bool is_stream(mode_t m) { return S_ISFIFO(m) || S_ISCHR(m); }
+
+constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
 
 }  // namespace
 
-void write_file_replacing(const std::string& path, const void* data, std::size_t size) {
+ReplacingFile::ReplacingFile(std::string path) : path_(std::move(path)) {
   struct stat existing {};
   bool keep_mode = false;
-  if (::lstat(path.c_str(), &existing) == 0) {
-    if (S_ISDIR(existing.st_mode)) throw WriteError(path + ": is a folder");
+  if (::lstat(path_.c_str(), &existing) == 0) {
+    if (S_ISDIR(existing.st_mode)) throw WriteError(path_ + ": is a folder");
     struct stat target {};
     if (is_stream(existing.st_mode) ||
-        (S_ISLNK(existing.st_mode) && ::stat(path.c_str(), &target) == 0 && is_stream(target.st_mode)))
-      return write_in_place(path, data, size);
+        (S_ISLNK(existing.st_mode) && ::stat(path_.c_str(), &target) == 0 && is_stream(target.st_mode))) {
+      fd_ = ::open(path_.c_str(), O_WRONLY | O_CLOEXEC | O_NOCTTY);
+      if (fd_ < 0) throw WriteError(why(path_, "cannot open", errno));
+      in_place_ = true;
+      return;
+    }
     keep_mode = S_ISREG(existing.st_mode);
   } else if (errno != ENOENT) {
-    throw WriteError(why(path, "cannot look at the output", errno));
+    throw WriteError(why(path_, "cannot look at the output", errno));
   }
 
-  std::string tmp;
-  int fd = -1, slot = -1;
   // Created and registered with the cleanup signals blocked on this thread,
   // so that no signal finds the file made but not yet registered (the
   // handler, on another thread, waits for the registration) nor a planted
@@ -135,53 +130,122 @@ void write_file_replacing(const std::string& path, const void* data, std::size_t
   sigset_t cleanup_signals, old_mask;
   sigemptyset(&cleanup_signals);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) sigaddset(&cleanup_signals, sig);
-  for (int attempt = 0; attempt < 100 && fd < 0; ++attempt) {
-    tmp = path + ".tmp-" + random_suffix();
+  for (int attempt = 0; attempt < 100 && fd_ < 0; ++attempt) {
+    tmp_ = path_ + ".tmp-" + random_suffix();
     ::pthread_sigmask(SIG_BLOCK, &cleanup_signals, &old_mask);
-    slot = claim_slot(tmp);
-    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY, 0666);
+    slot_ = claim_slot(tmp_);
+    fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC | O_NOFOLLOW | O_NOCTTY, 0666);
     const int err = errno;
-    if (fd >= 0 && slot >= 0) g_slots[slot].state.store(kLive);
-    if (fd < 0) release_slot(slot);
+    if (fd_ >= 0 && slot_ >= 0) g_slots[slot_].state.store(kLive);
+    if (fd_ < 0) release_slot(slot_);
     ::pthread_sigmask(SIG_SETMASK, &old_mask, nullptr);
-    if (fd < 0 && err != EEXIST)
-      throw WriteError(why(path, "cannot create a temporary file in " + folder_of(path), err));
+    if (fd_ < 0 && err != EEXIST)
+      throw WriteError(why(path_, "cannot create a temporary file in " + folder_of(path_), err));
   }
-  if (fd < 0)
-    throw WriteError(path + ": cannot create a temporary file in " + folder_of(path) + ": every name tried exists");
-
-  auto fail = [&](const std::string& message) {
-    if (fd >= 0) ::close(fd);
-    ::unlink(tmp.c_str());
-    release_slot(slot);
-    throw WriteError(message);
-  };
+  if (fd_ < 0)
+    throw WriteError(path_ + ": cannot create a temporary file in " + folder_of(path_) + ": every name tried exists");
   if (keep_mode) {
     // The owner first: chown clears set-id bits that the chmod then restores.
     // Only root may give a file away, so for others this fails, harmlessly.
     struct stat mine {};
-    if (::fstat(fd, &mine) == 0 && (mine.st_uid != existing.st_uid || mine.st_gid != existing.st_gid))
-      (void)::fchown(fd, existing.st_uid, existing.st_gid);
-    if (::fchmod(fd, existing.st_mode & 07777) != 0) fail(why(path, "cannot keep the output's mode", errno));
+    if (::fstat(fd_, &mine) == 0 && (mine.st_uid != existing.st_uid || mine.st_gid != existing.st_gid))
+      (void)::fchown(fd_, existing.st_uid, existing.st_gid);
+    if (::fchmod(fd_, existing.st_mode & 07777) != 0) fail(why(path_, "cannot keep the output's mode", errno));
   }
-  if (std::string err = write_all(fd, data, size, path); !err.empty()) fail(err);
-  if (::fsync(fd) != 0) fail(why(path, "cannot flush the file to disk (fsync)", errno));
-  const int close_rc = ::close(fd);
-  fd = -1;
-  if (close_rc != 0) fail(why(path, "write failed", errno));
-  if (::rename(tmp.c_str(), path.c_str()) != 0)
-    fail(why(path, "cannot rename the finished file into place", errno));
-  release_slot(slot);
+}
+
+ReplacingFile::~ReplacingFile() {
+  if (fd_ >= 0) ::close(fd_);
+  if (!committed_ && !in_place_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+  release_slot(slot_);
+}
+
+void ReplacingFile::fail(const std::string& message) {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+  if (!in_place_ && !tmp_.empty()) ::unlink(tmp_.c_str());
+  release_slot(slot_);
+  slot_ = -1;
+  tmp_.clear();
+  failed_ = true;
+  throw WriteError(message);
+}
+
+void ReplacingFile::check_open() const {
+  if (failed_ || committed_ || fd_ < 0) throw WriteError(path_ + ": write after the file was finished or failed");
+}
+
+void ReplacingFile::flush_buffer() {
+  if (buffer_.empty()) return;
+  if (std::string err = write_all(fd_, buffer_.data(), buffer_.size(), path_); !err.empty()) fail(err);
+  buffer_.clear();
+}
+
+void ReplacingFile::write(const void* data, std::size_t size) {
+  check_open();
+  // Small pieces gather in the buffer; large ones go straight out, so that
+  // no byte is copied twice.
+  if (buffer_.size() + size > kBufferBytes) flush_buffer();
+  if (size >= kBufferBytes) {
+    if (std::string err = write_all(fd_, data, size, path_); !err.empty()) fail(err);
+  } else {
+    if (buffer_.capacity() < kBufferBytes) buffer_.reserve(kBufferBytes);
+    const char* p = static_cast<const char*>(data);
+    buffer_.insert(buffer_.end(), p, p + size);
+  }
+  written_ += size;
+}
+
+void ReplacingFile::write_at(std::uint64_t offset, const void* data, std::size_t size) {
+  check_open();
+  if (in_place_) throw WriteError(path_ + ": cannot rewrite bytes of a stream output (a pipe or a device)");
+  if (offset + size > written_) throw WriteError(path_ + ": rewrite past the bytes written");
+  flush_buffer();
+  const char* p = static_cast<const char*>(data);
+  while (size > 0) {
+    const ssize_t n = ::pwrite(fd_, p, size, static_cast<off_t>(offset));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) fail(why(path_, "write failed", n < 0 ? errno : EIO));
+    p += n;
+    offset += static_cast<std::uint64_t>(n);
+    size -= static_cast<std::size_t>(n);
+  }
+}
+
+void ReplacingFile::commit() {
+  check_open();
+  flush_buffer();
+  if (in_place_) {
+    const int rc = ::close(fd_);
+    fd_ = -1;
+    committed_ = true;
+    if (rc != 0) throw WriteError(why(path_, "write failed", errno));
+    return;
+  }
+  if (::fsync(fd_) != 0) fail(why(path_, "cannot flush the file to disk (fsync)", errno));
+  const int close_rc = ::close(fd_);
+  fd_ = -1;
+  if (close_rc != 0) fail(why(path_, "write failed", errno));
+  if (::rename(tmp_.c_str(), path_.c_str()) != 0) fail(why(path_, "cannot rename the finished file into place", errno));
+  committed_ = true;
+  release_slot(slot_);
+  slot_ = -1;
 
   // The rename is on disk only once the folder is.
-  const std::string folder = folder_of(path);
+  const std::string folder = folder_of(path_);
   const int dfd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (dfd < 0) throw WriteError(why(path, "written, but cannot open its folder to flush it", errno));
+  if (dfd < 0) throw WriteError(why(path_, "written, but cannot open its folder to flush it", errno));
   const int sync_rc = ::fsync(dfd);
   const int sync_err = errno;
   ::close(dfd);
   if (sync_rc != 0 && sync_err != EINVAL && sync_err != ENOTSUP)
-    throw WriteError(why(path, "written, but flushing its folder failed (fsync)", sync_err));
+    throw WriteError(why(path_, "written, but flushing its folder failed (fsync)", sync_err));
+}
+
+void write_file_replacing(const std::string& path, const void* data, std::size_t size) {
+  ReplacingFile file(path);
+  file.write(data, size);
+  file.commit();
 }
 
 void remove_temp_files_on_signals() {

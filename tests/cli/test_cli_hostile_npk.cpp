@@ -25,10 +25,12 @@ std::uint32_t crc_of(const std::string& s) {
   return normpack::crc32(std::as_bytes(std::span(s.data(), s.size())));
 }
 
-// A header as docs/format.md lays it out, with its checksum.
+// These tests edit version 1's layout: their files are encoded with
+// --format-version 1 (tests/container/test_npk_v2.cpp covers version 2).
+// A version-1 header as docs/format.md lays it out, with its checksum.
 std::string header(const normpack::CodecSpec& codec, std::uint64_t normals, double bound) {
   std::string h = "\x89NPK\r\n\x1a\n";
-  h += static_cast<char>(normpack::kNpkVersion);
+  h += static_cast<char>(1);
   h += static_cast<char>(codec.bits);
   h += static_cast<char>(codec.method.size());
   h += static_cast<char>(codec.base.size());
@@ -88,7 +90,7 @@ fs::path good_npk() {
       raw.append(reinterpret_cast<const char*>(v), sizeof v);
     }
     spit(f32, raw);
-    const CliRun r = run("encode " + q(f32) + " -o " + q(npk) + " -q " + kMeshCodec);
+    const CliRun r = run("encode " + q(f32) + " -o " + q(npk) + " -q --format-version 1 " + kMeshCodec);
     EXPECT_EQ(r.code, 0) << r.err;
     return npk;
   }();
@@ -175,8 +177,8 @@ TEST(HostileNpk, AStatedBoundThatIsNotTheCodecsIsRefused) {
   // the compiled frontier table (--bits alone picks it).
   good_npk();
   const fs::path built = scratch() / "built.npk", frontier = scratch() / "frontier.npk";
-  ASSERT_EQ(run("encode " + q(scratch() / "good.f32") + " -o " + q(built) + " -q " + kCodec).code, 0);
-  ASSERT_EQ(run("encode " + q(scratch() / "good.f32") + " -o " + q(frontier) + " -q --bits 12").code, 0);
+  ASSERT_EQ(run("encode " + q(scratch() / "good.f32") + " -o " + q(built) + " -q --format-version 1 " + kCodec).code, 0);
+  ASSERT_EQ(run("encode " + q(scratch() / "good.f32") + " -o " + q(frontier) + " -q --format-version 1 --bits 12").code, 0);
   for (const fs::path& f : {built, frontier}) {
     const std::string bytes = slurp(f);
     double stated;
@@ -213,10 +215,12 @@ TEST(HostileNpk, InfoDoesNotBuildABigTableToCheckABound) {
   r = run_limited("info --json " + q(f), 512);
   EXPECT_EQ(r.code, 0) << r.err;
   EXPECT_NE(r.out.find("\"bound_checked\": false"), std::string::npos) << r.out;
-  // What the table would cost counts against --max-memory.
-  r = run("decode " + q(f) + " -o " + q(scratch() / "e.f32") + " --max-memory 256M");
-  EXPECT_EQ(r.code, 2) << r.err;
-  EXPECT_NE(r.err.find("the codec's table of directions (subdivision at 24 bits)"), std::string::npos) << r.err;
+  // Nor does decode build it: a file without codes needs no table (issue
+  // 24, finding 11: it took 0.75 GB), so it decodes in a 256 MiB address
+  // space, saying that the bound was not checked.
+  r = run_limited("decode " + q(f) + " -o " + q(scratch() / "e.f32"), 256);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.err.find("stated bound 0.057296 degrees, not checked"), std::string::npos) << r.err;
 }
 
 // A mesh .npk (stored uncompressed) with the first type spelling of its
@@ -227,7 +231,7 @@ std::string with_spelling(const std::string& spelling) {
        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
        "property float nx\nproperty float ny\nproperty float nz\nend_header\n"
        "0 0 0 0 0 1\n1 0 0 0 0 1\n0 1 0 0 0 1\n");
-  EXPECT_EQ(run("encode " + q(ply) + " -o " + q(npk) + " -q " + kMeshCodec).code, 0);
+  EXPECT_EQ(run("encode " + q(ply) + " -o " + q(npk) + " -q --format-version 1 " + kMeshCodec).code, 0);
   std::string bytes = slurp(npk);
   const auto info = normpack::inspect_npk(std::as_bytes(std::span(bytes.data(), bytes.size())));
   const normpack::NpkSection& m = info.sections.back();

@@ -111,9 +111,12 @@ TEST(Container, RawNormalsRoundTripWithinTheBoundAtManyBudgets) {
   for (unsigned bits : {8u, 11u, 13u, 16u, 19u, 24u}) {
     const auto codec = codec_at(bits);
     if (!codec) continue;
+    for (std::uint8_t version : {1, 2})
     for (bool z : {false, true}) {
       NpkWriteOptions o;
       o.zstd = z;
+      o.version = version;
+      o.chunk_normals = 1000;  // three chunks in version 2
       const auto bytes = write_npk(*codec, normals, o);
       EXPECT_TRUE(is_npk(bytes));
       const NpkContent c = read_npk(bytes);
@@ -126,8 +129,13 @@ TEST(Container, RawNormalsRoundTripWithinTheBoundAtManyBudgets) {
       for (std::size_t i = 0; i < normals.size(); ++i)
         ASSERT_LE(angle_between(to_vec3(normals[i]), to_vec3(c.normals[i])), codec->error_bound() + codec->float_allowance())
             << codec->name() << " normal " << i;
-      // Codes at exactly `bits` bits each.
-      if (!z) EXPECT_EQ(c.info.sections[0].raw_bytes, (normals.size() * bits + 7) / 8);
+      // Codes at exactly `bits` bits each (version 2: after each chunk's
+      // 4-byte count of invalid normals).
+      if (!z && version == 1) EXPECT_EQ(c.info.sections[0].raw_bytes, (normals.size() * bits + 7) / 8);
+      if (!z && version == 2) {
+        ASSERT_EQ(c.info.sections.size(), 3u);
+        for (const NpkSection& sec : c.info.sections) EXPECT_EQ(sec.raw_bytes, 4 + (1000 * bits + 7) / 8);
+      }
     }
   }
 }
@@ -265,11 +273,19 @@ TEST(Container, ObjNormalElementRoundTrips) {
 // ---- errors -----------------------------------------------------------------
 
 namespace {
-std::vector<std::byte> sample_file(bool zstd) {
+// The byte-editing tests below know version 1's layout; the others run on
+// both versions (test_npk_v2.cpp edits version 2's).
+std::vector<std::byte> sample_file(bool zstd, std::uint8_t version = 1) {
   Mesh m = small_mesh();
   NpkWriteOptions o;
   o.zstd = zstd;
+  o.version = version;
   return write_npk(*sub16(), m, {}, true, o);
+}
+NpkWriteOptions version1() {
+  NpkWriteOptions o;
+  o.version = 1;
+  return o;
 }
 
 std::string error_of(const std::vector<std::byte>& b, NpkReadOptions o = {}) {
@@ -283,23 +299,25 @@ std::string error_of(const std::vector<std::byte>& b, NpkReadOptions o = {}) {
 }  // namespace
 
 TEST(ContainerErrors, TruncationAtEveryByteIsReported) {
+  for (std::uint8_t version : {1, 2})
   for (bool z : {false, true}) {
-    const auto full = sample_file(z);
+    const auto full = sample_file(z, version);
     for (std::size_t n = 0; n < full.size(); ++n) {
       const std::vector<std::byte> cut(full.begin(), full.begin() + static_cast<std::ptrdiff_t>(n));
       try {
         read_npk(cut);
         ADD_FAILURE() << "a file cut to " << n << " bytes decoded";
       } catch (const NpkError& e) {
-        EXPECT_LE(e.byte_offset(), n + 4) << e.what();
+        EXPECT_LE(e.byte_offset(), n + 8) << e.what();
       }
     }
   }
 }
 
 TEST(ContainerErrors, EveryFlippedByteIsCaught) {
+  for (std::uint8_t version : {1, 2})
   for (bool z : {false, true}) {
-    const auto full = sample_file(z);
+    const auto full = sample_file(z, version);
     for (std::size_t i = 0; i < full.size(); ++i) {
       auto b = full;
       b[i] ^= std::byte{0x5a};
@@ -314,9 +332,11 @@ TEST(ContainerErrors, WrongMagicAndVersion) {
   EXPECT_NE(error_of(b).find("byte 1: not a normpack"), std::string::npos) << error_of(b);
   EXPECT_FALSE(is_npk(b));
   b = sample_file(false);
-  b[8] = std::byte{2};
+  b[8] = std::byte{3};
   fix_header_crc(b);
-  EXPECT_NE(error_of(b).find("byte 8: unsupported format version 2"), std::string::npos) << error_of(b);
+  EXPECT_NE(error_of(b).find("byte 8: unsupported format version 3 (this build reads versions 1 to 2)"),
+            std::string::npos)
+      << error_of(b);
   b[8] = std::byte{0};
   EXPECT_NE(error_of(b).find("unsupported format version 0"), std::string::npos);
   EXPECT_NE(error_of({}).find("truncated"), std::string::npos);
@@ -406,7 +426,7 @@ TEST(ContainerErrors, FingerprintMismatchIsRefused) {
 TEST(ContainerErrors, CodesTheCodecCannotProduce) {
   const auto codec = sub16();
   ASSERT_LT(codec->unique_normals(), 65536u);
-  auto b = write_npk(*codec, random_normals(4, 3));
+  auto b = write_npk(*codec, random_normals(4, 3), version1());
   const NpkSection s = inspect_npk(b).sections[0];
   b[s.offset + 24] = std::byte{0xff};
   b[s.offset + 25] = std::byte{0xff};
@@ -421,7 +441,7 @@ TEST(ContainerErrors, TrailingBytesAndPaddingBits) {
   // 3 codes at 16 bits: no padding. 1 code at 13 bits leaves 3 padding bits.
   const auto c13 = codec_at(13);
   ASSERT_TRUE(c13);
-  auto p = write_npk(*c13, random_normals(1, 4));
+  auto p = write_npk(*c13, random_normals(1, 4), version1());
   const NpkSection s = inspect_npk(p).sections[0];
   p[s.offset + 24 + 1] |= std::byte{0x80};
   fix_section_crc(p, s.offset);
@@ -499,11 +519,11 @@ TEST(ContainerGolden, EncodingTheGoldenInputsGivesTheSameBytes) {
     const auto f32 = load(golden("raw.f32"));
     std::vector<Float3> n(f32.size() / 12);
     std::memcpy(n.data(), f32.data(), f32.size());
-    EXPECT_EQ(write_npk(*sub16(), n), load(golden("raw_sub16.npk")));
+    EXPECT_EQ(write_npk(*sub16(), n, version1()), load(golden("raw_sub16.npk")));
   }
   {
     const Mesh m = read_mesh(golden("mesh.ply"));
-    EXPECT_EQ(write_npk(*make_codec({"barycentric", "covering-34", 24}), m, {}, true),
+    EXPECT_EQ(write_npk(*make_codec({"barycentric", "covering-34", 24}), m, {}, true, version1()),
               load(golden("mesh_bary24.npk")));
   }
 }

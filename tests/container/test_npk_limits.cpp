@@ -15,6 +15,13 @@ using namespace normpack;
 
 namespace {
 
+// These tests edit version 1's layout (test_npk_v2.cpp edits version 2's).
+NpkWriteOptions version1() {
+  NpkWriteOptions o;
+  o.version = 1;
+  return o;
+}
+
 std::vector<Float3> some_normals(std::size_t n) {
   std::vector<Float3> v;
   for (std::size_t i = 0; i < n; ++i) v.push_back({1.0f, 0.001f * static_cast<float>(i), 0.25f});
@@ -31,7 +38,7 @@ void restate(std::vector<std::byte>& b, double bound) {
 
 TEST(NpkLimits, MemoryEstimateIsCheckedBeforeDecoding) {
   const auto codec = make_codec({"subdivision", "covering-17", 16});
-  const auto bytes = write_npk(*codec, some_normals(1000));
+  const auto bytes = write_npk(*codec, some_normals(1000), version1());
   const NpkInfo info = inspect_npk(bytes);
   // 28 bytes a normal and the CODE section, plus the subdivision table.
   EXPECT_EQ(info.decode_memory, info.sections[0].raw_bytes + 28 * 1000 + 48 * (std::uint64_t{1} << 16));
@@ -57,7 +64,7 @@ TEST(NpkLimits, StatedBoundMustBeTheCodecs) {
   ASSERT_TRUE(row);
   const auto compiled = make_codec(row->spec);
   for (const Codec* c : {built.get(), compiled.get()}) {
-    auto bytes = write_npk(*c, some_normals(10));
+    auto bytes = write_npk(*c, some_normals(10), version1());
     EXPECT_DOUBLE_EQ(check_npk_bound(inspect_npk(bytes)).value(), c->error_bound());
     NpkReadOptions quick;
     quick.max_bound_build_bits = 15;  // a built codec is then not built: unchecked
@@ -83,7 +90,7 @@ TEST(NpkLimits, InvalidSectionSizeIsBoundedBeforeDecompression) {
   auto normals = some_normals(16);
   normals[3] = {0, 0, 0};
   const auto codec = make_codec({"subdivision", "covering-17", 16});
-  auto b = write_npk(*codec, normals);
+  auto b = write_npk(*codec, normals, version1());
   const NpkSection s = inspect_npk(b).sections[1];
   ASSERT_EQ(s.tag, "INVL");
   const std::uint64_t most = 3 + 2 + 24;

@@ -1,0 +1,441 @@
+// The chunked reader (format version 2, and version 1 as one chunk): the
+// header and section table first, then one NRML section at a time, each
+// checked before it is decoded (docs/format.md). Safe on untrusted input.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include <xxhash.h>
+
+#include "container/container_internal.hpp"
+#include "normpack/research/catalogue.hpp"
+#include "util/quote_token.hpp"
+
+namespace normpack {
+namespace npk_detail {
+namespace {
+
+std::string hex64(std::uint64_t v) {
+  char b[24];
+  std::snprintf(b, sizeof b, "0x%016llx", static_cast<unsigned long long>(v));
+  return b;
+}
+
+std::uint64_t le64(const std::byte* p) {
+  std::uint64_t v = 0;
+  for (int i = 0; i < 8; ++i) v |= std::uint64_t{static_cast<std::uint8_t>(p[i])} << (8 * i);
+  return v;
+}
+
+bool is_name(const std::string& s) {
+  return std::all_of(s.begin(), s.end(), [](char c) { return c > 0x20 && c < 0x7f; });
+}
+
+// Reads [offset, offset + n) of the source, which the caller has checked
+// lies within it.
+std::vector<std::byte> read_bytes(const NpkSource& source, std::uint64_t offset, std::uint64_t n) {
+  std::vector<std::byte> b(static_cast<std::size_t>(n));
+  source.read(offset, b);
+  return b;
+}
+
+// The most raw bytes a chunk of m normals can hold: its count, and every
+// normal invalid in float64 or every normal coded.
+std::uint64_t chunk_raw_most(std::uint64_t m, unsigned bits) {
+  return 4 + std::max<std::uint64_t>(3 + (m + 7) / 8 + 24 * m, packed_bytes(m, bits));
+}
+
+// Hashes the stored payload of `s` a piece at a time and compares the
+// section's checksum.
+void check_section_checksum(const NpkSource& source, const NpkSection& s) {
+  XXH3_state_t* state = XXH3_createState();
+  if (!state) throw std::bad_alloc();
+  std::unique_ptr<XXH3_state_t, XXH_errorcode (*)(XXH3_state_t*)> guard(state, XXH3_freeState);
+  XXH3_64bits_reset(state);
+  std::vector<std::byte> piece(static_cast<std::size_t>(std::min<std::uint64_t>(s.stored_bytes, 1 << 20)));
+  const std::uint64_t start = s.offset + kSectionHeader;
+  for (std::uint64_t at = 0; at < s.stored_bytes;) {
+    const std::size_t n = static_cast<std::size_t>(std::min<std::uint64_t>(piece.size(), s.stored_bytes - at));
+    source.read(start + at, std::span(piece).first(n));
+    XXH3_64bits_update(state, piece.data(), n);
+    at += n;
+  }
+  const std::vector<std::byte> header = read_bytes(source, s.offset, kSectionHeader);
+  std::byte stored[8];
+  source.read(start + s.stored_bytes, stored);
+  const std::uint64_t want = section_checksum_v2(header, XXH3_64bits_digest(state)), got = le64(stored);
+  if (want != got)
+    throw NpkError(static_cast<std::size_t>(start + s.stored_bytes),
+                   "section " + s.tag + " (bytes " + std::to_string(s.offset) + ".." +
+                       std::to_string(start + s.stored_bytes) + "): checksum mismatch (stored " + hex64(got) +
+                       ", computed " + hex64(want) + "): the data is corrupted");
+}
+
+}  // namespace
+
+void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check) {
+  const std::uint64_t c = std::min<std::uint64_t>(info.chunk_normals, info.normal_count);
+  std::uint64_t most_stored = 0, most_raw = 0;
+  const NpkSection* mesh = nullptr;
+  for (const NpkSection& s : info.sections) {
+    if (s.tag == "MESH") {
+      mesh = &s;
+      continue;
+    }
+    most_stored = std::max(most_stored, s.stored_bytes);
+    most_raw = std::max(most_raw, s.raw_bytes);
+  }
+  std::vector<MemoryTerm> stream;
+  // Per chunk normal: its code (4), its decoded direction (12), its place in
+  // the caller's chunk (12); and the chunk's stored and raw payloads.
+  stream.push_back({"one chunk of " + std::to_string(c) + " normals (header: " + std::to_string(info.chunk_normals) +
+                        " a chunk)",
+                    saturating_add(saturating_mul(28, c), saturating_add(most_stored, most_raw)), 48});
+  if (const std::uint64_t t = info.normal_count > info.invalid_count ? table_bytes(info.spec) : 0)
+    stream.push_back({"the codec's table of directions (" + info.spec.method + " at " +
+                          std::to_string(info.spec.bits) + " bits)",
+                      t, 9});
+  std::vector<MemoryTerm> whole = stream;
+  whole.push_back({std::to_string(info.normal_count) + " decoded normals and " + std::to_string(info.invalid_count) +
+                       " invalid indices",
+                   saturating_add(saturating_mul(12, info.normal_count), saturating_mul(8, info.invalid_count)), 16});
+  if (mesh) {
+    // The mesh rebuilt from its section (its raw payload and the mesh, 2R),
+    // its nx ny nz (24 a normal), the normals gathered for it (12) and the
+    // invalid ones' original values (32).
+    const MemoryTerm t{"section MESH (at byte " + std::to_string(mesh->offset) + ", " +
+                           std::to_string(mesh->stored_bytes) + " bytes stored, " + std::to_string(mesh->raw_bytes) +
+                           " raw) for " + std::to_string(info.normal_count) + " normals",
+                       saturating_add(saturating_add(saturating_mul(2, mesh->raw_bytes), mesh->stored_bytes),
+                                      saturating_add(saturating_mul(36, info.normal_count),
+                                                     saturating_mul(32, info.invalid_count))),
+                       mesh->offset};
+    stream.push_back(t);
+    whole.push_back(t);
+  }
+  info.decode_memory = check_memory_terms(whole, UINT64_MAX);
+  info.stream_memory = check_memory_terms(stream, check ? check->max_memory : UINT64_MAX);
+}
+
+NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
+  NpkInfo info;
+  const std::uint64_t size = source.size();
+  info.file_bytes = static_cast<std::size_t>(size);
+  if (size < 12) throw NpkError(static_cast<std::size_t>(size), "truncated: the file ends inside the header");
+  const std::vector<std::byte> fixed = read_bytes(source, 0, 12);
+  info.version = static_cast<std::uint8_t>(fixed[8]);
+  if (info.version != 2) throw NpkError(8, "not a version-2 file");
+  const unsigned bits = static_cast<std::uint8_t>(fixed[9]);
+  const std::size_t lm = static_cast<std::uint8_t>(fixed[10]), lb = static_cast<std::uint8_t>(fixed[11]);
+  if (lm == 0 || lm > kMaxNameLength)
+    throw NpkError(10, "method name length " + std::to_string(lm) + " is outside 1.." + std::to_string(kMaxNameLength));
+  if (lb > kMaxNameLength)
+    throw NpkError(11, "base name length " + std::to_string(lb) + " is over " + std::to_string(kMaxNameLength));
+  const std::size_t hashed = kHeaderFixed + lm + lb + 4, header_end = hashed + 8;
+  if (size < header_end)
+    throw NpkError(static_cast<std::size_t>(size), "header: truncated: the header needs " +
+                                                       std::to_string(header_end) + " bytes, the file has " +
+                                                       std::to_string(size));
+  const std::vector<std::byte> h = read_bytes(source, 0, header_end);
+  const std::uint64_t want = xxh3_64(std::span(h).first(hashed)), got = le64(h.data() + hashed);
+  if (got != want)
+    throw NpkError(hashed, "header checksum mismatch (stored " + hex64(got) + ", computed " + hex64(want) +
+                               "): the header is corrupted");
+  ByteReader r(h, 0, "header");
+  r.take(12, "fixed");
+  const std::uint32_t flags = r.u32("flags");
+  info.normal_count = r.u64("normal count");
+  info.invalid_count = r.u64("invalid count");
+  info.base_fingerprint = r.u64("base fingerprint");
+  info.error_bound = r.f64("error bound");
+  info.spec.method = r.text(lm, "method name");
+  info.spec.base = r.text(lb, "base name");
+  info.spec.bits = bits;
+  info.chunk_normals = r.u32("chunk normals");
+  if (bits < 1 || bits > 32) throw NpkError(9, "bits " + std::to_string(bits) + " is outside 1..32");
+  if (flags & ~kKnownFlags) {
+    char b[16];
+    std::snprintf(b, sizeof b, "0x%08x", flags & ~kKnownFlags);
+    throw NpkError(12, std::string("unknown flags ") + b);
+  }
+  info.has_mesh = flags & kFlagMesh;
+  info.normals_computed = flags & kFlagNormalsComputed;
+  if (info.normals_computed && !info.has_mesh)
+    throw NpkError(12, "flag 'normals computed' is set without a mesh section");
+  constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 56;
+  if (info.normal_count > kMaxCount)
+    throw NpkError(16, "normal count " + std::to_string(info.normal_count) + " is over 2^56");
+  if (info.invalid_count > info.normal_count)
+    throw NpkError(24, "invalid count " + std::to_string(info.invalid_count) + " is over the normal count " +
+                           std::to_string(info.normal_count));
+  if (!(std::isfinite(info.error_bound) && info.error_bound >= 0 && info.error_bound <= kPi))
+    throw NpkError(40, "error bound is not a number in [0, pi]");
+  if (!is_name(info.spec.method)) throw NpkError(kHeaderFixed, "method name is not printable ASCII");
+  if (!is_name(info.spec.base)) throw NpkError(kHeaderFixed + lm, "base name is not printable ASCII");
+  if (info.spec.base.empty() && info.base_fingerprint != 0)
+    throw NpkError(32, "base fingerprint is not 0 for a codec without a base");
+  if (info.chunk_normals < 1 || info.chunk_normals > kMaxChunkNormals)
+    throw NpkError(kHeaderFixed + lm + lb, "chunk size " + std::to_string(info.chunk_normals) +
+                                               " normals is outside 1..2^24");
+
+  // The section table: NRML sections, one per chunk, then MESH. Each takes
+  // at least 32 bytes of the file, so the walk ends within size/32 steps
+  // whatever the counts say.
+  const std::uint64_t chunks = (info.normal_count + info.chunk_normals - 1) / info.chunk_normals;
+  std::uint64_t at = header_end;
+  const std::uint64_t total = chunks + (info.has_mesh ? 1 : 0);
+  for (std::uint64_t k = 0; k < total; ++k) {
+    const std::string tag = k < chunks ? "NRML" : "MESH";
+    const std::size_t here = static_cast<std::size_t>(at);
+    if (size - at < kSectionHeader + kSectionChecksumV2)
+      throw NpkError(here, "section " + tag + (k < chunks ? " " + std::to_string(k) : std::string()) +
+                               ": truncated: the file ends " + std::to_string(size - at) +
+                               " bytes after its start, before its 32-byte header and checksum (" +
+                               std::to_string(chunks) + " chunks stated)");
+    const std::vector<std::byte> sh = read_bytes(source, at, kSectionHeader);
+    ByteReader s(sh, here, "section " + tag);
+    const std::string t = s.text(4, "section tag");
+    if (t != tag) throw NpkError(here, "expected section " + tag + ", found " + quote_token(t));
+    const std::uint8_t comp = s.u8("compression");
+    if (comp > kStoreZstd) throw NpkError(here + 4, "section " + tag + ": unknown compression " + std::to_string(comp));
+    for (int i = 0; i < 3; ++i)
+      if (s.u8("reserved") != 0) throw NpkError(here + 5 + i, "section " + tag + ": reserved byte is not 0");
+    NpkSection sec{tag, here, s.u64("stored size"), s.u64("raw size"), comp == kStoreZstd};
+    const std::uint64_t room = size - at - kSectionHeader - kSectionChecksumV2;
+    if (sec.stored_bytes > room)
+      throw NpkError(here + 8, "section " + tag + ": truncated: " + std::to_string(sec.stored_bytes) +
+                                   " payload bytes and an 8-byte checksum stated, " +
+                                   std::to_string(size - at - kSectionHeader) + " bytes left in the file");
+    if (!sec.zstd && sec.raw_bytes != sec.stored_bytes)
+      throw NpkError(here + 16, "section " + tag + ": raw size " + std::to_string(sec.raw_bytes) +
+                                    " differs from the stored size of an uncompressed section");
+    if (sec.raw_bytes > options.max_section_bytes)
+      throw NpkError(here + 16, "section " + tag + ": raw size " + std::to_string(sec.raw_bytes) +
+                                    " is over the reader's limit of " + std::to_string(options.max_section_bytes));
+    if (k < chunks) {
+      const std::uint64_t m = chunk_size(info.normal_count, info.chunk_normals, k);
+      const std::uint64_t most = chunk_raw_most(m, bits);
+      if (sec.raw_bytes < 4 || sec.raw_bytes > most)
+        throw NpkError(here + 16, "section NRML " + std::to_string(k) + ": raw size " +
+                                      std::to_string(sec.raw_bytes) + " is outside the 4.." + std::to_string(most) +
+                                      " bytes that a chunk of " + std::to_string(m) + " normals can hold");
+    }
+    info.sections.push_back(sec);
+    at += kSectionHeader + sec.stored_bytes + kSectionChecksumV2;
+  }
+  if (at != size)
+    throw NpkError(static_cast<std::size_t>(at), std::to_string(size - at) + " unexpected bytes after the last section");
+  estimate_memory_v2(info, &options);
+  return info;
+}
+
+// ---- the reader --------------------------------------------------------------
+
+struct StreamReader {
+  StreamReader(const NpkSource& s, const NpkReadOptions& o) : source(s), options(o) {
+    std::byte v[9] = {};
+    if (source.size() >= 9) source.read(0, v);
+    if (source.size() < 9 || static_cast<std::uint8_t>(v[8]) != 2) {
+      // Version 1 (or something that is no .npk: the version-1 parser names
+      // what is wrong): the whole file, as read_npk reads it.
+      whole = read_bytes(source, 0, source.size());
+      std::unique_ptr<Codec> c;
+      v1 = read_v1(whole, options, &c);
+      whole.clear();
+      whole.shrink_to_fit();
+      info = v1->info;
+      if (c) built = std::move(c);
+      codec = built ? built.get() : options.codec;
+      return;
+    }
+    info = parse_v2(source, options);
+    codec = file_codec(info, options, built);
+    invalid_values.type = {ScalarType::float32, ScalarType::float32, ScalarType::float32};
+  }
+
+  bool next(std::vector<Float3>& normals, std::vector<std::size_t>* invalid) {
+    normals.clear();
+    if (v1) {
+      if (v1_given) return false;
+      v1_given = true;
+      normals = std::move(v1->normals);
+      if (invalid) invalid->insert(invalid->end(), v1->invalid.begin(), v1->invalid.end());
+      return true;
+    }
+    const std::uint64_t chunks = (info.normal_count + info.chunk_normals - 1) / info.chunk_normals;
+    if (next_chunk >= chunks) return false;
+    const NpkSection& sec = info.sections[static_cast<std::size_t>(next_chunk)];
+    const std::uint64_t m = chunk_size(info.normal_count, info.chunk_normals, next_chunk);
+    const std::string name = "section NRML " + std::to_string(next_chunk);
+    // Stored bytes, checked, then raw.
+    stored.resize(static_cast<std::size_t>(sec.stored_bytes + kSectionChecksumV2));
+    source.read(sec.offset + kSectionHeader, stored);
+    {
+      const std::vector<std::byte> header = read_bytes(source, sec.offset, kSectionHeader);
+      const std::uint64_t want =
+          section_checksum_v2(header, XXH3_64bits(stored.data(), static_cast<std::size_t>(sec.stored_bytes)));
+      const std::uint64_t got = le64(stored.data() + sec.stored_bytes);
+      if (want != got)
+        throw NpkError(sec.offset + kSectionHeader + static_cast<std::size_t>(sec.stored_bytes),
+                       name + " (bytes " + std::to_string(sec.offset) + ".." +
+                           std::to_string(sec.offset + kSectionHeader + sec.stored_bytes) +
+                           "): checksum mismatch (stored " + hex64(got) + ", computed " + hex64(want) +
+                           "): the data is corrupted");
+    }
+    std::span<const std::byte> raw(stored.data(), static_cast<std::size_t>(sec.stored_bytes));
+    if (sec.zstd) {
+      unpacked = zstd_decompress(raw, sec.raw_bytes, sec.offset + kSectionHeader, name);
+      raw = unpacked;
+    }
+    ByteReader r(raw, raw_offset(sec, 0), name);
+    auto fail = [&](std::uint64_t pos, const std::string& why) -> void {
+      throw NpkError(raw_offset(sec, pos), name + ": " + why + where(sec, pos));
+    };
+    const std::uint32_t ninv = r.u32("invalid count");
+    if (ninv > m) fail(0, std::to_string(ninv) + " invalid normals in a chunk of " + std::to_string(m));
+    if (ninv > info.invalid_count - invalid_seen)
+      fail(0, "more invalid normals than the header's " + std::to_string(info.invalid_count));
+    local_invalid.clear();
+    std::array<ScalarType, 3> types{};
+    std::size_t value_size = 0;
+    std::span<const std::byte> values;
+    if (ninv > 0) {
+      for (int k = 0; k < 3; ++k) {
+        const std::uint8_t t = r.u8("component type");
+        if (!is_float_type(t))
+          fail(4 + k, "component type " + std::to_string(t) + " is not float32 (6) or float64 (7)");
+        types[k] = static_cast<ScalarType>(t);
+        value_size += size_of(types[k]);
+      }
+      if (types_seen && types != invalid_values.type)
+        fail(4, "component types differ from those of an earlier chunk");
+      types_seen = true;
+      invalid_values.type = types;
+      invalid_values.value_size = value_size;
+      const std::uint64_t nb = (m + 7) / 8;
+      const std::size_t bitmap_at = r.position();
+      const auto bitmap = r.take(nb, "bitmap");
+      for (std::uint64_t i = 0; i < m; ++i)
+        if (static_cast<std::uint8_t>(bitmap[i / 8]) >> (i % 8) & 1u) {
+          if (local_invalid.size() == ninv)
+            fail(bitmap_at + i / 8, "the bitmap marks more than the " + std::to_string(ninv) + " invalid normals stated");
+          local_invalid.push_back(static_cast<std::size_t>(i));
+        }
+      if (local_invalid.size() != ninv)
+        fail(bitmap_at, "the bitmap marks " + std::to_string(local_invalid.size()) + " normals, the chunk says " +
+                            std::to_string(ninv));
+      if (m % 8 && static_cast<std::uint8_t>(bitmap[nb - 1]) >> (m % 8))
+        fail(bitmap_at + nb - 1, "padding bits of the bitmap are not 0");
+      values = r.take(value_size * ninv, "invalid values");
+    }
+    const std::uint64_t nvalid = m - ninv;
+    const std::size_t codes_at = r.position();
+    const std::uint64_t want_bytes = packed_bytes(nvalid, info.spec.bits);
+    if (r.remaining() != want_bytes)
+      fail(codes_at, std::to_string(r.remaining()) + " bytes of codes, not the " + std::to_string(want_bytes) +
+                         " of " + std::to_string(nvalid) + " codes at " + std::to_string(info.spec.bits) + " bits");
+    if (nvalid > 0 && !codec)
+      fail(0, "codes in a file whose header says every normal is invalid (" + std::to_string(ninv) + " of " +
+                  std::to_string(m) + " in this chunk)");
+    codes.resize(static_cast<std::size_t>(nvalid));
+    if (!unpack_codes(r.take(want_bytes, "codes"), info.spec.bits, codes))
+      fail(codes_at + want_bytes - 1, "padding bits after the last code are not 0");
+    decoded.resize(codes.size());
+    if (!codes.empty()) {
+      const DecodeReport report = codec->decode(codes, decoded);
+      if (!report.ok()) throw_bad_codes(sec, codes_at, *codec, codes, report);
+    }
+    // Valid codes fill the positions the bitmap leaves free.
+    Invalid here;
+    here.type = types;
+    here.value_size = value_size;
+    here.values = values;
+    here.index = local_invalid;
+    normals.resize(static_cast<std::size_t>(m));
+    const std::uint64_t first = next_chunk * info.chunk_normals;
+    for (std::size_t i = 0, j = 0, v = 0; i < normals.size(); ++i) {
+      if (j < local_invalid.size() && local_invalid[j] == i) {
+        normals[i] = {component_value(here, j, 0), component_value(here, j, 1), component_value(here, j, 2)};
+        if (invalid) invalid->push_back(static_cast<std::size_t>(first + i));
+        if (info.has_mesh) invalid_values.index.push_back(static_cast<std::size_t>(first + i));
+        ++j;
+      } else {
+        normals[i] = decoded[v++];
+      }
+    }
+    if (info.has_mesh) invalid_bytes.insert(invalid_bytes.end(), values.begin(), values.end());
+    invalid_seen += ninv;
+    ++next_chunk;
+    if (next_chunk == chunks && invalid_seen != info.invalid_count)
+      fail(0, "the chunks hold " + std::to_string(invalid_seen) + " invalid normals, the header says " +
+                  std::to_string(info.invalid_count));
+    return true;
+  }
+
+  std::optional<Mesh> mesh(std::span<const Float3> normals) {
+    if (v1) return std::move(v1->mesh);
+    if (!info.has_mesh) return std::nullopt;
+    const std::uint64_t chunks = (info.normal_count + info.chunk_normals - 1) / info.chunk_normals;
+    if (next_chunk != chunks) throw std::logic_error("NpkReader::mesh before the last chunk was read");
+    if (normals.size() != info.normal_count)
+      throw std::invalid_argument("NpkReader::mesh: " + std::to_string(normals.size()) + " normals for a file of " +
+                                  std::to_string(info.normal_count));
+    const NpkSection& sec = info.sections.back();
+    check_section_checksum(source, sec);
+    std::vector<std::byte> raw = read_bytes(source, sec.offset + kSectionHeader, sec.stored_bytes);
+    if (sec.zstd) raw = zstd_decompress(raw, sec.raw_bytes, sec.offset + kSectionHeader, "section MESH");
+    invalid_values.values = invalid_bytes;
+    return decode_mesh(info, normals, sec, raw, info.invalid_count ? &invalid_values : nullptr);
+  }
+
+  const NpkSource& source;
+  NpkReadOptions options;
+  NpkInfo info;
+  std::unique_ptr<Codec> built;
+  const Codec* codec = nullptr;
+  // Version 1: the decoded file.
+  std::vector<std::byte> whole;
+  std::optional<NpkContent> v1;
+  bool v1_given = false;
+  // Version 2.
+  std::uint64_t next_chunk = 0, invalid_seen = 0;
+  bool types_seen = false;
+  std::vector<std::byte> stored, unpacked;
+  std::vector<std::uint32_t> codes;
+  std::vector<Float3> decoded;
+  std::vector<std::size_t> local_invalid;
+  Invalid invalid_values;  // for the mesh: every invalid normal's original value
+  std::vector<std::byte> invalid_bytes;
+};
+
+}  // namespace npk_detail
+
+NpkReader::NpkReader(const NpkSource& source, const NpkReadOptions& options)
+    : impl_(std::make_unique<npk_detail::StreamReader>(source, options)) {}
+NpkReader::~NpkReader() = default;
+const NpkInfo& NpkReader::info() const { return impl_->info; }
+const Codec& NpkReader::codec() const {
+  if (!impl_->codec) {  // a file without codes: built only when asked for
+    impl_->built = npk_detail::build_file_codec(impl_->info);
+    impl_->codec = impl_->built.get();
+  }
+  return *impl_->codec;
+}
+bool NpkReader::next(std::vector<Float3>& normals, std::vector<std::size_t>* invalid) {
+  return impl_->next(normals, invalid);
+}
+std::optional<Mesh> NpkReader::mesh(std::span<const Float3> normals) { return impl_->mesh(normals); }
+
+NpkInfo inspect_npk(const NpkSource& source, const NpkReadOptions& options) {
+  std::byte v[9] = {};
+  if (source.size() >= 9) source.read(0, v);
+  if (source.size() < 9 || static_cast<std::uint8_t>(v[8]) != 2) {
+    const std::vector<std::byte> whole = npk_detail::read_bytes(source, 0, source.size());
+    return npk_detail::parse(whole, options).info;
+  }
+  NpkInfo info = npk_detail::parse_v2(source, options);
+  for (const NpkSection& s : info.sections) npk_detail::check_section_checksum(source, s);
+  return info;
+}
+
+}  // namespace normpack
