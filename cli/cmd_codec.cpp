@@ -26,6 +26,7 @@
 #include "npk_files.hpp"
 #include "progress.hpp"
 #include "mesh/ply_stream.hpp"
+#include "util/huge_pages.hpp"
 
 namespace normpack::cli {
 namespace {
@@ -180,7 +181,7 @@ void encode_npk(const EncodeArgs& a) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
   const bool raw = extension_of(a.in) == ".f32";
   LoadedInput in;
-  if (!raw) in = load_input(a.in, weighting, progress);
+  if (!raw) in = load_input(a.in, weighting, progress, /*copy_normals=*/false);
   progress.stage("building the codec");
   ChosenCodec chosen = choose_codec(a.codec, [&](const std::string& note) { progress.note(note); });
   const Codec& codec = *chosen.codec;
@@ -201,6 +202,7 @@ void encode_npk(const EncodeArgs& a) {
     in.raw_invalid = info.invalid_count;
   } else {
     info = encode_input(in, codec, a.normals_only, output, opt);
+    if (in.raw_count) in.raw_invalid = info.invalid_count;
   }
   progress.stage("writing " + a.out);
   output.commit();
@@ -276,7 +278,7 @@ void decode_npk(const DecodeArgs& a, const InputFile& input) {
                                    std::to_string(a.read.max_memory >> 20) +
                                    " MiB (a file this large needs a larger limit: --max-memory)")));
       std::vector<Float3> normals;
-      normals.reserve(static_cast<std::size_t>(info->normal_count));
+      util::reserve_huge(normals, static_cast<std::size_t>(info->normal_count));
       while (reader.next(chunk)) {
         normals.insert(normals.end(), chunk.begin(), chunk.end());
         progress.update(0.5 * static_cast<double>(normals.size()) / count);

@@ -10,7 +10,7 @@
 
 namespace normpack::cli {
 
-LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progress& progress) {
+LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progress& progress, bool copy_normals) {
   LoadedInput in;
   in.path = path;
   if (extension_of(path) == ".f32") {
@@ -36,7 +36,11 @@ LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progr
     throw input_error(e.what());
   }
   if (in.mesh->has_normals()) {
-    in.normals = in.mesh->normals();
+    if (copy_normals) {
+      in.normals = in.mesh->normals();
+    } else {
+      in.raw_count = in.mesh->normal_element()->count;  // invalid ones: the caller counts them on encoding
+    }
   } else {
     // Say so rather than write a file that would not decode.
     if (const std::string why = in.mesh->unusable_normals(); !why.empty()) throw input_error(path + ": " + why);
@@ -81,7 +85,7 @@ std::string describe_input(const LoadedInput& in, NormalWeighting weighting) {
            (weighting == NormalWeighting::angle ? "angle-weighted" : "area-weighted") + " vertex normals, " +
            std::to_string(in.degenerate_faces) + " degenerate face(s) skipped";
     } else {
-      s += std::to_string(in.normals.size()) + " normals from the file";
+      s += std::to_string(count_of(in)) + " normals from the file";
     }
   }
   const std::size_t bad = invalid_in(in);

@@ -30,8 +30,11 @@ struct LoadedInput {
 };
 
 // Reads .f32 raw normals (by extension) or a mesh (.ply .off .obj, by
-// content). Throws input_error.
-LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progress& progress);
+// content). A mesh's own normals are copied into `normals` only with
+// `copy_normals` (verify compares with them; encode reads them from the
+// mesh). Throws input_error.
+LoadedInput load_input(const std::string& path, NormalWeighting weighting, Progress& progress,
+                       bool copy_normals = true);
 
 // One line for stderr about the input ("453 vertices, 948 faces; normals
 // computed ..."), and the same as JSON.

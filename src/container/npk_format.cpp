@@ -13,6 +13,7 @@
 
 #include "container/container_internal.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "util/huge_pages.hpp"
 #include "util/quote_token.hpp"
 
 namespace normpack {
@@ -154,7 +155,8 @@ std::vector<std::byte> zstd_decompress(std::span<const std::byte> frame, std::ui
   // Output grows only as real output arrives, up to raw_size + 1 (one byte
   // more tells a frame that is too long).
   const std::uint64_t cap = raw_size + 1;
-  std::vector<std::byte> out(static_cast<std::size_t>(std::min<std::uint64_t>(cap, std::max<std::uint64_t>(65536, 4 * frame.size()))));
+  std::vector<std::byte> out = util::huge_vector<std::byte>(
+      static_cast<std::size_t>(std::min<std::uint64_t>(cap, std::max<std::uint64_t>(65536, 4 * frame.size()))));
   ZSTD_inBuffer in{frame.data(), frame.size(), 0};
   std::size_t produced = 0;
   for (;;) {
@@ -173,7 +175,9 @@ std::vector<std::byte> zstd_decompress(std::span<const std::byte> frame, std::ui
       return out;
     }
     if (produced == out.size()) {
-      out.resize(static_cast<std::size_t>(std::min<std::uint64_t>(cap, 2 * static_cast<std::uint64_t>(out.size()))));
+      const auto grown = static_cast<std::size_t>(std::min<std::uint64_t>(cap, 2 * static_cast<std::uint64_t>(out.size())));
+      util::reserve_huge(out, grown);
+      out.resize(grown);
     } else if (in.pos == in.size && !progress) {
       fail("the frame is truncated");
     }

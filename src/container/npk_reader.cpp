@@ -13,6 +13,7 @@
 #include "normpack/frontier.hpp"
 #include "normpack/research/frontier.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "util/huge_pages.hpp"
 #include "util/quote_token.hpp"
 
 namespace normpack {
@@ -228,6 +229,7 @@ Mesh decode_mesh(const NpkInfo& info, std::span<const Float3> normals, const Npk
       p.name = names[k];
       p.type = type[k];
       p.type_spelling = spelling[k];
+      util::reserve_huge(p.data, e.count * size_of(type[k]));
       p.data.resize(e.count * size_of(type[k]));
       e.properties.insert(e.properties.begin() + prop[k], std::move(p));
     }

@@ -9,6 +9,7 @@
 
 #include "container/container_internal.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "util/huge_pages.hpp"
 #include "util/quote_token.hpp"
 
 namespace normpack {
@@ -34,7 +35,7 @@ bool is_name(const std::string& s) {
 // Reads [offset, offset + n) of the source, which the caller has checked
 // lies within it.
 std::vector<std::byte> read_bytes(const NpkSource& source, std::uint64_t offset, std::uint64_t n) {
-  std::vector<std::byte> b(static_cast<std::size_t>(n));
+  std::vector<std::byte> b = util::huge_vector<std::byte>(static_cast<std::size_t>(n));
   source.read(offset, b);
   return b;
 }

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "mesh/mesh_internal.hpp"
+#include "util/huge_pages.hpp"
 
 namespace normpack {
 namespace {
@@ -197,7 +198,7 @@ std::vector<Float3> Mesh::normals() const {
   const MeshProperty* nx = e->find("nx");
   const MeshProperty* ny = e->find("ny");
   const MeshProperty* nz = e->find("nz");
-  std::vector<Float3> out(e->count);
+  std::vector<Float3> out = util::huge_vector<Float3>(e->count);
   for (std::size_t i = 0; i < e->count; ++i) {
     out[i] = {static_cast<float>(nx->value(i)), static_cast<float>(ny->value(i)),
               static_cast<float>(nz->value(i))};
@@ -226,6 +227,7 @@ void Mesh::set_normals(std::span<const Float3> normals) {
     if (!p[c]) {
       e->properties.push_back(mesh_detail::make_scalar(names[c], ScalarType::float32));
       p[c] = &e->properties.back();
+      util::reserve_huge(p[c]->data, e->count * 4);
       p[c]->data.resize(e->count * 4);
       for (int d = 0; d < c; ++d) p[d] = e->find(names[d]);  // push_back may move them
     }
@@ -237,10 +239,17 @@ void Mesh::set_normals(std::span<const Float3> normals) {
       p[c]->data.assign(e->count * 4, std::byte{0});
     }
   }
-  for (std::size_t i = 0; i < e->count; ++i) {
-    p[0]->set_value(i, normals[i].x);
-    p[1]->set_value(i, normals[i].y);
-    p[2]->set_value(i, normals[i].z);
+  for (int c = 0; c < 3; ++c) {
+    MeshProperty& q = *p[c];
+    const auto component = [&](std::size_t i) { return c == 0 ? normals[i].x : c == 1 ? normals[i].y : normals[i].z; };
+    if (q.type == ScalarType::float32) {  // the common case, without the conversion through double
+      for (std::size_t i = 0; i < e->count; ++i) {
+        const float v = component(i);
+        std::memcpy(q.data.data() + 4 * i, &v, 4);
+      }
+    } else {
+      for (std::size_t i = 0; i < e->count; ++i) q.set_value(i, component(i));
+    }
   }
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "mesh/mesh_internal.hpp"
+#include "util/huge_pages.hpp"
 
 namespace normpack::mesh_detail {
 namespace {
@@ -63,6 +64,8 @@ struct Reader {
 
   void parse_header();
   void read_binary();
+  bool read_scalar_rows(MeshElement& e, const std::vector<Check>& element_checks);
+  bool read_small_lists(MeshElement& e, const std::vector<Check>& element_checks);
   void read_ascii();
   // Refuses an element whose rows cannot fit in the bytes that remain (at
   // most `fit` rows, each described by `row` for the message) before
@@ -230,14 +233,115 @@ void Reader::start_element(MeshElement& e, std::size_t fit, const std::string& r
   }
   for (auto& p : e.properties) {
     if (p.is_list) {
-      p.offsets.reserve(e.count + 1);
+      util::reserve_huge(p.offsets, e.count + 1);
+      // Room for triangles, within what the file can hold: most lists are
+      // faces of three corners, and growing by doubling copies the rest.
+      if (encoding != PlyEncoding::ascii)
+        util::reserve_huge(p.data, std::min((n - pos) / 2, e.count * 3 * size_of(p.type)));
     } else {
+      util::reserve_huge(p.data, e.count * size_of(p.type));
       p.data.resize(e.count * size_of(p.type));
     }
   }
 }
 
 void byteswap_in_place(std::byte* p, std::size_t n) { std::reverse(p, p + n); }
+
+// An element of scalars only, in the host's byte order, whose rows are all
+// there: copied column by column in one tight pass (the vertices of a large
+// mesh), its checks on the copied values. False for any other element, and
+// for one with a bad value, pos unmoved: the general loop below then reads it
+// and names the first thing wrong, in file order.
+bool Reader::read_scalar_rows(MeshElement& e, const std::vector<Check>& element_checks) {
+  std::size_t row_bytes = 0;
+  for (const MeshProperty& p : e.properties) {
+    if (p.is_list) return false;
+    row_bytes += size_of(p.type);
+  }
+  if (e.count > (bytes.size() - pos) / row_bytes) return false;
+  const auto* src = reinterpret_cast<const std::byte*>(bytes.data()) + pos;
+  for (std::size_t pi = 0, offset = 0; pi < e.properties.size(); ++pi) {
+    MeshProperty& p = e.properties[pi];
+    const std::size_t s = size_of(p.type);
+    std::byte* dst = p.data.data();
+    const std::byte* from = src + offset;
+    switch (s) {  // constant sizes: each copy is one move
+      case 1: for (std::size_t r = 0; r < e.count; ++r) std::memcpy(dst + r, from + r * row_bytes, 1); break;
+      case 2: for (std::size_t r = 0; r < e.count; ++r) std::memcpy(dst + 2 * r, from + r * row_bytes, 2); break;
+      case 4: for (std::size_t r = 0; r < e.count; ++r) std::memcpy(dst + 4 * r, from + r * row_bytes, 4); break;
+      default: for (std::size_t r = 0; r < e.count; ++r) std::memcpy(dst + 8 * r, from + r * row_bytes, 8); break;
+    }
+    if (element_checks[pi] != Check::none) {
+      bool bad = false;
+      for (std::size_t r = 0; r < e.count && !bad; ++r)
+        check_value(element_checks[pi], e, r, p, load_scalar(p.type, dst + r * s), [&](const std::string&) { bad = true; });
+      // The general loop names the first bad value in file order.
+      if (bad) return false;
+    }
+    offset += s;
+  }
+  pos += e.count * row_bytes;
+  return true;
+}
+
+// An element of one list of 32-bit integers counted by a byte (the faces of
+// a large mesh), in the host's byte order: read in one tight pass, the face
+// indices checked as integers. False, pos and the columns as they were, at
+// anything else or anything wrong: the general loop then names it.
+bool Reader::read_small_lists(MeshElement& e, const std::vector<Check>& element_checks) {
+  if (e.properties.size() != 1) return false;
+  MeshProperty& p = e.properties[0];
+  if (!p.is_list || size_of(p.count_type) != 1 || !is_integer(p.count_type) || size_of(p.type) != 4 ||
+      !is_integer(p.type))
+    return false;
+  if (p.count_type == ScalarType::int8) return false;  // a negative count: the general loop says so
+  const bool item_signed = p.type == ScalarType::int32;
+  const Check c = element_checks[0];
+  if (c != Check::none && c != Check::face_index) return false;
+  const std::int64_t lo = e.name == "tristrips" ? -1 : 0, hi = static_cast<std::int64_t>(vertex_rows);
+  const std::size_t data0 = p.data.size(), offsets0 = p.offsets.size();
+  const auto* src = reinterpret_cast<const unsigned char*>(bytes.data());
+  const std::size_t n = bytes.size();
+  std::size_t at = pos;
+  bool ok = true;
+  for (std::size_t r = 0; r < e.count && ok; ++r) {
+    if (at >= n) {
+      ok = false;
+      break;
+    }
+    const std::size_t items = src[at++];
+    if (items * 4 > n - at) {
+      ok = false;
+      break;
+    }
+    const std::size_t old = p.data.size();
+    p.data.resize(old + items * 4);
+    std::memcpy(p.data.data() + old, src + at, items * 4);
+    if (c == Check::face_index)
+      for (std::size_t k = 0; k < items; ++k) {
+        std::int64_t v;
+        if (item_signed) {
+          std::int32_t x;
+          std::memcpy(&x, src + at + 4 * k, 4);
+          v = x;
+        } else {
+          std::uint32_t x;
+          std::memcpy(&x, src + at + 4 * k, 4);
+          v = x;
+        }
+        if (v < lo || v >= hi) ok = false;
+      }
+    at += items * 4;
+    p.offsets.push_back(p.offsets.back() + items);
+  }
+  if (!ok) {
+    p.data.resize(data0);
+    p.offsets.resize(offsets0);
+    return false;
+  }
+  pos = at;
+  return true;
+}
 
 void Reader::read_binary() {
   const bool big = encoding == PlyEncoding::binary_big_endian;
@@ -250,6 +354,7 @@ void Reader::read_binary() {
     std::size_t min_row = 0;
     for (const auto& p : e.properties) min_row += size_of(p.is_list ? p.count_type : p.type);
     start_element(e, (n - pos) / min_row, "at least " + std::to_string(min_row) + " bytes");
+    if (!swap && (read_scalar_rows(e, checks[ei]) || read_small_lists(e, checks[ei]))) continue;
     for (std::size_t r = 0; r < e.count; ++r) {
       for (std::size_t pi = 0; pi < e.properties.size(); ++pi) {
         MeshProperty& p = e.properties[pi];

@@ -1,4 +1,5 @@
 #include "util/file_read.hpp"
+#include "util/huge_pages.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -27,7 +28,7 @@ struct Fd {
 std::vector<std::uint8_t> read_all(const std::string& name, std::optional<std::uint64_t> size, const ReadSome& read_some) {
   if (size && *size > std::numeric_limits<std::size_t>::max() / 2)
     throw std::runtime_error(name + ": its size, " + std::to_string(*size) + " bytes, is more than memory can hold");
-  std::vector<std::uint8_t> out(size ? static_cast<std::size_t>(*size) : kChunk);
+  std::vector<std::uint8_t> out = util::huge_vector<std::uint8_t>(size ? static_cast<std::size_t>(*size) : kChunk);
   std::size_t have = 0;
   // Past the stated size, a small probe asks whether the file goes on, so
   // that a file read whole costs no second buffer of its size.

@@ -102,6 +102,8 @@ std::string write_all(int fd, const void* data, std::size_t size, const std::str
 bool is_stream(mode_t m) { return S_ISFIFO(m) || S_ISCHR(m); }
 
 constexpr std::size_t kBufferBytes = std::size_t{1} << 20;
+// Writes of at least this go straight out, unbuffered.
+constexpr std::size_t kDirectBytes = std::size_t{1} << 16;
 
 }  // namespace
 
@@ -185,8 +187,8 @@ void ReplacingFile::write(const void* data, std::size_t size) {
   check_open();
   // Small pieces gather in the buffer; large ones go straight out, so that
   // no byte is copied twice.
-  if (buffer_.size() + size > kBufferBytes) flush_buffer();
-  if (size >= kBufferBytes) {
+  if (buffer_.size() + size > kBufferBytes || size >= kDirectBytes) flush_buffer();
+  if (size >= kDirectBytes) {
     if (std::string err = write_all(fd_, data, size, path_); !err.empty()) fail(err);
   } else {
     if (buffer_.capacity() < kBufferBytes) buffer_.reserve(kBufferBytes);

@@ -112,6 +112,44 @@ TEST(MeshPly, EveryEncodingRoundTripsValueExactly) {
   }
 }
 
+// The reader copies host-order scalar elements and byte-counted lists of
+// 32-bit integers in tight passes; big-endian input takes the general loop.
+// Both must read the same mesh: mixed sizes, uint32 and int32 items,
+// tristrips with -1, empty lists.
+TEST(MeshPly, FastBinaryPathsReadWhatTheGeneralLoopReads) {
+  const std::string ascii =
+      "ply\nformat ascii 1.0\nelement vertex 4\nproperty uchar a\nproperty float x\nproperty short b\n"
+      "property float y\nproperty double z\nelement face 3\nproperty list uchar uint vertex_indices\n"
+      "element tristrips 1\nproperty list uchar int vertex_indices\nelement other 2\nproperty list uint int q\n"
+      "end_header\n"
+      "1 0 -2 0 0\n2 1 3 0 0.5\n3 0 4 1 0.25\n4 1 -5 1 1e-300\n3 0 1 2\n0\n4 3 2 1 0\n5 0 1 -1 2 3\n1 7\n0\n";
+  const Mesh m = read_mesh_from_memory(ascii, "mixed.ply");
+  const std::string little = write_ply_to_string(m, PlyEncoding::binary_little_endian);
+  const std::string big = write_ply_to_string(m, PlyEncoding::binary_big_endian);
+  const Mesh from_little = read_mesh_from_memory(little, "little.ply"), from_big = read_mesh_from_memory(big, "big.ply");
+  expect_same_data(m, from_little);
+  expect_same_data(from_big, from_little);
+  EXPECT_EQ(write_ply_to_string(from_little, PlyEncoding::ascii), ascii);
+  // An index out of range in a fast-path face list: the same error, at the
+  // same byte, as the general loop gives for the same data in big-endian.
+  const auto third_index_of_face_0 = [](const std::string& file) {
+    return file.find("end_header\n") + 11 + 4 * (1 + 4 + 2 + 4 + 8) + 1 + 8;
+  };
+  std::string bad = little, bad_big = big;
+  const std::size_t at = third_index_of_face_0(little), at_big = third_index_of_face_0(big);
+  bad[at] = '\x09';
+  bad_big[at_big + 3] = '\x09';
+  const MeshError e = expect_bad(bad, "bad.ply", "row 0 property 'vertex_indices': vertex index 9 out of range");
+  const MeshError f = expect_bad(bad_big, "bad.ply", "row 0 property 'vertex_indices': vertex index 9 out of range");
+  EXPECT_EQ(e.byte_offset(), at);
+  EXPECT_EQ(f.byte_offset(), at_big);
+  // The first index past the end, and a negative one outside tristrips.
+  bad[at] = '\x04';
+  EXPECT_EQ(expect_bad(bad, "bad.ply", "vertex index 4 out of range (4 vertices)").byte_offset(), at);
+  bad[at] = '\xff', bad[at + 1] = '\xff', bad[at + 2] = '\xff', bad[at + 3] = '\xff';
+  expect_bad(bad, "bad.ply", "out of range");
+}
+
 TEST(MeshPly, CrlfHeaderAndTrailingSpacesAreKept) {
   const std::string s =
       "ply\r\nformat ascii 1.0\r\ncomment  two  spaces \r\nelement vertex 2\r\nproperty float x\r\n"
