@@ -147,6 +147,7 @@ struct EncodeArgs {
   bool normals_only = false, zstd = false, quiet = false, json = false, force = false, angle = false;
   int zstd_level = 19;
   int format_version = kNpkVersion;
+  std::uint32_t chunk_normals = NpkWriteOptions{}.chunk_normals;
 };
 
 // Raw normals into an .npk, a chunk at a time.
@@ -190,6 +191,7 @@ void encode_npk(const EncodeArgs& a) {
   opt.zstd = a.zstd;
   opt.zstd_level = a.zstd_level;
   opt.version = static_cast<std::uint8_t>(a.format_version);
+  opt.chunk_normals = a.chunk_normals;
   progress.stage("encoding");
   opt.progress = [&](double f) { progress.update(f); };
   OutputFile output(a.out, a.in, a.force);
@@ -370,15 +372,21 @@ void setup_encode(CLI::App* cmd) {
       ->check(CLI::Range(1, 2))
       ->capture_default_str()
       ->group("Contents");
+  cmd->add_option("--chunk-normals", a.chunk_normals,
+                  "Format version 2: normals per chunk, 1..16777216 (a reader holds one chunk at a time, about 32 "
+                  "bytes a normal, and can decode chunk by chunk)")
+      ->check(CLI::Range(1u, 1u << 24))
+      ->capture_default_str()
+      ->group("Contents");
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
   cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
     if (extension_of(a.out) == ".u32") {
-      if (a.normals_only || a.zstd || a.angle || cmd->count("--format-version"))  // a.zstd: --zstd-level sets it too
-        throw usage_error(
-            "--normals-only, --angle-weighted, --zstd and --format-version are for .npk output, not raw .u32 codes");
+      if (a.normals_only || a.zstd || a.angle || cmd->count("--format-version") || cmd->count("--chunk-normals"))
+        throw usage_error("--normals-only, --angle-weighted, --zstd, --format-version and --chunk-normals are for .npk "
+                          "output, not raw .u32 codes");
       // Raw codes come from raw normals only: a mesh read as floats would
       // encode its bytes.
       if (extension_of(a.in) != ".f32")
@@ -392,6 +400,8 @@ void setup_encode(CLI::App* cmd) {
       return;
     }
     if (extension_of(a.out) != ".npk") throw usage_error(a.out + ": the output must be .npk (or .u32 raw codes)");
+    if (a.format_version == 1 && cmd->count("--chunk-normals"))
+      throw usage_error("--chunk-normals is for format version 2 (version 1 has no chunks)");
     try {
       encode_npk(a);
     } catch (const std::bad_alloc&) {

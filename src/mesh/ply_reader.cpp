@@ -316,7 +316,8 @@ bool Reader::read_small_lists(MeshElement& e, const std::vector<Check>& element_
     }
     const std::size_t old = p.data.size();
     p.data.resize(old + items * 4);
-    std::memcpy(p.data.data() + old, src + at, items * 4);
+    if (items == 3) std::memcpy(p.data.data() + old, src + at, 12);  // triangles: one fixed-size move
+    else std::memcpy(p.data.data() + old, src + at, items * 4);
     if (c == Check::face_index)
       for (std::size_t k = 0; k < items; ++k) {
         std::int64_t v;

@@ -203,6 +203,29 @@ void append_scalar_rows(Pieces& pieces, const ElementView& v) {
   }
 }
 
+// An element of one list of 4-byte items counted by a byte (faces), in the
+// host's byte order: each row's count (stored as the general loop stores
+// it) and items copied straight into the piece. False for any other element.
+bool append_small_lists(Pieces& pieces, const ElementView& v) {
+  if (v.properties.size() != 1) return false;
+  const MeshProperty& p = *v.properties[0];
+  if (!p.is_list || size_of(p.count_type) != 1 || size_of(p.type) != 4) return false;
+  const std::byte* items = p.data.data();
+  for (std::size_t r = 0; r < v.element->count; ++r) {
+    const std::uint64_t n = p.offsets[r + 1] - p.offsets[r];
+    std::string& out = pieces.text;
+    const std::size_t at = out.size();
+    out.resize(at + 1 + 4 * n);
+    std::byte cb[8];
+    mesh_detail::store_scalar(p.count_type, cb, static_cast<double>(n));
+    out[at] = static_cast<char>(cb[0]);
+    if (n == 3) std::memcpy(out.data() + at + 1, items + 4 * p.offsets[r], 12);
+    else std::memcpy(out.data() + at + 1, items + 4 * p.offsets[r], 4 * n);
+    pieces.maybe_flush();
+  }
+  return true;
+}
+
 void append_data(Pieces& pieces, const Mesh& m, const std::vector<ElementView>& views, PlyEncoding enc) {
   const bool ascii = enc == PlyEncoding::ascii;
   const bool swap = (enc == PlyEncoding::binary_big_endian) != (std::endian::native == std::endian::big);
@@ -215,6 +238,7 @@ void append_data(Pieces& pieces, const Mesh& m, const std::vector<ElementView>& 
       append_scalar_rows(pieces, v);
       continue;
     }
+    if (!ascii && !swap && append_small_lists(pieces, v)) continue;
     for (std::size_t r = 0; r < e.count; ++r) {
       bool first = true;
       for (const MeshProperty* pp : v.properties) {

@@ -491,17 +491,23 @@ namespace {
 std::string golden(const std::string& name) { return normpack_test::source_dir() + "/tests/data/golden/" + name; }
 }  // namespace
 
-TEST(ContainerGolden, Version1FilesDecodeToTheirExpectedOutput) {
+TEST(ContainerGolden, FilesOfEveryVersionDecodeToTheirExpectedOutput) {
   struct Case {
     const char* npk;
     const char* expected;  // .f32 or .ply (ascii as decode writes it)
+    int version;
   };
-  for (const Case& c : {Case{"raw_sub16.npk", "raw_sub16.expected.f32"},
-                        Case{"mesh_bary24.npk", "mesh_bary24.expected.ply"},
-                        Case{"off_sub16_zstd.npk", "off_sub16_zstd.expected.ply"}}) {
+  // Both versions' files of the same input decode to the same output.
+  for (const Case& c : {Case{"raw_sub16.npk", "raw_sub16.expected.f32", 1},
+                        Case{"mesh_bary24.npk", "mesh_bary24.expected.ply", 1},
+                        Case{"off_sub16_zstd.npk", "off_sub16_zstd.expected.ply", 1},
+                        Case{"raw_sub16.v2.npk", "raw_sub16.expected.f32", 2},
+                        Case{"raw_sub16_chunks4.v2.npk", "raw_sub16.expected.f32", 2},
+                        Case{"mesh_bary24.v2.npk", "mesh_bary24.expected.ply", 2},
+                        Case{"off_sub16_zstd.v2.npk", "off_sub16_zstd.expected.ply", 2}}) {
     SCOPED_TRACE(c.npk);
     const NpkContent content = read_npk(load(golden(c.npk)));
-    EXPECT_EQ(content.info.version, 1);
+    EXPECT_EQ(content.info.version, c.version);
     const auto expected = load(golden(c.expected));
     if (std::string(c.expected).ends_with(".f32")) {
       ASSERT_EQ(expected.size(), content.normals.size() * 12);
@@ -514,16 +520,17 @@ TEST(ContainerGolden, Version1FilesDecodeToTheirExpectedOutput) {
 }
 
 TEST(ContainerGolden, EncodingTheGoldenInputsGivesTheSameBytes) {
-  // The format is frozen: today's writer must produce version 1's bytes.
-  {
-    const auto f32 = load(golden("raw.f32"));
-    std::vector<Float3> n(f32.size() / 12);
-    std::memcpy(n.data(), f32.data(), f32.size());
-    EXPECT_EQ(write_npk(*sub16(), n, version1()), load(golden("raw_sub16.npk")));
-  }
-  {
-    const Mesh m = read_mesh(golden("mesh.ply"));
-    EXPECT_EQ(write_npk(*make_codec({"barycentric", "covering-34", 24}), m, {}, true, version1()),
-              load(golden("mesh_bary24.npk")));
-  }
+  // The formats are frozen: today's writer must produce each version's bytes.
+  const auto f32 = load(golden("raw.f32"));
+  std::vector<Float3> n(f32.size() / 12);
+  std::memcpy(n.data(), f32.data(), f32.size());
+  const Mesh m = read_mesh(golden("mesh.ply"));
+  const auto bary24 = make_codec({"barycentric", "covering-34", 24});
+  EXPECT_EQ(write_npk(*sub16(), n, version1()), load(golden("raw_sub16.npk")));
+  EXPECT_EQ(write_npk(*bary24, m, {}, true, version1()), load(golden("mesh_bary24.npk")));
+  EXPECT_EQ(write_npk(*sub16(), n), load(golden("raw_sub16.v2.npk")));
+  NpkWriteOptions chunks4;
+  chunks4.chunk_normals = 4;
+  EXPECT_EQ(write_npk(*sub16(), n, chunks4), load(golden("raw_sub16_chunks4.v2.npk")));
+  EXPECT_EQ(write_npk(*bary24, m, {}, true), load(golden("mesh_bary24.v2.npk")));
 }

@@ -27,8 +27,7 @@
 #include "codecs/factories.hpp"
 #include "codecs/common/nearest_grid.hpp"
 #include "kernels/lookup_decode.hpp"
-#include "normpack/research/hull.hpp"
-#include "normpack/research/hull_certificate.hpp"
+#include "normpack/research/frontier.hpp"
 
 namespace normpack {
 namespace {
@@ -46,17 +45,14 @@ class TableCodec final : public CodecCore {
     table_.resize(words.size());
     for (std::size_t c = 0; c < table_.size(); ++c) table_[c] = table_direction(words[c]);
     floats_ = simd::lookup_table(table_);
-    // Theorem 1 over the hull's triangles, each code a vertex of one.
-    const auto loops = convex_hull(table_, HullFacets::triangulated);
-    std::vector<bool> on_hull(table_.size());
-    for (const auto& l : loops)
-      for (std::uint32_t i : l) on_hull[i] = true;
-    for (std::size_t i = 0; i < table_.size(); ++i)
-      if (!on_hull[i])
-        throw std::logic_error(name() + ": code " + std::to_string(i) + " is not a vertex of the table's hull");
-    const HullFacetBound hull = hull_facet_bound(table_, loops);
-    if (!hull.origin_inside) throw std::logic_error(name() + ": the origin is not inside the table's hull");
-    error_bound_ = hull.error_bound;
+    // Theorem 1 over the table's hull, compiled into the frontier table: the
+    // table is fixed, and hulling its 65536 points took half a second of
+    // every run. tests/codecs/test_table_codec.cpp certifies the same points
+    // with Qhull (every code a hull vertex, the origin inside) and checks the
+    // compiled value against that certificate.
+    const FrontierEntry* row = find_frontier_row(frontier_table(), {"table", this->base(), this->bits()});
+    if (!row) throw std::logic_error(name() + ": no compiled bound in the frontier table");
+    error_bound_ = row->error_bound;
   }
 
   double error_bound() const override { return error_bound_; }
