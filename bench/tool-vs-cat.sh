@@ -16,16 +16,26 @@ raw="$dir/big.f32"
 "$np" decode "$("$np" encode "$mesh" -o "$dir/raw-src.npk" --bits 16 -q --force && echo "$dir/raw-src.npk")" \
   -o "$raw" -q --force
 
-best() {  # best wall time of the command over the rounds, in seconds
-  local b=""
+# Best wall time and best CPU time (user + system) of the command over the
+# rounds, in seconds: "WALL CPU". On a shared machine the CPU time is the
+# steadier of the two.
+best() {
+  local bw=1e9 bc=1e9 w u s out
   for _ in $(seq "$rounds"); do
-    local t0 t1
-    t0=$(date +%s.%N)
-    taskset -c 0 bash -c "$1" >/dev/null
-    t1=$(date +%s.%N)
-    b=$(echo "$t0 $t1 ${b:-1e9}" | awk '{d = $2 - $1; print (d < $3 ? d : $3)}')
+    out=$( { TIMEFORMAT='%R %U %S'; time taskset -c 0 bash -c "$1" >/dev/null 2>&1; } 2>&1 | tail -1)
+    read -r w u s <<<"$out"
+    bw=$(echo "$w $bw" | awk '{print ($1 < $2 ? $1 : $2)}')
+    bc=$(echo "$u $s $bc" | awk '{c = $1 + $2; print (c < $3 ? c : $3)}')
   done
-  echo "$b"
+  echo "$bw $bc"
+}
+
+row() {  # LABEL "WALL CPU" of it, "WALL CPU" of its cat
+  local w u cw cu
+  read -r w u <<<"$2"
+  read -r cw cu <<<"$3"
+  printf '%-44s %8.3f %8.2f %8.3f %8.2f\n' "$1" "$w" "$(echo "$w $cw" | awk '{print $1 / $2}')" "$u" \
+    "$(echo "$u $cu" | awk '{print ($2 > 0 ? $1 / $2 : 0)}')"
 }
 
 cat "$mesh" "$raw" >/dev/null  # into the page cache
@@ -37,13 +47,13 @@ d=$(best "'$np' decode '$dir/big.npk' -o '$dir/back.ply' -q --force")
 rc=$(best "cat '$raw' > '$dir/cat.out'")
 re=$(best "'$np' encode '$raw' -o '$dir/raw.npk' --bits 16 -q --force")
 rd=$(best "'$np' decode '$dir/raw.npk' -o '$dir/raw-back.f32' -q --force")
-printf 'machine: %s, %s cores; one core used (taskset -c 0); best of %s\n' \
-  "$(lscpu | sed -n 's/^Model name: *//p' | head -1)" "$(nproc)" "$rounds"
-printf '%-44s %8s %8s\n' "" "seconds" "x cat"
-printf '%-44s %8.3f %8s\n' "cat mesh (${size} bytes) > file" "$c" "1.00"
-printf '%-44s %8.3f %8.2f\n' "cat mesh > file && sync file" "$cs" "$(echo "$cs $c" | awk '{print $1 / $2}')"
-printf '%-44s %8.3f %8.2f\n' "normpack encode mesh -> .npk (16 bits)" "$e" "$(echo "$e $c" | awk '{print $1 / $2}')"
-printf '%-44s %8.3f %8.2f\n' "normpack decode .npk -> mesh .ply" "$d" "$(echo "$d $c" | awk '{print $1 / $2}')"
-printf '%-44s %8.3f %8s\n' "cat raw normals ($(stat -c %s "$raw") bytes) > file" "$rc" "1.00"
-printf '%-44s %8.3f %8.2f\n' "normpack encode .f32 -> .npk" "$re" "$(echo "$re $rc" | awk '{print $1 / $2}')"
-printf '%-44s %8.3f %8.2f\n' "normpack decode .npk -> .f32" "$rd" "$(echo "$rd $rc" | awk '{print $1 / $2}')"
+printf 'machine: %s, %s cores; one core used (taskset -c 0); best of %s; load average %s\n' \
+  "$(lscpu | sed -n 's/^Model name: *//p' | head -1)" "$(nproc)" "$rounds" "$(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%-44s %8s %8s %8s %8s\n' "" "wall s" "x cat" "cpu s" "x cat"
+row "cat mesh (${size} bytes) > file" "$c" "$c"
+row "cat mesh > file && sync file" "$cs" "$c"
+row "normpack encode mesh -> .npk (16 bits)" "$e" "$c"
+row "normpack decode .npk -> mesh .ply" "$d" "$c"
+row "cat raw normals ($(stat -c %s "$raw") bytes) > file" "$rc" "$rc"
+row "normpack encode .f32 -> .npk (16 bits)" "$re" "$rc"
+row "normpack decode .npk -> .f32" "$rd" "$rc"
