@@ -13,6 +13,10 @@ option(NORMPACK_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(NORMPACK_BUILD_BENCH "Build the Google Benchmark suite" ON)
 option(NORMPACK_BUILD_CLI "Build the normpack command-line tool" ON)
 set(NORMPACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,undefined")
+# The Python package (python/) is built wherever pybind11 and NumPy are found;
+# OFF leaves it out (the sanitizer stage: an instrumented module does not load
+# into an uninstrumented interpreter).
+option(NORMPACK_BUILD_PYTHON "Build the Python package where pybind11 and NumPy are found" ON)
 option(NORMPACK_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; instruments everything)" OFF)
 
 # The tests drive the command-line tool too (NORMPACK_CLI in tests/).
@@ -63,6 +67,9 @@ if(NORMPACK_BUILD_BENCH)
 endif()
 if(NORMPACK_BUILD_TESTS OR NORMPACK_BUILD_FUZZERS)
   add_subdirectory(fuzz)
+endif()
+if(NORMPACK_BUILD_PYTHON)
+  add_subdirectory(python ${PROJECT_BINARY_DIR}/python-build)  # build/python: the package alone
 endif()
 
 # ---- install and package config ---------------------------------------------

@@ -1,0 +1,49 @@
+# The Python package normpack: the C++ extension normpack._normpack (pybind11)
+# and the pure-Python modules beside it, assembled in <build>/python/normpack so
+# that PYTHONPATH=<build>/python imports it from the build tree. Built wherever
+# pybind11 and NumPy are found, with a message saying what is missing elsewhere.
+
+# Debian's interpreter first: python3-numpy, python3-pybind11 and the rest are
+# installed for /usr/bin/python3, while a python3 earlier on PATH (pyenv, a
+# venv) may lack them. -DPython3_EXECUTABLE=... picks another.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy)
+if(Python3_FOUND)
+  find_package(pybind11 CONFIG QUIET)
+endif()
+if(NOT Python3_FOUND OR NOT pybind11_FOUND)
+  message(STATUS "normpack Python package not built: needs Python 3 with its headers, NumPy and pybind11 "
+                 "(Debian: python3-dev python3-numpy pybind11-dev; Python3_FOUND=${Python3_FOUND}, "
+                 "pybind11_FOUND=${pybind11_FOUND})")
+  return()
+endif()
+message(STATUS "normpack Python package: for ${Python3_EXECUTABLE} (${Python3_VERSION}), in ${PROJECT_BINARY_DIR}/python")
+
+set(package_dir ${PROJECT_BINARY_DIR}/python/normpack)
+# NO_EXTRAS: no link-time optimisation of the whole static library into the
+# module (minutes of build for nothing: the hot loops are the library's).
+pybind11_add_module(normpack_python_ext MODULE NO_EXTRAS src/module.cpp)
+target_link_libraries(normpack_python_ext PRIVATE normpack::normpack_static TBB::tbb)
+target_compile_options(normpack_python_ext PRIVATE -Wall -Wextra)
+set_target_properties(normpack_python_ext PROPERTIES OUTPUT_NAME _normpack LIBRARY_OUTPUT_DIRECTORY ${package_dir})
+
+file(GLOB python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/normpack/*.py)
+set(copied "")
+foreach(src IN LISTS python_sources)
+  get_filename_component(name ${src} NAME)
+  add_custom_command(OUTPUT ${package_dir}/${name}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${src} ${package_dir}/${name}
+    DEPENDS ${src})
+  list(APPEND copied ${package_dir}/${name})
+endforeach()
+# Package metadata, so that the numcodecs.codecs entry point finds the codec
+# (numcodecs looks entry points up on sys.path) from the build tree too.
+set(dist_info ${PROJECT_BINARY_DIR}/python/normpack-${PROJECT_VERSION}.dist-info)
+file(WRITE ${dist_info}/METADATA "Metadata-Version: 2.1\nName: normpack\nVersion: ${PROJECT_VERSION}\n"
+  "Summary: ${PROJECT_DESCRIPTION}\nLicense: MIT\n")
+file(WRITE ${dist_info}/entry_points.txt "[numcodecs.codecs]\nnormpack = normpack.numcodecs:NormPack\n")
+# The interpreter the module was built for: scripts/test.sh runs pytest with it.
+file(WRITE ${PROJECT_BINARY_DIR}/python/PYTHON "${Python3_EXECUTABLE}\n")
+add_custom_target(normpack_python ALL DEPENDS ${copied} normpack_python_ext)
