@@ -19,6 +19,10 @@ packages=(
   libzstd-dev           # optional entropy stage of the file format
   libtinyobjloader-dev  # OBJ reader
   libpng-dev            # frontier plot
+  python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python package (python/): headers, bindings, arrays
+  python3-numcodecs python3-zarr python3-entrypoints       # its zarr filter, and the numcodecs.codecs entry point lookup
+  python3-dask python3-distributed                         # python/tests: chunked encode on a dask LocalCluster
+  python3-pytest                                           # the Python test suite (scripts/test.sh)
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
 )
 
