@@ -154,11 +154,14 @@ class Codec:
         """Whether ``code`` (an int below 2**32) is one this codec can decode."""
         return self._c.is_valid(int(code))
 
-    def encode(self, vectors, *, report=False):
+    def encode(self, vectors, out=None, *, report=False):
         """Codes of ``vectors``: an array of shape ``(..., 3)``, float32 or float64,
         C-ordered or strided in any way (a field of an interleaved vertex buffer is
         read in place). Returns an array of the leading shape ``(...)`` of
-        ``code_dtype``. Each vector is normalised in double precision first; the
+        ``code_dtype``, or writes into ``out`` (a writeable C-contiguous array of
+        that shape, uint32 or, up to 16 bits, uint16: no copy is made; uint32 at
+        16 bits and below skips the narrowing) and returns it. Each vector is
+        normalised in double precision first; the
         code's direction is within ``error_bound`` of it. float64 input is
         encoded in double precision (never rounded to float first).
 
@@ -168,7 +171,9 @@ class Codec:
         returned. Raises ``ValueError`` for another shape or dtype.
         O(n); the GIL is released throughout."""
         a = vectors if isinstance(vectors, _np.ndarray) else _np.asarray(vectors)
-        codes, count, first = self._c.encode(a)
+        if out is not None and not isinstance(out, _np.ndarray):
+            raise ValueError("encode: out must be a NumPy array of shape %r, got %s" % (a.shape[:-1], type(out).__name__))
+        codes, count, first = self._c.encode(a, out)
         rep = Report(count, first, codes.shape)
         if report:
             return codes, rep

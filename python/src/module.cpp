@@ -48,6 +48,13 @@ struct Counted {
   }
 };
 
+// A chunk's staging buffer, left uninitialised (every item is written before
+// it is read).
+template <class T>
+std::unique_ptr<T[]> staging(std::size_t n) {
+  return std::unique_ptr<T[]>(new T[n]);
+}
+
 py::object index_or_none(std::size_t i) {
   return i == kNoIndex ? py::object(py::none()) : py::object(py::int_(i));
 }
@@ -232,15 +239,34 @@ class PyCodec {
   explicit PyCodec(const CodecSpec& spec) : codec_(make_codec(spec)) {}
   const Codec& codec() const { return *codec_; }
 
-  // vectors (..., 3) float32/float64 -> (codes, invalid_count, first_invalid)
-  py::tuple encode(const py::array& in) const {
+  // vectors (..., 3) float32/float64 [, out: C-contiguous uint16/uint32 of
+  // the leading shape] -> (codes, invalid_count, first_invalid)
+  py::tuple encode(const py::array& in, const py::object& out_arg) const {
     if (in.ndim() < 1 || in.shape(in.ndim() - 1) != 3 || !(is_float(in, 4) || is_float(in, 8)))
       throw py::value_error("encode: expected an array of shape (..., 3) of float32 or float64, got shape " +
                             shape_text(in) + " of " + dtype_text(in));
     const std::size_t lead = static_cast<std::size_t>(in.ndim() - 1);
     std::vector<py::ssize_t> shape(in.shape(), in.shape() + lead);
-    const bool narrow = codec_->bits() <= 16;
-    py::array out = narrow ? py::array(py::array_t<std::uint16_t>(shape)) : py::array(py::array_t<std::uint32_t>(shape));
+    bool narrow = codec_->bits() <= 16;
+    py::array out;
+    if (out_arg.is_none()) {
+      out = narrow ? py::array(py::array_t<std::uint16_t>(shape)) : py::array(py::array_t<std::uint32_t>(shape));
+    } else {
+      out = out_arg.cast<py::array>();
+      const bool u16 = out.dtype().kind() == 'u' && out.itemsize() == 2, u32 = out.dtype().kind() == 'u' && out.itemsize() == 4;
+      const bool fits = (u32 || (u16 && narrow)) && out.ndim() == static_cast<py::ssize_t>(lead) &&
+                        std::equal(shape.begin(), shape.end(), out.shape()) &&
+                        (out.flags() & py::array::c_style) && out.writeable() &&
+                        reinterpret_cast<std::uintptr_t>(out.data()) % out.itemsize() == 0;
+      if (!fits) {
+        std::string want = "(";
+        for (std::size_t d = 0; d < lead; ++d) want += std::to_string(shape[d]) + (lead == 1 ? "," : d + 1 < lead ? ", " : "");
+        throw py::value_error("encode: out must be a writeable C-contiguous array of shape " + want + ") of " +
+                              (narrow ? "uint16 or uint32" : "uint32") + ", got shape " + shape_text(out) + " of " +
+                              dtype_text(out) + (out.writeable() ? "" : " (read-only)"));
+      }
+      narrow = u16;
+    }
     const std::size_t n = static_cast<std::size_t>(out.size());
     const ItemWalker walker(in, lead);
     const auto stride = library_stride(in, walker, n);
@@ -259,31 +285,34 @@ class PyCodec {
         total.add(r.invalid_count, r.first_invalid);
       } else if (is_float(in, 4)) {
         total = run_chunks(n, [&](std::size_t b, std::size_t e, Counted& part) {
-          std::vector<std::uint32_t> staged(e - b);
+          const std::size_t m = e - b;
+          const auto staged = staging<std::uint32_t>(m);
+          const std::span<std::uint32_t> dst(staged.get(), m);
           EncodeReport r;
-          if (stride) {
+          if (stride && *stride == 12) {
+            r = codec_->encode(std::span<const Float3>(reinterpret_cast<const Float3*>(base) + b, m), dst);
+          } else if (stride) {
             r = codec_->encode(StridedFloat3{base + static_cast<py::ssize_t>(b) * *stride,
-                                             static_cast<std::size_t>(std::max<py::ssize_t>(*stride, 12)), e - b},
-                               std::span<std::uint32_t>(staged));
+                                             static_cast<std::size_t>(*stride), m}, dst);
           } else {
-            std::vector<Float3> v(e - b);
+            const auto v = staging<Float3>(m);
             walker.walk(b, e, [&](std::size_t i, py::ssize_t off) { v[i - b] = load_float3(base + off, cs); });
-            r = codec_->encode(std::span<const Float3>(v), std::span<std::uint32_t>(staged));
+            r = codec_->encode(std::span<const Float3>(v.get(), m), dst);
           }
-          store_codes(codes, narrow, b, staged);
+          store_codes(codes, narrow, b, dst);
           part.add(r.invalid_count, r.invalid_count ? b + r.first_invalid : kNoIndex);
         });
       } else {
         // float64: each vector's own code, normalised in double (the
         // one-vector call), never rounded to float first.
         total = run_chunks(n, [&](std::size_t b, std::size_t e, Counted& part) {
-          std::vector<std::uint32_t> staged(e - b);
+          const auto staged = staging<std::uint32_t>(e - b);
           walker.walk(b, e, [&](std::size_t i, py::ssize_t off) {
             const auto c = codec_->encode(load_vec3(base + off, cs));
             staged[i - b] = c.value_or(0);
             if (!c) part.add(1, i);
           });
-          store_codes(codes, narrow, b, staged);
+          store_codes(codes, narrow, b, std::span<const std::uint32_t>(staged.get(), e - b));
         });
       }
     }
@@ -311,6 +340,10 @@ class PyCodec {
                               reinterpret_cast<std::uintptr_t>(codes.data()) % 4 == 0;
     const auto ostride = library_stride(out, ow, n);
     const CodeReader reader{codes.dtype().kind(), static_cast<std::size_t>(codes.itemsize())};
+    // Contiguous, aligned uint16 or uint32 codes: widened in a plain loop.
+    const bool codes_plain = reader.kind == 'u' && (reader.size == 2 || reader.size == 4) && cstride &&
+                             (n <= 1 || *cstride == static_cast<py::ssize_t>(reader.size)) &&
+                             reinterpret_cast<std::uintptr_t>(codes.data()) % reader.size == 0;
     const auto* cbase = static_cast<const std::byte*>(codes.data());
     auto* obase = static_cast<std::byte*>(out.mutable_data());
     const py::ssize_t ocs = out.strides(out.ndim() - 1);
@@ -326,23 +359,33 @@ class PyCodec {
       } else {
         const bool f32 = is_float(out, 4);
         total = run_chunks(n, [&](std::size_t b, std::size_t e, Counted& part) {
-          std::vector<std::uint32_t> staged(e - b);
+          const std::size_t m = e - b;
+          const auto staged_buf = staging<std::uint32_t>(m);
+          const std::span<std::uint32_t> staged(staged_buf.get(), m);
           std::vector<std::size_t> unreadable;  // integers that are no uint32
-          cw.walk(b, e, [&](std::size_t i, py::ssize_t off) {
-            if (!reader.read(cbase + off, staged[i - b])) unreadable.push_back(i - b);
-          });
-          for (std::size_t k : unreadable) staged[k] = 0;
+          if (codes_plain && reader.size == 2) {
+            const auto* src = reinterpret_cast<const std::uint16_t*>(cbase) + b;
+            for (std::size_t k = 0; k < m; ++k) staged[k] = src[k];
+          } else if (codes_plain && reader.size == 4) {
+            std::memcpy(staged.data(), reinterpret_cast<const std::uint32_t*>(cbase) + b, m * 4);
+          } else {
+            cw.walk(b, e, [&](std::size_t i, py::ssize_t off) {
+              if (!reader.read(cbase + off, staged[i - b])) unreadable.push_back(i - b);
+            });
+            for (std::size_t k : unreadable) staged[k] = 0;
+          }
           if (f32) {
             std::vector<Float3> v;
             DecodeReport r;
             if (ostride) {
-              r = codec_->decode(std::span<const std::uint32_t>(staged),
-                                 MutableStridedFloat3{obase + static_cast<py::ssize_t>(b) * *ostride,
-                                                      static_cast<std::size_t>(std::max<py::ssize_t>(*ostride, 12)),
-                                                      e - b});
+              if (*ostride == 12)
+                r = codec_->decode(staged, std::span<Float3>(reinterpret_cast<Float3*>(obase) + b, m));
+              else
+                r = codec_->decode(staged, MutableStridedFloat3{obase + static_cast<py::ssize_t>(b) * *ostride,
+                                                                static_cast<std::size_t>(*ostride), m});
             } else {
-              v.resize(e - b);
-              r = codec_->decode(std::span<const std::uint32_t>(staged), std::span<Float3>(v));
+              v.resize(m);
+              r = codec_->decode(staged, std::span<Float3>(v));
             }
             // Integers outside uint32 are invalid too; merged in index order.
             std::size_t first = r.invalid_count ? r.first_invalid : kNoIndex;
@@ -386,12 +429,12 @@ class PyCodec {
   }
 
  private:
-  static void store_codes(std::byte* codes, bool narrow, std::size_t b, const std::vector<std::uint32_t>& staged) {
+  static void store_codes(std::byte* codes, bool narrow, std::size_t b, std::span<const std::uint32_t> staged) {
     if (narrow) {
       auto* d = reinterpret_cast<std::uint16_t*>(codes) + b;
       for (std::size_t i = 0; i < staged.size(); ++i) d[i] = static_cast<std::uint16_t>(staged[i]);
     } else {
-      std::memcpy(reinterpret_cast<std::uint32_t*>(codes) + b, staged.data(), staged.size() * 4);
+      std::memcpy(reinterpret_cast<std::uint32_t*>(codes) + b, staged.data(), staged.size_bytes());
     }
   }
 
@@ -529,7 +572,7 @@ PYBIND11_MODULE(_normpack, m) {
       .def_property_readonly("encodes_nearest", [](const PyCodec& c) { return c.codec().encodes_nearest(); })
       .def_property_readonly("bound_covers_encoder", [](const PyCodec& c) { return c.codec().bound_covers_encoder(); })
       .def("is_valid", [](const PyCodec& c, std::uint32_t code) { return c.codec().is_valid(code); })
-      .def("encode", &PyCodec::encode)
+      .def("encode", &PyCodec::encode, py::arg("vectors"), py::arg("out") = py::none())
       .def("decode", &PyCodec::decode);
 
   m.def("set_batch_threads", &set_batch_threads, py::arg("threads"));

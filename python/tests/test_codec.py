@@ -152,6 +152,22 @@ def test_strided_and_float64_inputs_give_the_contiguous_codes(name):
     assert c.encode(np.zeros((0, 3), np.float32)).shape == (0,)
 
 
+def test_encode_out_is_written_in_place():
+    c = normpack.Codec("dense-barycentric:covering-34:16")
+    v = random_unit(100000, seed=8)
+    ref = c.encode(v)
+    out16 = np.empty(len(v), np.uint16)
+    assert c.encode(v, out=out16) is out16 and np.array_equal(out16, ref)
+    out32 = np.empty(len(v), np.uint32)
+    assert c.encode(v[::-1], out=out32) is out32 and np.array_equal(out32, ref[::-1])
+    with pytest.raises(ValueError, match=r"shape \(100000,\) of uint16 or uint32, got shape \(5,\)"):
+        c.encode(v, out=np.empty(5, np.uint16))
+    with pytest.raises(ValueError, match=r"of uint32, got shape \(100000,\) of uint16"):
+        normpack.Codec("barycentric:covering-34:24").encode(v, out=out16)
+    with pytest.raises(ValueError, match="C-contiguous"):
+        c.encode(v[:50000], out=out32[::2])
+
+
 def test_decode_out_is_honoured_without_a_copy():
     c = normpack.Codec("barycentric:covering-34:24")
     v = random_unit(70000, seed=7)

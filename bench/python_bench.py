@@ -1,0 +1,115 @@
+#!/usr/bin/env python3
+"""Encode and decode through the Python package beside `normpack bench`'s C++
+figures, in one run, on the same number of random unit normals, with the same
+thread count and the best of the same repetitions (a benchmark: it measures,
+it asserts nothing).
+
+    PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py \\
+        --normpack build/cli/normpack --counts 1000000 10000000 --bits 16 24
+
+For each budget the C++ bench runs first, then Python times the same codecs
+(the paper's two, normpack's best at these bits, octahedral) on its own random
+normals of the same distribution, float32 (N, 3) in, codes out, float32 (N, 3)
+out; `overhead` is Python's time over C++'s, minus one. Codes of 16 bits and
+fewer are uint16 in Python (the library writes uint32), so those rows include
+the narrowing and widening; a second row gives them with uint32 codes
+(encode's out=), the library's own call. Prints a Markdown table (docs/python.md keeps one).
+"""
+
+import argparse
+import json
+import platform
+import subprocess
+import time
+
+import numpy as np
+
+import normpack
+
+
+def cpu_name():
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def best_time(reps, f):
+    best = float("inf")
+    for _ in range(reps):
+        t0 = time.perf_counter()
+        f()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def random_unit(n, seed=42):
+    rng = np.random.default_rng(seed)
+    v = rng.standard_normal((n, 3))
+    v /= np.linalg.norm(v, axis=1, keepdims=True)
+    return v.astype(np.float32)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--normpack", default="build/cli/normpack", help="the normpack tool (for `normpack bench`)")
+    ap.add_argument("--counts", type=int, nargs="+", default=[1_000_000, 10_000_000])
+    ap.add_argument("--bits", type=int, nargs="+", default=[16, 24])
+    ap.add_argument("--threads", type=int, default=1, help="0: every core")
+    ap.add_argument("--reps", type=int, default=5)
+    args = ap.parse_args()
+
+    normpack.set_batch_threads(args.threads)
+    print("CPU: %s; %s threads; best of %d; Python %s, NumPy %s, normpack %s\n" % (
+        cpu_name(), args.threads or "all", args.reps, platform.python_version(), np.__version__,
+        normpack.__version__))
+    print("| normals | codec | C++ encode M/s | Python encode M/s | overhead | C++ decode M/s | "
+          "Python decode M/s | overhead |")
+    print("|---:|---|---:|---:|---:|---:|---:|---:|")
+    for count in args.counts:
+        v = random_unit(count)
+        for bits in args.bits:
+            out = subprocess.run([args.normpack, "bench", "--bits", str(bits), "--count", str(count), "--threads",
+                                  str(args.threads), "--reps", str(args.reps), "--json"],
+                                 check=True, capture_output=True, text=True).stdout
+            for row in json.loads(out):
+                name = row["codec"]
+                if name.startswith(("meshoptimizer", "draco")):
+                    continue
+                c = normpack.Codec(name)
+                # The C++ bench's sequence of calls, exactly: the library adapts
+                # to what it has seen (some codecs switch to a nearest-point
+                # grid after 2^22 batch-encoded normals), so the same history
+                # gives the same paths.
+                c.encode(v[:1024])
+                held = {}
+
+                def encode():
+                    held["codes"] = c.encode(v)
+
+                te = best_time(args.reps, encode)
+                back = np.empty_like(v)
+                td = best_time(args.reps, lambda: c.decode(held["codes"], out=back))
+                report(count, name, row, te, td)
+                if bits <= 16:
+                    # The same with uint32 codes (encode's out=): the library's
+                    # call with nothing staged, as above 16 bits.
+                    wide = np.empty(count, np.uint32)
+                    te = best_time(args.reps, lambda: c.encode(v, out=wide))
+                    td = best_time(args.reps, lambda: c.decode(wide, out=back))
+                    report(count, name + " (uint32 codes)", row, te, td)
+
+
+def report(count, name, row, te, td):
+    pe, pd = count / te / 1e6, count / td / 1e6
+    print("| %d | %s | %.1f | %.1f | %+.1f%% | %.1f | %.1f | %+.1f%% |" % (
+        count, name, row["encode_mps"], pe, 100 * (row["encode_mps"] / pe - 1),
+        row["decode_mps"], pd, 100 * (row["decode_mps"] / pd - 1)), flush=True)
+
+
+if __name__ == "__main__":
+    main()
