@@ -299,3 +299,17 @@ def test_codec_pickles_by_name():
     d = pickle.loads(pickle.dumps(c))
     assert d == c and d.error_bound == c.error_bound
     assert "barycentric:covering-34:24" in repr(c)
+
+
+@pytest.mark.parametrize("name", ["subdivision:covering-17:16", "octahedral:16"])
+def test_large_uint16_decode_equals_uint32_decode(name):
+    # 6 M codes: outputs past the library's streaming size, decoded in pieces.
+    c = normpack.Codec(name)
+    codes = (np.arange(6_000_000, dtype=np.uint32) * 40503 % 65536).astype(np.uint16)
+    out16, rep16 = c.decode(codes, report=True)
+    out32, rep32 = c.decode(codes.astype(np.uint32), report=True)
+    assert np.array_equal(out16, out32)
+    assert (rep16.invalid_count, rep16.first_invalid) == (rep32.invalid_count, rep32.first_invalid)
+    vb = np.zeros((len(codes), 4), np.float32)  # strided out, same pieces
+    c.decode(codes, out=vb[:, :3], report=True)
+    assert np.array_equal(vb[:, :3], out32) and not vb[:, 3].any()
