@@ -110,7 +110,7 @@ def _parse_name(name):
 
 class Codec:
     """A normpack codec: ``Codec(method, base, bits)`` or ``Codec("method:base:bits")``
-    (``"method:bits"`` for methods without a base polyhedron). :func:`methods`
+    (``Codec(method, bits)`` and ``"method:bits"`` for methods without a base polyhedron). :func:`methods`
     lists the methods; :func:`best` and :func:`for_max_error` choose one.
     Unknown names and bits out of range raise ``ValueError`` naming what is
     wrong. Table codecs build a table of ``2**bits`` directions on construction
@@ -133,7 +133,10 @@ class Codec:
                 raise TypeError("Codec(name) takes a str such as 'barycentric:covering-34:24'")
             method, base, bits = _parse_name(method)
         elif bits is None:
-            raise TypeError("Codec takes (name), (method, bits) for methods without a base, or (method, base, bits)")
+            if not isinstance(base, int):
+                raise TypeError("Codec takes (name), (method, bits) for methods without a base, or "
+                                "(method, base, bits); got (%r, %r)" % (method, base))
+            base, bits = "", base
         if not isinstance(bits, int) or isinstance(bits, bool) or bits < 0:
             raise ValueError("bits must be a non-negative int, got %r" % (bits,))
         self._c = _normpack._Codec(str(method), "" if base is None else str(base), bits)
@@ -318,8 +321,13 @@ class Mesh:
 
     def write(self, path):
         """Writes the mesh by extension (.ply in its own encoding, or .obj),
-        replacing ``path`` atomically (exclusive temporary file, fsync, rename)."""
-        self._m.write(_os.fspath(path))
+        replacing ``path`` atomically (exclusive temporary file, fsync, rename).
+        ``ValueError`` for another extension or a mesh that would not read back
+        as itself; OSError when the file cannot be written."""
+        try:
+            self._m.write(_os.fspath(path))
+        except RuntimeError as e:  # the library's "cannot write" errors
+            raise OSError(str(e)) from None
 
     def __repr__(self):
         return "normpack.Mesh(%r, %d vertices%s)" % (

@@ -583,7 +583,8 @@ PYBIND11_MODULE(_normpack, m) {
       .def(py::init([](std::string method, std::string base, unsigned bits) {
              return std::make_unique<PyCodec>(CodecSpec{std::move(method), std::move(base), bits});
            }),
-           py::arg("method"), py::arg("base"), py::arg("bits"))
+           // A table codec builds 2^bits directions here (seconds at 24 bits).
+           py::arg("method"), py::arg("base"), py::arg("bits"), py::call_guard<py::gil_scoped_release>())
       .def_property_readonly("method", [](const PyCodec& c) { return c.codec().method(); })
       .def_property_readonly("base", [](const PyCodec& c) { return c.codec().base(); })
       .def_property_readonly("name", [](const PyCodec& c) { return c.codec().name(); })

@@ -22,7 +22,7 @@ def test_codec_by_parts_and_by_name():
     assert a.code_dtype == np.uint32
     o = normpack.Codec("octahedral:16")
     assert (o.method, o.base, o.bits, o.code_dtype) == ("octahedral", "", 16, np.uint16)
-    assert normpack.Codec("octahedral", "", 16) == o
+    assert normpack.Codec("octahedral", "", 16) == o == normpack.Codec("octahedral", 16)
 
 
 @pytest.mark.parametrize("args, words", [
