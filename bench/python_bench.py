@@ -61,11 +61,14 @@ def main():
     ap.add_argument("--bits", type=int, nargs="+", default=[16, 24])
     ap.add_argument("--threads", type=int, default=1, help="0: every core")
     ap.add_argument("--reps", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=1,
+                    help="whole runs (C++ then Python) to repeat, keeping each figure's best: on a shared "
+                         "machine, a burst of another load then hits one round, not the table")
     args = ap.parse_args()
 
     normpack.set_batch_threads(args.threads)
-    print("CPU: %s; %s threads; best of %d; Python %s, NumPy %s, normpack %s\n" % (
-        cpu_name(), args.threads or "all", args.reps, platform.python_version(), np.__version__,
+    print("CPU: %s; %s threads; best of %d reps x %d rounds; Python %s, NumPy %s, normpack %s\n" % (
+        cpu_name(), args.threads or "all", args.reps, args.rounds, platform.python_version(), np.__version__,
         normpack.__version__))
     print("| normals | codec | C++ encode M/s | Python encode M/s | overhead | C++ decode M/s | "
           "Python decode M/s | overhead |")
@@ -73,42 +76,47 @@ def main():
     for count in args.counts:
         v = random_unit(count)
         for bits in args.bits:
-            out = subprocess.run([args.normpack, "bench", "--bits", str(bits), "--count", str(count), "--threads",
-                                  str(args.threads), "--reps", str(args.reps), "--json"],
-                                 check=True, capture_output=True, text=True).stdout
-            for row in json.loads(out):
-                name = row["codec"]
-                if name.startswith(("meshoptimizer", "draco")):
-                    continue
-                c = normpack.Codec(name)
-                # The C++ bench's sequence of calls, exactly: the library adapts
-                # to what it has seen (some codecs switch to a nearest-point
-                # grid after 2^22 batch-encoded normals), so the same history
-                # gives the same paths.
-                c.encode(v[:1024])
-                held = {}
-
-                def encode():
-                    held["codes"] = c.encode(v)
-
-                te = best_time(args.reps, encode)
-                back = np.empty_like(v)
-                td = best_time(args.reps, lambda: c.decode(held["codes"], out=back))
-                report(count, name, row, te, td)
-                if bits <= 16:
-                    # The same with uint32 codes (encode's out=): the library's
-                    # call with nothing staged, as above 16 bits.
-                    wide = np.empty(count, np.uint32)
-                    te = best_time(args.reps, lambda: c.encode(v, out=wide))
-                    td = best_time(args.reps, lambda: c.decode(wide, out=back))
-                    report(count, name + " (uint32 codes)", row, te, td)
+            best = {}  # row name -> [C++ encode, Python encode, C++ decode, Python decode], M/s, best of rounds
+            for _ in range(args.rounds):
+                for name, cells in measure(args, v, bits):
+                    old = best.setdefault(name, cells)
+                    best[name] = [max(a, b) for a, b in zip(old, cells)]
+            for name, (ce, pe, cd, pd) in best.items():
+                print("| %d | %s | %.1f | %.1f | %+.1f%% | %.1f | %.1f | %+.1f%% |" % (
+                    count, name, ce, pe, 100 * (ce / pe - 1), cd, pd, 100 * (cd / pd - 1)), flush=True)
 
 
-def report(count, name, row, te, td):
-    pe, pd = count / te / 1e6, count / td / 1e6
-    print("| %d | %s | %.1f | %.1f | %+.1f%% | %.1f | %.1f | %+.1f%% |" % (
-        count, name, row["encode_mps"], pe, 100 * (row["encode_mps"] / pe - 1),
-        row["decode_mps"], pd, 100 * (row["decode_mps"] / pd - 1)), flush=True)
+def measure(args, v, bits):
+    """One round: `normpack bench`, then the same codecs through Python."""
+    count = len(v)
+    out = subprocess.run([args.normpack, "bench", "--bits", str(bits), "--count", str(count), "--threads",
+                          str(args.threads), "--reps", str(args.reps), "--json"],
+                         check=True, capture_output=True, text=True).stdout
+    for row in json.loads(out):
+        name = row["codec"]
+        if name.startswith(("meshoptimizer", "draco")):
+            continue
+        c = normpack.Codec(name)
+        # The C++ bench's sequence of calls, exactly: the library adapts to
+        # what it has seen (some codecs switch to a nearest-point grid after
+        # 2^22 batch-encoded normals), so the same history gives the same paths.
+        c.encode(v[:1024])
+        held = {}
+
+        def encode():
+            held["codes"] = c.encode(v)
+
+        te = best_time(args.reps, encode)
+        back = np.empty_like(v)
+        td = best_time(args.reps, lambda: c.decode(held["codes"], out=back))
+        yield name, [row["encode_mps"], count / te / 1e6, row["decode_mps"], count / td / 1e6]
+        if bits <= 16:
+            # The same with uint32 codes (encode's out=): the library's call
+            # with nothing staged, as above 16 bits.
+            wide = np.empty(count, np.uint32)
+            te = best_time(args.reps, lambda: c.encode(v, out=wide))
+            td = best_time(args.reps, lambda: c.decode(wide, out=back))
+            yield name + " (uint32 codes)", [row["encode_mps"], count / te / 1e6, row["decode_mps"], count / td / 1e6]
 
 
 if __name__ == "__main__":
