@@ -3,6 +3,13 @@
 # that PYTHONPATH=<build>/python imports it from the build tree. Built wherever
 # pybind11 and NumPy are found, with a message saying what is missing elsewhere.
 
+# An instrumented module does not load into an uninstrumented interpreter.
+if(NORMPACK_SANITIZE OR NORMPACK_BUILD_FUZZERS)
+  message(STATUS "normpack Python package not built: sanitizers or fuzzers instrument every object, and an "
+                 "instrumented module does not load into Python")
+  return()
+endif()
+
 # Debian's interpreter first: python3-numpy, python3-pybind11 and the rest are
 # installed for /usr/bin/python3, while a python3 earlier on PATH (pyenv, a
 # venv) may lack them. -DPython3_EXECUTABLE=... picks another.
