@@ -8,7 +8,8 @@
 // (float32, last axis contiguous, leading axes that collapse into one stride)
 // goes to the library as it is; anything else (float64, uint16 codes, any other
 // strides) goes through chunks of 32 K items staged in small buffers, on the
-// library's own thread setting, so no input is ever copied whole.
+// library's own thread setting, so no input is ever copied whole; uint16 codes
+// into a large output go in pieces that keep the library's streaming stores.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -211,8 +212,8 @@ Vec3 load_vec3(const std::byte* p, py::ssize_t component_stride) {
   return v;
 }
 
-// Codes: (..., ) of any integer dtype, read as uint32; a value outside
-// [0, 2^32) is no code of any codec and reads as 2^32 - 1 flagged invalid.
+// Codes of any integer dtype, read as uint32; read() is false for a value
+// outside [0, 2^32), which is no code of any codec (decoded as an invalid one).
 struct CodeReader {
   char kind;
   std::size_t size;
@@ -366,15 +367,19 @@ class PyCodec {
         // uint16 codes into a large float32 output: widened piece by piece,
         // each piece's output at least kStreamingBytes, each piece decoded by
         // one library call (threads and streaming stores its own).
-        const std::size_t per = (kStreamingBytes + 11) / 12, pieces = n / per;
-        const auto wide = staging<std::uint32_t>(2 * per);
+        const std::size_t pieces = n / ((kStreamingBytes + 11) / 12), per = (n + pieces - 1) / pieces;
+        // Kept for the thread's next call: faulting in tens of MB afresh
+        // costs about as much as the decode itself.
+        static thread_local std::vector<std::uint32_t> wide_buffer;
+        if (wide_buffer.size() < per) wide_buffer.resize(per);
+        std::uint32_t* const wide = wide_buffer.data();
         const auto* src = reinterpret_cast<const std::uint16_t*>(cbase);
         for (std::size_t p = 0; p < pieces; ++p) {
-          const std::size_t b = p * per, m = (p + 1 == pieces ? n : b + per) - b;
+          const std::size_t b = p * per, m = std::min(n, b + per) - b;
           run_chunks(m, [&](std::size_t lo, std::size_t hi, Counted&) {
             for (std::size_t k = lo; k < hi; ++k) wide[k] = src[b + k];
           });
-          const std::span<const std::uint32_t> in(wide.get(), m);
+          const std::span<const std::uint32_t> in(wide, m);
           const DecodeReport r =
               *ostride == 12 ? codec_->decode(in, std::span<Float3>(reinterpret_cast<Float3*>(obase) + b, m))
                              : codec_->decode(in, MutableStridedFloat3{obase + static_cast<py::ssize_t>(b) * *ostride,
@@ -616,7 +621,6 @@ PYBIND11_MODULE(_normpack, m) {
     for (const MethodInfo& i : codec_methods()) l.append(py::make_tuple(i.name, i.takes_base, i.summary));
     return l;
   });
-  m.attr("float_allowance_default") = kFloatAllowance;
   m.attr("frontier_min_bits") = kFrontierMinBits;
   m.attr("frontier_max_bits") = kFrontierMaxBits;
   m.attr("version") = std::string(NORMPACK_VERSION_STRING);
