@@ -7,13 +7,16 @@ it asserts nothing).
     PYTHONPATH=build/python /usr/bin/python3 bench/python_bench.py \\
         --normpack build/cli/normpack --counts 1000000 10000000 --bits 16 24
 
-For each budget the C++ bench runs first, then Python times the same codecs
-(the paper's two, normpack's best at these bits, octahedral) on its own random
-normals of the same distribution, float32 (N, 3) in, codes out, float32 (N, 3)
-out; `overhead` is Python's time over C++'s, minus one. Codes of 16 bits and
-fewer are uint16 in Python (the library writes uint32), so those rows include
-the narrowing and widening; a second row gives them with uint32 codes
-(encode's out=), the library's own call. Prints a Markdown table (docs/python.md keeps one).
+For each budget the C++ bench runs first (its figures in the `normpack bench`
+columns, its own random normals); then, on this process's random normals of
+the same distribution and count, each of its codecs (the paper's two,
+normpack's best at these bits, octahedral) is timed both ways, rep by rep: the
+library's span call on the buffers (`C++ call`, timed in C++) and the Python
+call (float32 (N, 3) in, codes out, float32 (N, 3) out). `overhead` is the
+Python call's time over the C++ call's, minus one. Codes of 16 bits and fewer
+are uint16 in Python (the library writes uint32), so those rows include the
+narrowing and widening; a second row gives them with uint32 codes (encode's
+out=), the library's own call. Prints a Markdown table (docs/python.md keeps one).
 """
 
 import argparse
@@ -25,6 +28,7 @@ import time
 import numpy as np
 
 import normpack
+from normpack import _normpack
 
 
 def cpu_name():
@@ -70,24 +74,28 @@ def main():
     print("CPU: %s; %s threads; best of %d reps x %d rounds; Python %s, NumPy %s, normpack %s\n" % (
         cpu_name(), args.threads or "all", args.reps, args.rounds, platform.python_version(), np.__version__,
         normpack.__version__))
-    print("| normals | codec | C++ encode M/s | Python encode M/s | overhead | C++ decode M/s | "
-          "Python decode M/s | overhead |")
-    print("|---:|---|---:|---:|---:|---:|---:|---:|")
+    print("| normals | codec | encode: `normpack bench` | C++ call | Python | overhead | "
+          "decode: `normpack bench` | C++ call | Python | overhead |")
+    print("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
     for count in args.counts:
         v = random_unit(count)
         for bits in args.bits:
-            best = {}  # row name -> [C++ encode, Python encode, C++ decode, Python decode], M/s, best of rounds
+            best = {}  # row name -> its M/s figures, best of rounds
             for _ in range(args.rounds):
                 for name, cells in measure(args, v, bits):
                     old = best.setdefault(name, cells)
                     best[name] = [max(a, b) for a, b in zip(old, cells)]
-            for name, (ce, pe, cd, pd) in best.items():
-                print("| %d | %s | %.1f | %.1f | %+.1f%% | %.1f | %.1f | %+.1f%% |" % (
-                    count, name, ce, pe, 100 * (ce / pe - 1), cd, pd, 100 * (cd / pd - 1)), flush=True)
+            for name, (be, ce, pe, bd, cd, pd) in best.items():
+                print("| %d | %s | %.1f | %.1f | %.1f | %+.1f%% | %.1f | %.1f | %.1f | %+.1f%% |" % (
+                    count, name, be, ce, pe, 100 * (ce / pe - 1), bd, cd, pd, 100 * (cd / pd - 1)), flush=True)
 
 
 def measure(args, v, bits):
-    """One round: `normpack bench`, then the same codecs through Python."""
+    """One round: `normpack bench`, then each of its codecs in this process: the
+    library's own span call on these buffers (timed in C++) and the Python call
+    that wraps it, alternated rep by rep on one codec object, so that noise and
+    the library's adaptive paths (some codecs switch to a nearest-point grid
+    after 2^22 batch-encoded normals) fall on both alike."""
     count = len(v)
     out = subprocess.run([args.normpack, "bench", "--bits", str(bits), "--count", str(count), "--threads",
                           str(args.threads), "--reps", str(args.reps), "--json"],
@@ -97,26 +105,29 @@ def measure(args, v, bits):
         if name.startswith(("meshoptimizer", "draco")):
             continue
         c = normpack.Codec(name)
-        # The C++ bench's sequence of calls, exactly: the library adapts to
-        # what it has seen (some codecs switch to a nearest-point grid after
-        # 2^22 batch-encoded normals), so the same history gives the same paths.
-        c.encode(v[:1024])
-        held = {}
-
-        def encode():
-            held["codes"] = c.encode(v)
-
-        te = best_time(args.reps, encode)
+        c.encode(v[:1024])  # lazy tables, as the C++ bench builds them before timing
+        wide = np.empty(count, np.uint32)
         back = np.empty_like(v)
-        td = best_time(args.reps, lambda: c.decode(held["codes"], out=back))
-        yield name, [row["encode_mps"], count / te / 1e6, row["decode_mps"], count / td / 1e6]
+        best = {k: float("inf") for k in ("ce", "cd", "pe", "pd", "we", "wd")}
+        for _ in range(args.reps):
+            ce, cd = _normpack._time_library_calls(c._c, v, wide, back)
+            best["ce"], best["cd"] = min(best["ce"], ce), min(best["cd"], cd)
+            held = {}
+
+            def encode():
+                held["codes"] = c.encode(v)
+
+            best["pe"] = min(best["pe"], best_time(1, encode))
+            best["pd"] = min(best["pd"], best_time(1, lambda: c.decode(held["codes"], out=back)))
+            if bits <= 16:
+                # uint32 codes (encode's out=): the library's call unstaged.
+                best["we"] = min(best["we"], best_time(1, lambda: c.encode(v, out=wide)))
+                best["wd"] = min(best["wd"], best_time(1, lambda: c.decode(wide, out=back)))
+        mps = {k: count / t / 1e6 for k, t in best.items()}
+        yield name, [row["encode_mps"], mps["ce"], mps["pe"], row["decode_mps"], mps["cd"], mps["pd"]]
         if bits <= 16:
-            # The same with uint32 codes (encode's out=): the library's call
-            # with nothing staged, as above 16 bits.
-            wide = np.empty(count, np.uint32)
-            te = best_time(args.reps, lambda: c.encode(v, out=wide))
-            td = best_time(args.reps, lambda: c.decode(wide, out=back))
-            yield name + " (uint32 codes)", [row["encode_mps"], count / te / 1e6, row["decode_mps"], count / td / 1e6]
+            yield name + " (uint32 codes)", [row["encode_mps"], mps["ce"], mps["we"], row["decode_mps"], mps["cd"],
+                                             mps["wd"]]
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@
 #include <tbb/task_arena.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cstdint>
 #include <cstring>
 #include <memory>
@@ -720,4 +721,26 @@ PYBIND11_MODULE(_normpack, m) {
     return py::make_tuple(info_dict(c.info), float3_array(c.normals), invalid, mesh);
   });
   m.attr("npk_default_max_memory") = NpkReadOptions{}.max_memory;
+
+  // bench/python_bench.py's yardstick: the library's own span calls on the
+  // same buffers, timed here, so that a Python call and the C++ call it wraps
+  // alternate in one process on one codec (whose adaptive paths then match).
+  m.def("_time_library_calls", [](const PyCodec& c, const py::array_t<float, py::array::c_style>& vectors,
+                                  py::array_t<std::uint32_t, py::array::c_style>& codes,
+                                  py::array_t<float, py::array::c_style>& out) {
+    const std::size_t n = static_cast<std::size_t>(codes.size());
+    if (vectors.size() != static_cast<py::ssize_t>(3 * n) || out.size() != static_cast<py::ssize_t>(3 * n))
+      throw py::value_error("_time_library_calls: vectors and out must hold 3 floats per code");
+    const std::span<const Float3> in(reinterpret_cast<const Float3*>(vectors.data()), n);
+    const std::span<std::uint32_t> cs(codes.mutable_data(), n);
+    const std::span<Float3> back(reinterpret_cast<Float3*>(out.mutable_data()), n);
+    py::gil_scoped_release release;
+    using Clock = std::chrono::steady_clock;
+    const auto t0 = Clock::now();
+    c.codec().encode(in, cs);
+    const auto t1 = Clock::now();
+    c.codec().decode(std::span<const std::uint32_t>(cs), back);
+    const auto t2 = Clock::now();
+    return std::make_pair(std::chrono::duration<double>(t1 - t0).count(), std::chrono::duration<double>(t2 - t1).count());
+  });
 }
