@@ -54,3 +54,11 @@ file(WRITE ${dist_info}/entry_points.txt "[numcodecs.codecs]\nnormpack = normpac
 # The interpreter the module was built for: scripts/test.sh runs pytest with it.
 file(WRITE ${PROJECT_BINARY_DIR}/python/PYTHON "${Python3_EXECUTABLE}\n")
 add_custom_target(normpack_python ALL DEPENDS ${copied} normpack_python_ext)
+
+# `cmake --install`: the package and its metadata (the numcodecs.codecs entry
+# point with it) into a folder on the interpreter's path under the prefix,
+# Debian's layout by default (/usr/local/lib/python3.11/dist-packages).
+set(NORMPACK_PYTHON_INSTALL_DIR "lib/python${Python3_VERSION_MAJOR}.${Python3_VERSION_MINOR}/dist-packages"
+    CACHE STRING "Where cmake --install puts the Python package, relative to the prefix (or absolute)")
+install(DIRECTORY ${package_dir} ${dist_info} DESTINATION ${NORMPACK_PYTHON_INSTALL_DIR}
+        PATTERN "__pycache__" EXCLUDE)
