@@ -261,17 +261,23 @@ class StreamWriter {
 
   void write_chunk(std::span<const Float3> normals) {
     const std::size_t m = normals.size();
-    valid.clear();
     invalid.clear();
-    for (std::size_t i = 0; i < m; ++i) {
-      if (unit_direction(to_vec3(normals[i]))) valid.push_back(normals[i]);
-      else invalid.push_back(i);
+    // Most chunks have no normal without a direction: encoded as they are,
+    // the codec's own check says so. Only a chunk with some is sorted out.
+    codes.resize(m);
+    std::size_t nvalid = m;
+    if (!codec.encode(normals, codes).ok()) {
+      valid.clear();
+      for (std::size_t i = 0; i < m; ++i) {
+        if (unit_direction(to_vec3(normals[i]))) valid.push_back(normals[i]);
+        else invalid.push_back(i);
+      }
+      nvalid = valid.size();
+      codes.resize(nvalid);
+      if (!codec.encode(valid, codes).ok()) throw std::logic_error("npk: a normal with a direction failed to encode");
     }
-    codes.resize(valid.size());
-    const EncodeReport report = codec.encode(valid, codes);
-    if (!report.ok()) throw std::logic_error("npk: a normal with a direction failed to encode");
     ByteWriter p;
-    p.out.reserve(4 + npk_detail::packed_bytes(valid.size(), codec.bits()) +
+    p.out.reserve(4 + npk_detail::packed_bytes(nvalid, codec.bits()) +
                   (invalid.empty() ? 0 : 3 + (m + 7) / 8 + 24 * invalid.size()));
     p.u32(static_cast<std::uint32_t>(invalid.size()));
     if (!invalid.empty()) {
