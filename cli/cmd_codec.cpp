@@ -151,11 +151,7 @@ struct EncodeArgs {
 };
 
 // Raw normals into an .npk, a chunk at a time.
-NpkInfo encode_raw_npk(const std::string& in, const Codec& codec, OutputFile& output, const NpkWriteOptions& opt,
-                       std::size_t& input_bytes) {
-  InputFile input(in);
-  check_whole_normals(in, input.size());
-  input_bytes = static_cast<std::size_t>(input.size());
+NpkInfo encode_raw_npk(InputFile& input, const Codec& codec, OutputFile& output, const NpkWriteOptions& opt) {
   const std::size_t n = static_cast<std::size_t>(input.size() / 12);
   if (opt.version == 1) {  // a whole-file layout: built in memory
     std::vector<Float3> normals(n);
@@ -182,7 +178,13 @@ void encode_npk(const EncodeArgs& a) {
   const NormalWeighting weighting = a.angle ? NormalWeighting::angle : NormalWeighting::area;
   const bool raw = extension_of(a.in) == ".f32";
   LoadedInput in;
-  if (!raw) in = load_input(a.in, weighting, progress, /*copy_normals=*/false);
+  std::optional<InputFile> raw_input;  // read as it is encoded; opened (and checked) before the output
+  if (raw) {
+    raw_input.emplace(a.in);
+    check_whole_normals(a.in, raw_input->size());
+  } else {
+    in = load_input(a.in, weighting, progress, /*copy_normals=*/false);
+  }
   progress.stage("building the codec");
   ChosenCodec chosen = choose_codec(a.codec, [&](const std::string& note) { progress.note(note); });
   const Codec& codec = *chosen.codec;
@@ -199,7 +201,8 @@ void encode_npk(const EncodeArgs& a) {
   if (raw) {
     in.path = a.in;
     in.raw = true;
-    info = encode_raw_npk(a.in, codec, output, opt, in.file_bytes);
+    in.file_bytes = static_cast<std::size_t>(raw_input->size());
+    info = encode_raw_npk(*raw_input, codec, output, opt);
     in.raw_count = info.normal_count;
     in.raw_invalid = info.invalid_count;
   } else {

@@ -158,6 +158,8 @@ void OutputFile::append(std::span<const std::byte> bytes) {
 
 void OutputFile::overwrite(std::uint64_t offset, std::span<const std::byte> bytes) {
   if (impl_->holding) {
+    if (offset > impl_->held.size() || bytes.size() > impl_->held.size() - offset)
+      throw output_error("output: rewrite past the bytes written");
     std::copy(bytes.begin(), bytes.end(), impl_->held.begin() + static_cast<std::ptrdiff_t>(offset));
     return;
   }

@@ -26,9 +26,25 @@ std::uint64_t normal_bytes(const NpkInfo& info) {
 
 nlohmann::json sizes_json(const NpkInfo& info, std::size_t input_bytes) {
   nlohmann::json sections = nlohmann::json::array();
-  for (const NpkSection& s : info.sections)
-    sections.push_back({{"tag", s.tag}, {"offset", s.offset}, {"stored_bytes", s.stored_bytes},
-                        {"raw_bytes", s.raw_bytes}, {"zstd", s.zstd}});
+  if (info.version == 1) {
+    for (const NpkSection& s : info.sections)
+      sections.push_back({{"tag", s.tag}, {"offset", s.offset}, {"stored_bytes", s.stored_bytes},
+                          {"raw_bytes", s.raw_bytes}, {"zstd", s.zstd}});
+  } else {
+    // One entry per tag (a file of a billion normals has a thousand NRML
+    // sections): the first's offset, the sums, how many, how many zstd.
+    for (std::size_t i = 0; i < info.sections.size();) {
+      const NpkSection& first = info.sections[i];
+      std::uint64_t stored = 0, raw = 0, count = 0, zstd = 0;
+      for (; i < info.sections.size() && info.sections[i].tag == first.tag; ++i, ++count) {
+        stored += info.sections[i].stored_bytes;
+        raw += info.sections[i].raw_bytes;
+        zstd += info.sections[i].zstd;
+      }
+      sections.push_back({{"tag", first.tag}, {"offset", first.offset}, {"stored_bytes", stored}, {"raw_bytes", raw},
+                          {"zstd", zstd > 0}, {"count", count}, {"zstd_count", zstd}});
+    }
+  }
   const double n = static_cast<double>(info.normal_count);
   const std::uint64_t codes_stored = normal_bytes(info);
   nlohmann::json j{{"file_bytes", info.file_bytes},

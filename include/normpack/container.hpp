@@ -285,10 +285,12 @@ class NpkMemorySource final : public NpkSource {
 
 // Reads a file chunk by chunk. The constructor checks the header, walks the
 // section table (sizes and order, not yet the payloads' checksums), checks
-// stream_memory against options.max_memory, the codec's base fingerprint and
-// the stated bound (check_npk_bound), and builds the codec. next() then
-// checks and decodes one chunk at a time, so a corrupted chunk is reported
-// (NpkError) when it is reached; a caller that writes as it reads should
+// stream_memory against options.max_memory, the codec's base fingerprint and,
+// where the compiled tables hold the codec, the stated bound. next() then
+// checks and decodes one chunk at a time (building the codec, and checking
+// the bound against it if not yet checked, at the first chunk with codes;
+// checking the mesh section's checksum after the last chunk), so a corrupted
+// chunk is reported (NpkError) when it is reached; a caller that writes as it reads should
 // keep its output from being seen until the last chunk is read (as the CLI's
 // atomic outputs do). Memory O(chunk) for version 2; a version-1 file has one
 // chunk, the whole file (read_npk's memory). Safe on untrusted input, as
@@ -301,8 +303,8 @@ class NpkReader {
   NpkReader& operator=(const NpkReader&) = delete;
 
   const NpkInfo& info() const;
-  // The file's codec; for a file without codes (every normal invalid) it is
-  // built only when first asked for.
+  // The file's codec. Built (a table codec: its 2^bits directions) when the
+  // first chunk with codes has passed its checksum, or when first asked for.
   const Codec& codec() const;
   // The next chunk's normals, replacing `normals`: each valid one decoded,
   // each invalid one as it was, rounded to float; the file-wide indices of

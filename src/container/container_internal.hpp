@@ -167,6 +167,14 @@ std::string where(const NpkSection& s, std::uint64_t at);
 // normal invalid). Checks max_bits, the base fingerprint and the bound, and
 // sets info.bound_checked.
 const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::unique_ptr<Codec>& built);
+// What file_codec checks without building the codec: max_bits, the base
+// fingerprint, and the bound where the compiled tables hold the codec
+// (setting info.bound_checked).
+void precheck_file_codec(NpkInfo& info, const NpkReadOptions& options);
+// options.codec is the file's codec.
+bool uses_given_codec(const NpkInfo& info, const NpkReadOptions& options);
+// The file is version 2: the magic, then 2.
+bool is_version2(const NpkSource& source);
 // make_codec(info.spec), its failure an NpkError.
 std::unique_ptr<Codec> build_file_codec(const NpkInfo& info);
 // "section CODE: N code(s) that CODEC cannot produce; the first is ...".

@@ -259,7 +259,7 @@ Mesh decode_mesh(const NpkInfo& info, std::span<const Float3> normals, const Npk
 }
 
 
-const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::unique_ptr<Codec>& built) {
+void precheck_file_codec(NpkInfo& info, const NpkReadOptions& options) {
   check_max_bits(info, options);
   if (!info.spec.base.empty()) {
     std::uint64_t fp = 0;
@@ -276,6 +276,18 @@ const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::uniqu
                              ": its vertices differ, so the codes would decode to wrong directions");
     }
   }
+  if (const auto compiled = compiled_bound(info.spec)) {
+    compare_bound(info, *compiled, false);
+    info.bound_checked = true;
+  }
+}
+
+bool uses_given_codec(const NpkInfo& info, const NpkReadOptions& options) {
+  return is_files_codec(options.codec, info.spec);
+}
+
+const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::unique_ptr<Codec>& built) {
+  precheck_file_codec(info, options);
   const Codec* codec = options.codec;
   if (info.normal_count == info.invalid_count && !is_files_codec(codec, info.spec)) {
     // No code to decode: the codec (a table codec's 2^bits directions) is
@@ -374,12 +386,12 @@ std::optional<double> check_npk_bound(const NpkInfo& info, const NpkReadOptions&
 }
 
 NpkInfo inspect_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
-  if (bytes.size() > 8 && static_cast<std::uint8_t>(bytes[8]) == 2) return inspect_npk(NpkMemorySource(bytes), options);
+  if (npk_detail::is_version2(NpkMemorySource(bytes))) return inspect_npk(NpkMemorySource(bytes), options);
   return npk_detail::parse(bytes, options).info;
 }
 
 NpkContent read_npk(std::span<const std::byte> bytes, const NpkReadOptions& options) {
-  if (bytes.size() > 8 && static_cast<std::uint8_t>(bytes[8]) == 2) {
+  if (npk_detail::is_version2(NpkMemorySource(bytes))) {
     const NpkMemorySource source(bytes);
     NpkReader reader(source, options);
     NpkContent c;

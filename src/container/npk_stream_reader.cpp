@@ -74,6 +74,13 @@ void check_section_checksum(const NpkSource& source, const NpkSection& s) {
 
 }  // namespace
 
+bool is_version2(const NpkSource& source) {
+  if (source.size() < 9) return false;
+  std::byte head[9];
+  source.read(0, head);
+  return std::memcmp(head, kNpkMagic, 8) == 0 && static_cast<std::uint8_t>(head[8]) == 2;
+}
+
 void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check) {
   const std::uint64_t c = std::min<std::uint64_t>(info.chunk_normals, info.normal_count);
   std::uint64_t most_stored = 0, most_raw = 0;
@@ -114,6 +121,12 @@ void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check) {
     stream.push_back(t);
     whole.push_back(t);
   }
+  // The section table itself, as the reader holds it.
+  const MemoryTerm table{std::to_string(info.sections.size()) + " sections (" + std::to_string(info.chunk_normals) +
+                             " normals a chunk)",
+                         saturating_mul(sizeof(NpkSection) + 32, info.sections.size()), 48};
+  stream.push_back(table);
+  whole.push_back(table);
   info.decode_memory = check_memory_terms(whole, UINT64_MAX);
   info.stream_memory = check_memory_terms(stream, check ? check->max_memory : UINT64_MAX);
 }
@@ -124,6 +137,9 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
   info.file_bytes = static_cast<std::size_t>(size);
   if (size < 12) throw NpkError(static_cast<std::size_t>(size), "truncated: the file ends inside the header");
   const std::vector<std::byte> fixed = read_bytes(source, 0, 12);
+  for (std::size_t i = 0; i < 8; ++i)
+    if (static_cast<std::uint8_t>(fixed[i]) != kNpkMagic[i])
+      throw NpkError(i, "not a normpack .npk file: wrong magic (expected 89 4E 50 4B 0D 0A 1A 0A)");
   info.version = static_cast<std::uint8_t>(fixed[8]);
   if (info.version != 2) throw NpkError(8, "not a version-2 file");
   const unsigned bits = static_cast<std::uint8_t>(fixed[9]);
@@ -234,9 +250,7 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
 
 struct StreamReader {
   StreamReader(const NpkSource& s, const NpkReadOptions& o) : source(s), options(o) {
-    std::byte v[9] = {};
-    if (source.size() >= 9) source.read(0, v);
-    if (source.size() < 9 || static_cast<std::uint8_t>(v[8]) != 2) {
+    if (!is_version2(source)) {
       // Version 1 (or something that is no .npk: the version-1 parser names
       // what is wrong): the whole file, as read_npk reads it.
       whole = read_bytes(source, 0, source.size());
@@ -250,7 +264,11 @@ struct StreamReader {
       return;
     }
     info = parse_v2(source, options);
-    codec = file_codec(info, options, built);
+    // The codec (a table codec's 2^bits directions) is built once the first
+    // chunk with codes has passed its checksum; the bound and base are
+    // checked now, from the compiled tables where they hold the codec.
+    if (info.normal_count > info.invalid_count && !uses_given_codec(info, options)) precheck_file_codec(info, options);
+    else codec = file_codec(info, options, built);
     invalid_values.type = {ScalarType::float32, ScalarType::float32, ScalarType::float32};
   }
 
@@ -335,9 +353,12 @@ struct StreamReader {
     if (r.remaining() != want_bytes)
       fail(codes_at, std::to_string(r.remaining()) + " bytes of codes, not the " + std::to_string(want_bytes) +
                          " of " + std::to_string(nvalid) + " codes at " + std::to_string(info.spec.bits) + " bits");
-    if (nvalid > 0 && !codec)
-      fail(0, "codes in a file whose header says every normal is invalid (" + std::to_string(ninv) + " of " +
-                  std::to_string(m) + " in this chunk)");
+    if (nvalid > 0 && !codec) {
+      if (info.normal_count == info.invalid_count)
+        fail(0, "codes in a file whose header says every normal is invalid (" + std::to_string(ninv) + " of " +
+                    std::to_string(m) + " in this chunk)");
+      codec = file_codec(info, options, built);  // the first chunk with codes, its checksum checked
+    }
     codes.resize(static_cast<std::size_t>(nvalid));
     if (!unpack_codes(r.take(want_bytes, "codes"), info.spec.bits, codes))
       fail(codes_at + want_bytes - 1, "padding bits after the last code are not 0");
@@ -370,6 +391,8 @@ struct StreamReader {
     if (next_chunk == chunks && invalid_seen != info.invalid_count)
       fail(0, "the chunks hold " + std::to_string(invalid_seen) + " invalid normals, the header says " +
                   std::to_string(info.invalid_count));
+    // A reader that takes only the normals has still read a checked file.
+    if (next_chunk == chunks && info.has_mesh) check_section_checksum(source, info.sections.back());
     return true;
   }
 
@@ -382,7 +405,7 @@ struct StreamReader {
       throw std::invalid_argument("NpkReader::mesh: " + std::to_string(normals.size()) + " normals for a file of " +
                                   std::to_string(info.normal_count));
     const NpkSection& sec = info.sections.back();
-    check_section_checksum(source, sec);
+    if (chunks == 0) check_section_checksum(source, sec);  // else checked after the last chunk
     std::vector<std::byte> raw = read_bytes(source, sec.offset + kSectionHeader, sec.stored_bytes);
     if (sec.zstd) raw = zstd_decompress(raw, sec.raw_bytes, sec.offset + kSectionHeader, "section MESH");
     invalid_values.values = invalid_bytes;
@@ -416,9 +439,12 @@ NpkReader::NpkReader(const NpkSource& source, const NpkReadOptions& options)
 NpkReader::~NpkReader() = default;
 const NpkInfo& NpkReader::info() const { return impl_->info; }
 const Codec& NpkReader::codec() const {
-  if (!impl_->codec) {  // a file without codes: built only when asked for
-    impl_->built = npk_detail::build_file_codec(impl_->info);
-    impl_->codec = impl_->built.get();
+  if (!impl_->codec) {  // built when first needed (a file without codes may never need it)
+    impl_->codec = npk_detail::file_codec(impl_->info, impl_->options, impl_->built);
+    if (!impl_->codec) {
+      impl_->built = npk_detail::build_file_codec(impl_->info);
+      impl_->codec = impl_->built.get();
+    }
   }
   return *impl_->codec;
 }
@@ -428,9 +454,7 @@ bool NpkReader::next(std::vector<Float3>& normals, std::vector<std::size_t>* inv
 std::optional<Mesh> NpkReader::mesh(std::span<const Float3> normals) { return impl_->mesh(normals); }
 
 NpkInfo inspect_npk(const NpkSource& source, const NpkReadOptions& options) {
-  std::byte v[9] = {};
-  if (source.size() >= 9) source.read(0, v);
-  if (source.size() < 9 || static_cast<std::uint8_t>(v[8]) != 2) {
+  if (!npk_detail::is_version2(source)) {
     const std::vector<std::byte> whole = npk_detail::read_bytes(source, 0, source.size());
     return npk_detail::parse(whole, options).info;
   }

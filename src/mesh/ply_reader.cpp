@@ -234,10 +234,11 @@ void Reader::start_element(MeshElement& e, std::size_t fit, const std::string& r
   for (auto& p : e.properties) {
     if (p.is_list) {
       util::reserve_huge(p.offsets, e.count + 1);
-      // Room for triangles, within what the file can hold: most lists are
-      // faces of three corners, and growing by doubling copies the rest.
-      if (encoding != PlyEncoding::ascii)
-        util::reserve_huge(p.data, std::min((n - pos) / 2, e.count * 3 * size_of(p.type)));
+      // An element of one list (faces): room for triangles, within what the
+      // file can hold, since growing by doubling copies the rest. Not for
+      // elements of several lists, whose items share those bytes.
+      if (encoding != PlyEncoding::ascii && e.properties.size() == 1)
+        util::reserve_huge(p.data, std::min(n - pos, e.count * 3 * size_of(p.type)));
     } else {
       util::reserve_huge(p.data, e.count * size_of(p.type));
       p.data.resize(e.count * size_of(p.type));

@@ -8,6 +8,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iterator>
 #include <vector>
 
 #if defined(__linux__)
@@ -36,8 +37,13 @@ inline void advise_huge_pages(const void* p, std::size_t bytes) {
 template <class T, class A>
 void reserve_huge(std::vector<T, A>& v, std::size_t n) {
   if (n <= v.capacity()) return;
-  v.reserve(n);
-  advise_huge_pages(v.data(), v.capacity() * sizeof(T));
+  // New storage advised before the elements move into it, so that they land
+  // on huge pages too.
+  std::vector<T, A> grown;
+  grown.reserve(n);
+  advise_huge_pages(grown.data(), grown.capacity() * sizeof(T));
+  grown.insert(grown.end(), std::make_move_iterator(v.begin()), std::make_move_iterator(v.end()));
+  v.swap(grown);
 }
 
 // A vector of n value-initialized elements in advised storage.

@@ -251,6 +251,11 @@ void write_file_replacing(const std::string& path, const void* data, std::size_t
 }
 
 void remove_temp_files_on_signals() {
+  // A write past the file-size limit (ulimit -f) would kill the process by
+  // SIGXFSZ with its temporary file left behind; ignored, the write fails
+  // with EFBIG instead, and the failure removes the file.
+  struct sigaction xfsz {};
+  if (::sigaction(SIGXFSZ, nullptr, &xfsz) == 0 && xfsz.sa_handler == SIG_DFL) ::signal(SIGXFSZ, SIG_IGN);
   for (int sig : {SIGINT, SIGTERM, SIGHUP}) {
     struct sigaction old {};
     if (::sigaction(sig, nullptr, &old) == 0 && old.sa_handler == SIG_IGN) continue;

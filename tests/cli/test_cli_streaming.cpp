@@ -161,3 +161,42 @@ TEST(CliStreaming, TheLimitIsRealAWholeFileBufferWouldFailUnderIt) {
   EXPECT_NE(r.err.find("out of memory encoding it"), std::string::npos) << r.err;
   fs::remove(zeros);
 }
+
+// Found by review: a missing raw input was reported as the output's failure
+// (exit 4), and a write past the file-size limit (SIGXFSZ) left the
+// temporary file behind.
+TEST(CliStreaming, AMissingRawInputIsBadInputNotAFailedOutput) {
+  const CliRun r = run("encode " + q(scratch() / "no-such.f32") + " -o " + q(scratch() / "no-such-dir" / "x.npk") +
+                       " --bits 16 -q");
+  EXPECT_EQ(r.code, 2) << r.err;
+  EXPECT_NE(r.err.find("no-such.f32: cannot open"), std::string::npos) << r.err;
+}
+
+TEST(CliStreaming, AFileSizeLimitFailsTheWriteAndLeavesNoTemporaryFile) {
+  const fs::path f32 = scratch() / "xfsz.f32", npk = scratch() / "xfsz.npk", dir = scratch() / "xfsz-out";
+  std::string raw;
+  for (int i = 0; i < 100'000; ++i) {
+    const float v[3] = {1.0f, 0.001f * static_cast<float>(i % 1000), 0.5f};
+    raw.append(reinterpret_cast<const char*>(v), sizeof v);
+  }
+  spit(f32, raw);
+  ASSERT_EQ(run("encode " + q(f32) + " -o " + q(npk) + " --bits 16 -q").code, 0);
+  fs::create_directories(dir);
+  // 1.2 MB of output under a 200 KiB limit (ulimit -f counts 1 KiB blocks).
+  const CliRun d = [&] {
+    CliRun x;
+    const std::string cmd = "bash -c 'ulimit -f 200; exec \"$0\" decode \"$1\" -o \"$2\" -q' '" +
+                            normpack_test::cli_path() + "' " + q(npk) + " " + q(dir / "out.f32") + " 2>&1";
+    FILE* p = popen(cmd.c_str(), "r");
+    char buf[4096];
+    std::size_t k;
+    while ((k = fread(buf, 1, sizeof buf, p)) > 0) x.err.append(buf, k);
+    const int status = pclose(p);
+    x.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    return x;
+  }();
+  EXPECT_EQ(d.code, 4) << d.err;
+  EXPECT_NE(d.err.find("File too large"), std::string::npos) << d.err;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 0)
+      << "a temporary file was left behind";
+}

@@ -69,6 +69,9 @@ TEST(TableCodec, BoundIsTheQhullCertificateAndBeatsTheTarget) {
   EXPECT_TRUE(h.origin_inside);
   // The codec computes Theorem 1 on its own hull of the same points.
   EXPECT_NEAR(h.error_bound, codec().error_bound(), 1e-12 * h.error_bound);
+  // The codec's bound is compiled in (the frontier row): it must never be
+  // below the certificate of its own points.
+  EXPECT_GE(codec().error_bound(), h.error_bound);
   EXPECT_LE(codec().error_bound(), 0.505 * kDeg);  // issue 7: at most 0.505 degrees with a table
   EXPECT_GT(codec().error_bound(), fejes_toth_bound(65536));
   // Below dense lattice-115, the best table-free 16-bit codec.

@@ -329,3 +329,47 @@ TEST(NpkV2, ZeroNormalFilesNeedNoCodecTable) {
   EXPECT_LT(inspect_npk(write_npk(sub16(), zeros)).decode_memory, 48u << 16);
   EXPECT_EQ(read_npk(write_npk(sub16(), zeros)).invalid.size(), 100u);
 }
+
+// Found by review: the reader trusted byte 8 alone, and a reader of the
+// normals only never checked the mesh section.
+TEST(NpkV2, TheMagicIsCheckedBeforeTheVersion) {
+  auto b = write_npk(sub16(), mixed_normals(10, 12), chunks_of(4));
+  std::memcpy(b.data(), "GARBAGE!", 8);
+  fix_header(b);
+  EXPECT_NE(error_of(b).find("byte 0: not a normpack .npk file: wrong magic"), std::string::npos) << error_of(b);
+  const NpkMemorySource source(b);
+  EXPECT_THROW(inspect_npk(source), NpkError);
+}
+
+TEST(NpkV2, ReadingOnlyTheNormalsStillChecksTheMeshSection) {
+  const Mesh m = read_mesh_from_memory(
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "property float nx\nproperty float ny\nproperty float nz\nend_header\n0 0 0 0 0 1\n1 0 0 0 1 0\n0 1 0 1 0 0\n",
+      "t.ply", MeshFormat::ply);
+  auto b = write_npk(sub16(), m, {}, true, chunks_of(2));
+  const NpkSection mesh = inspect_npk(b).sections.back();
+  ASSERT_EQ(mesh.tag, "MESH");
+  b[mesh.offset + 24 + 3] ^= std::byte{1};
+  const NpkMemorySource source(b);
+  NpkReader reader(source);
+  std::vector<Float3> chunk;
+  EXPECT_TRUE(reader.next(chunk));
+  try {
+    reader.next(chunk);  // the last chunk: then the mesh section's checksum
+    ADD_FAILURE() << "a corrupted mesh section went unnoticed";
+  } catch (const NpkError& e) {
+    EXPECT_NE(std::string(e.what()).find("section MESH"), std::string::npos) << e.what();
+  }
+}
+
+TEST(NpkV2, TheSectionTableCountsAgainstTheMemoryLimit) {
+  // Chunks of one normal: a section of 32 bytes or more each, held as the
+  // reader walks them, so a limit must see them.
+  const auto table_free = make_codec({"dense-barycentric", "lattice-115", 16});
+  const auto b = write_npk(*table_free, mixed_normals(20'000, 13), chunks_of(1));
+  const NpkInfo info = inspect_npk(b);
+  EXPECT_GE(info.stream_memory, 20'000u * 64);
+  NpkReadOptions o;
+  o.max_memory = 1 << 20;
+  EXPECT_NE(error_of(b, o).find("20000 sections (1 normals a chunk)"), std::string::npos) << error_of(b, o);
+}
