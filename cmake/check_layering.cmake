@@ -24,6 +24,8 @@
 #              even codecs/common): below codecs, above bounds.
 #   codecs     src/codecs (common, paper, own, comparison, the registry and
 #              the frontier), and research/dense.hpp.
+#   gpu        src/gpu: the shader decoders' host side (normpack/gpu.hpp), on
+#              the codecs' public and research API: above codecs.
 #   mesh       src/mesh: mesh I/O, on the api and util only.
 #   container  src/container: the .npk format, on everything below.
 #   cli        cli/: everything.
@@ -40,9 +42,10 @@ set(allowed_geometry api util geometry)
 set(allowed_bounds api core util geometry bounds)
 set(allowed_kernels api core util geometry bounds kernels)
 set(allowed_codecs api core util geometry bounds kernels codecs)
+set(allowed_gpu api core util geometry bounds kernels codecs gpu)
 set(allowed_mesh api util mesh)
 set(allowed_container api core util geometry bounds kernels codecs mesh container)
-set(allowed_cli api core util geometry bounds kernels codecs mesh container cli)
+set(allowed_cli api core util geometry bounds kernels codecs gpu mesh container cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
@@ -59,7 +62,7 @@ function(layer_of path out)
     endforeach()
   elseif(path MATCHES "^include/normpack/[^/]+$")
     set(layer api)
-  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|mesh|container)/")
+  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|mesh|container)/")
     set(layer ${CMAKE_MATCH_1})
   elseif(path MATCHES "^cli/")
     set(layer cli)

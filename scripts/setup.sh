@@ -20,6 +20,10 @@ packages=(
   libtinyobjloader-dev  # OBJ reader
   libpng-dev            # frontier plot
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
+  # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):
+  glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
+  libvulkan-dev mesa-vulkan-drivers  # Vulkan loader and headers; lavapipe, a Vulkan device on the CPU
+  ocl-icd-opencl-dev opencl-c-headers pocl-opencl-icd  # OpenCL loader and headers; pocl, an OpenCL device on the CPU
 )
 
 missing=()

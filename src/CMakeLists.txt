@@ -6,6 +6,17 @@ add_custom_command(
           -P ${PROJECT_SOURCE_DIR}/cmake/embed_coverings.cmake
   DEPENDS ${covering_files} ${PROJECT_SOURCE_DIR}/cmake/embed_coverings.cmake
   COMMENT "Embedding data/coverings")
+# The shader decoders (shaders/), embedded for normpack::gpu and installed
+# as files for applications that assemble them themselves.
+set(embedded_shaders ${CMAKE_CURRENT_BINARY_DIR}/embedded_shaders.cpp)
+file(GLOB shader_files CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/shaders/*.glsl ${PROJECT_SOURCE_DIR}/shaders/*.cl)
+add_custom_command(
+  OUTPUT ${embedded_shaders}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}/shaders -DOUTPUT=${embedded_shaders}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  DEPENDS ${shader_files} ${PROJECT_SOURCE_DIR}/cmake/embed_shaders.cmake
+  COMMENT "Embedding shaders")
+install(FILES ${shader_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/normpack/shaders)
 
 # Every .cpp under src/ is part of the library (one file per idea), compiled
 # once, position-independent, into the objects of both libraries: the shared
@@ -13,7 +24,7 @@ add_custom_command(
 # dependencies below, and the static normpack::normpack_static, which the
 # CLI, tests, bench and fuzzers link (they use internals under src/).
 file(GLOB_RECURSE normpack_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(normpack_objects OBJECT ${normpack_sources} ${embedded})
+add_library(normpack_objects OBJECT ${normpack_sources} ${embedded} ${embedded_shaders})
 set_target_properties(normpack_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(normpack_objects
   PUBLIC ${PROJECT_SOURCE_DIR}/include

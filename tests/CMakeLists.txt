@@ -76,3 +76,26 @@ target_link_libraries(test_methods PRIVATE meshoptimizer::meshoptimizer)
 add_test(NAME citation_version
   COMMAND ${CMAKE_COMMAND} -DFILE=${PROJECT_SOURCE_DIR}/CITATION.cff -DVERSION=${PROJECT_VERSION}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/citation_version.cmake)
+
+# The shader decoders' tests (tests/gpu/): the shader tools and the Vulkan
+# and OpenCL loaders where CMake finds them; each test skips, naming what is
+# missing, where one is not found (Debian glslang-tools, spirv-tools,
+# libvulkan-dev with mesa-vulkan-drivers' lavapipe, ocl-icd-opencl-dev and
+# opencl-c-headers with pocl-opencl-icd).
+find_program(NORMPACK_GLSLANG glslangValidator)
+find_program(NORMPACK_SPIRV_VAL spirv-val)
+foreach(t test_gpu_shader_compile test_gpu_vulkan test_gpu_opencl)
+  target_compile_definitions(${t} PRIVATE
+    "NORMPACK_GLSLANG=\"$<$<BOOL:${NORMPACK_GLSLANG}>:${NORMPACK_GLSLANG}>\""
+    "NORMPACK_SPIRV_VAL=\"$<$<BOOL:${NORMPACK_SPIRV_VAL}>:${NORMPACK_SPIRV_VAL}>\"")
+endforeach()
+find_package(Vulkan QUIET)
+if(Vulkan_FOUND)
+  target_link_libraries(test_gpu_vulkan PRIVATE Vulkan::Vulkan)
+  target_compile_definitions(test_gpu_vulkan PRIVATE NORMPACK_HAVE_VULKAN=1)
+endif()
+find_package(OpenCL QUIET)
+if(OpenCL_FOUND)
+  target_link_libraries(test_gpu_opencl PRIVATE OpenCL::OpenCL)
+  target_compile_definitions(test_gpu_opencl PRIVATE NORMPACK_HAVE_OPENCL=1)
+endif()

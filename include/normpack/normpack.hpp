@@ -12,6 +12,7 @@
 #include "normpack/codec.hpp"
 #include "normpack/container.hpp"
 #include "normpack/frontier.hpp"
+#include "normpack/gpu.hpp"
 #include "normpack/mesh.hpp"
 #include "normpack/vec3.hpp"
 #include "normpack/version.hpp"
