@@ -182,20 +182,23 @@ inline std::vector<normpack::Float3> random_normals(std::size_t n, unsigned seed
   }
   return out;
 }
-inline void check_round_trip(const Codec& codec, const normpack::gpu::ShaderDecoder& dec,
+inline double check_round_trip(const Codec& codec, const normpack::gpu::ShaderDecoder& dec,
                              const std::vector<normpack::Float3>& inputs, const std::vector<float>& got,
                              const std::string& where) {
   const double bound = codec.error_bound() + dec.gpu_allowance;
   std::size_t failures = 0;
+  double worst = 0;
   for (std::size_t n = 0; n < inputs.size(); ++n) {
     const normpack::Vec3 in = normpack::to_vec3(inputs[n]);
     const double l = std::sqrt(in.x * in.x + in.y * in.y + in.z * in.z);
     const double a[3] = {in.x / l, in.y / l, in.z / l}, b[3] = {got[3 * n], got[3 * n + 1], got[3 * n + 2]};
+    worst = std::max(worst, angle(a, b));
     if (!(angle(a, b) <= bound) && ++failures <= 5)
       ADD_FAILURE() << where << " " << codec.name() << " input " << n << ": " << angle(a, b) << " rad past "
                     << bound;
   }
   EXPECT_EQ(failures, 0u);
+  return worst;
 }
 
 // One decoder on one device API: `run` decodes `codes` with `dec` into 3
@@ -225,7 +228,9 @@ inline void run_trials(const std::string& api, const std::string& decoder, normp
       const auto inputs = random_normals(20000 / normpack_test::scale(), codec->bits());
       std::vector<std::uint32_t> in_codes(inputs.size());
       codec->encode(inputs, in_codes);
-      check_round_trip(*codec, dec, inputs, run(dec, in_codes), api);
+      const double worst = check_round_trip(*codec, dec, inputs, run(dec, in_codes), api);
+      std::printf("%s %-40s round trip of %zu inputs: largest %.6g rad, error_bound() + gpu_allowance %.6g\n",
+                  api.c_str(), codec->name().c_str(), inputs.size(), worst, codec->error_bound() + dec.gpu_allowance);
     }
     std::printf("%s %-40s %9zu codes (%s), %9zu valid, largest %.4g rad (allowance %.4g), CPU bits %.2f%%\n",
                 api.c_str(), codec->name().c_str(), codes.size(), t.every ? "every" : "sampled", o.valid, o.worst,
