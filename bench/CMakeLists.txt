@@ -16,3 +16,15 @@ if(draco_FOUND)
   target_include_directories(normpack_bench PRIVATE ${draco_INCLUDE_DIRS} /usr/include)
   target_compile_definitions(normpack_bench PRIVATE NORMPACK_HAVE_DRACO=1)
 endif()
+
+# The shader decoders' throughput through Vulkan (lavapipe on a machine
+# without a GPU: labelled CPU emulation). Built where the Vulkan loader and
+# glslangValidator are found; it shares the test's compute runner.
+find_package(Vulkan QUIET)
+find_program(NORMPACK_GLSLANG glslangValidator)
+if(Vulkan_FOUND AND NORMPACK_GLSLANG)
+  add_executable(normpack_gpu_bench bench_gpu_decode.cpp)
+  target_link_libraries(normpack_gpu_bench PRIVATE normpack::normpack_static Vulkan::Vulkan)
+  target_include_directories(normpack_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(normpack_gpu_bench PRIVATE "NORMPACK_GLSLANG=\"${NORMPACK_GLSLANG}\"" "NORMPACK_SPIRV_VAL=\"\"")
+endif()

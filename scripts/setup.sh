@@ -24,6 +24,7 @@ packages=(
   glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
   libvulkan-dev mesa-vulkan-drivers  # Vulkan loader and headers; lavapipe, a Vulkan device on the CPU
   ocl-icd-opencl-dev opencl-c-headers pocl-opencl-icd  # OpenCL loader and headers; pocl, an OpenCL device on the CPU
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # examples/render_bunny_gpu: OpenGL ES 3.0 offscreen on llvmpipe
 )
 
 missing=()

@@ -201,14 +201,23 @@ inline double check_round_trip(const Codec& codec, const normpack::gpu::ShaderDe
   return worst;
 }
 
-// One decoder on one device API: `run` decodes `codes` with `dec` into 3
-// floats a code. Prints the largest angle measured (docs/gpu.md quotes it).
-inline void run_trials(const std::string& api, const std::string& decoder, normpack::gpu::ShaderLanguage language,
-                       bool require_bits,
-                       const std::function<std::vector<float>(const normpack::gpu::ShaderDecoder&,
-                                                              const std::vector<std::uint32_t>&)>& run) {
+// One way of running a decoder on a device: `run` decodes `codes` with `dec`
+// into 3 floats a code; `require_bits` asks for the CPU decode's bits.
+struct Variant {
+  std::string api;
+  bool require_bits = false;
+  std::function<std::vector<float>(const normpack::gpu::ShaderDecoder&, const std::vector<std::uint32_t>&)> run;
+};
+
+// The trials of one decoder with every code (`every`) or the sampled ones,
+// through each variant (the codec, its decoder and its codes built once for
+// all). Prints the largest angle measured
+// (docs/gpu.md quotes it).
+inline void run_trials(const std::string& decoder, bool every, normpack::gpu::ShaderLanguage language,
+                       const std::vector<Variant>& variants) {
   const std::size_t sampled = 4'200'000 / normpack_test::scale();
   for (const Trial& t : trials(decoder)) {
+    if (t.every != every) continue;
     std::unique_ptr<Codec> codec;
     try {
       codec = normpack::make_codec(t.spec);
@@ -218,23 +227,31 @@ inline void run_trials(const std::string& api, const std::string& decoder, normp
     const auto dec = normpack::gpu::make_shader_decoder(*codec, language);
     ASSERT_EQ(dec.decoder, decoder);
     const auto codes = t.every ? every_code(codec->bits()) : sampled_codes(*codec, decoder, sampled);
-    const auto got = run(dec, codes);
-    ASSERT_EQ(got.size(), 3 * codes.size());
-    const Outcome o = check(*codec, dec, codes, got, require_bits, api);
     // The round trip from inputs, where error_bound() bounds the codec's own
     // encoder (plain octahedral rounds, and is not nearest); below 24 bits,
     // where error_bound() is cheap.
-    if (codec->bits() <= 16 && codec->bound_covers_encoder()) {
-      const auto inputs = random_normals(20000 / normpack_test::scale(), codec->bits());
-      std::vector<std::uint32_t> in_codes(inputs.size());
+    const bool round_trip = codec->bits() <= 16 && codec->bound_covers_encoder();
+    std::vector<normpack::Float3> inputs;
+    std::vector<std::uint32_t> in_codes;
+    if (round_trip) {
+      inputs = random_normals(20000 / normpack_test::scale(), codec->bits());
+      in_codes.resize(inputs.size());
       codec->encode(inputs, in_codes);
-      const double worst = check_round_trip(*codec, dec, inputs, run(dec, in_codes), api);
-      std::printf("%s %-40s round trip of %zu inputs: largest %.6g rad, error_bound() + gpu_allowance %.6g\n",
-                  api.c_str(), codec->name().c_str(), inputs.size(), worst, codec->error_bound() + dec.gpu_allowance);
     }
-    std::printf("%s %-40s %9zu codes (%s), %9zu valid, largest %.4g rad (allowance %.4g), CPU bits %.2f%%\n",
-                api.c_str(), codec->name().c_str(), codes.size(), t.every ? "every" : "sampled", o.valid, o.worst,
-                dec.gpu_allowance, o.valid ? 100.0 * o.same_bits / o.valid : 100.0);
+    for (const Variant& v : variants) {
+      const auto got = v.run(dec, codes);
+      ASSERT_EQ(got.size(), 3 * codes.size());
+      const Outcome o = check(*codec, dec, codes, got, v.require_bits, v.api);
+      if (round_trip) {
+        const double worst = check_round_trip(*codec, dec, inputs, v.run(dec, in_codes), v.api);
+        std::printf("%s %-40s round trip of %zu inputs: largest %.6g rad, error_bound() + gpu_allowance %.6g\n",
+                    v.api.c_str(), codec->name().c_str(), inputs.size(), worst,
+                    codec->error_bound() + dec.gpu_allowance);
+      }
+      std::printf("%s %-40s %9zu codes (%s), %9zu valid, largest %.4g rad (allowance %.4g), CPU bits %.2f%%\n",
+                  v.api.c_str(), codec->name().c_str(), codes.size(), t.every ? "every" : "sampled", o.valid, o.worst,
+                  dec.gpu_allowance, o.valid ? 100.0 * o.same_bits / o.valid : 100.0);
+    }
   }
 }
 

@@ -131,42 +131,45 @@ class OpenCl {
   cl_command_queue queue_ = nullptr;
 };
 
-void run_decoder(const std::string& decoder) {
+void run_decoder(const std::string& decoder, bool every) {
   std::string why;
   OpenCl* cl = OpenCl::get(why);
   if (!cl) GTEST_SKIP() << why;
   std::printf("OpenCL device: %s\n", cl->device_name.c_str());
-  normpack_gpu_test::run_trials("opencl", decoder, ShaderLanguage::opencl_c, false,
-                                [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) {
-                                  return cl->decode(dec, codes, false);
-                                });
+  std::vector<normpack_gpu_test::Variant> variants{
+      {"opencl", false, [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) {
+         return cl->decode(dec, codes, false);
+       }}};
   // Correctly rounded division and square root and no contraction: every
   // operation the CPU decode's, so its bits, except the octahedral decode's
   // (the CPU normalises in double).
-  if (decoder == "octahedral") return;
-  if (!cl->correctly_rounded) {
+  if (!cl->correctly_rounded)
     std::printf("OpenCL device %s has no correctly rounded divide and sqrt: the bit-for-bit half not run\n",
                 cl->device_name.c_str());
-    return;
-  }
-  normpack_gpu_test::run_trials("opencl-correctly-rounded", decoder, ShaderLanguage::opencl_c, true,
-                                [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) {
-                                  return cl->decode(dec, codes, true);
-                                });
+  else if (decoder != "octahedral")
+    variants.push_back({"opencl-correctly-rounded", true,
+                        [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) {
+                          return cl->decode(dec, codes, true);
+                        }});
+  normpack_gpu_test::run_trials(decoder, every, ShaderLanguage::opencl_c, variants);
 }
 
 #else
 
-void run_decoder(const std::string&) {
+void run_decoder(const std::string&, bool) {
   GTEST_SKIP() << "built without OpenCL: CMake found no OpenCL loader and headers (Debian ocl-icd-opencl-dev, "
                   "opencl-c-headers)";
 }
 
 #endif
 
-TEST(gpu_opencl_decode, octahedral) { run_decoder("octahedral"); }
-TEST(gpu_opencl_decode, barycentric) { run_decoder("barycentric"); }
-TEST(gpu_opencl_decode, dense_barycentric) { run_decoder("dense-barycentric"); }
-TEST(gpu_opencl_decode, table) { run_decoder("table"); }
+TEST(gpu_opencl_decode, octahedral_every_code_to_16_bits) { run_decoder("octahedral", true); }
+TEST(gpu_opencl_decode, octahedral_sampled_at_24_and_32_bits) { run_decoder("octahedral", false); }
+TEST(gpu_opencl_decode, barycentric_every_code_to_16_bits) { run_decoder("barycentric", true); }
+TEST(gpu_opencl_decode, barycentric_sampled_at_24_and_32_bits) { run_decoder("barycentric", false); }
+TEST(gpu_opencl_decode, dense_barycentric_every_code_to_16_bits) { run_decoder("dense-barycentric", true); }
+TEST(gpu_opencl_decode, dense_barycentric_sampled_at_24_and_32_bits) { run_decoder("dense-barycentric", false); }
+TEST(gpu_opencl_decode, table_every_code_to_16_bits) { run_decoder("table", true); }
+TEST(gpu_opencl_decode, table_sampled_at_24_and_32_bits) { run_decoder("table", false); }
 
 }  // namespace

@@ -4,6 +4,7 @@
 // 3.00 has no SPIR-V target). Skips, naming it, without glslangValidator or spirv-val.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <string>
 #include <vector>
 
@@ -72,10 +73,14 @@ bool tools_missing() {
   GTEST_SKIP() << "needs glslangValidator (Debian glslang-tools) and spirv-val (Debian spirv-tools): found '" \
                << t::glslang_path() << "' and '" << t::spirv_val_path() << "'"
 
-TEST(gpu_shader_compile, glsl450_every_stage_vulkan_and_opengl_spirv_validates) {
+// One codec a test (each compiles six modules), named by its codec.
+class gpu_shader_compile_glsl450 : public ::testing::TestWithParam<normpack::CodecSpec> {};
+
+TEST_P(gpu_shader_compile_glsl450, every_stage_for_vulkan_and_opengl_validates) {
   SKIP_WITHOUT_TOOLS();
   int compiled = 0;
-  for (const auto& spec : specs()) {
+  {
+    const auto& spec = GetParam();
     const auto codec = normpack::make_codec(spec);
     const auto dec = normpack::gpu::make_shader_decoder(*codec, ShaderLanguage::glsl450);
     for (auto [stage, body] : {std::pair{"vert", kVertex450}, {"frag", kFragment450}, {"comp", kCompute450}})
@@ -92,8 +97,15 @@ TEST(gpu_shader_compile, glsl450_every_stage_vulkan_and_opengl_spirv_validates) 
         ++compiled;
       }
   }
-  EXPECT_EQ(compiled, static_cast<int>(specs().size()) * 6);
+  EXPECT_EQ(compiled, 6);
 }
+INSTANTIATE_TEST_SUITE_P(Decoders, gpu_shader_compile_glsl450, ::testing::ValuesIn(specs()),
+                         [](const auto& info) {
+                           std::string n = info.param.name();
+                           for (char& c : n)
+                             if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                           return n;
+                         });
 
 TEST(gpu_shader_compile, glsl_es300_vertex_and_fragment_compile) {
   SKIP_WITHOUT_TOOLS();
