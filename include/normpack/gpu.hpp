@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "normpack/codec.hpp"
@@ -67,8 +68,9 @@ struct ShaderDecoder {
 };
 
 // Whether `codec` has a shader decoder: the methods octahedral,
-// octahedral-precise, barycentric, dense-barycentric (their base from the
-// catalogue), subdivision, table and geodesic. O(1); thread-safe.
+// octahedral-precise, barycentric, dense-barycentric, subdivision, table and
+// geodesic, as make_codec builds them (the lattice decoders take their base
+// from the catalogue by the codec's base() name). O(1); thread-safe.
 bool has_shader_decoder(const Codec& codec);
 
 // The decoder of `codec` in `language`. Throws std::invalid_argument naming

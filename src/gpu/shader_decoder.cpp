@@ -34,16 +34,9 @@ Triangle canonical(Triangle t) {
   return t;
 }
 
-// The base as the codec built it: both lattice methods take a catalogue
-// name, and a polyhedron made elsewhere (research factories) with the same
-// name would not be the catalogue's, so the face count is checked too.
-Polyhedron base_of(const Codec& codec, std::uint64_t faces_expected) {
-  Polyhedron p = make_polyhedron(codec.base());
-  if (faces_expected && p.faces.size() != faces_expected)
-    throw std::invalid_argument("shader decoder of " + codec.name() + ": its base is not the catalogue's " +
-                                codec.base());
-  return p;
-}
+// The base as make_codec built it, from the catalogue by name (a codec of
+// the research factories on another polyhedron is outside this contract).
+Polyhedron base_of(const Codec& codec) { return make_polyhedron(codec.base()); }
 
 void octahedral(const Codec& codec, Defines& defines) {
   const unsigned k = codec.bits() / 2;
@@ -54,7 +47,7 @@ void octahedral(const Codec& codec, Defines& defines) {
 }
 
 void barycentric(const Codec& codec, Defines& defines, std::vector<std::uint32_t>& words) {
-  const Polyhedron base = base_of(codec, 0);
+  const Polyhedron base = base_of(codec);
   const auto layout = barycentric_layout_for_bits(base.faces.size(), codec.bits());
   if (!layout) throw std::invalid_argument("shader decoder of " + codec.name() + ": no barycentric layout");
   defines.emplace_back("NP_BARY_C", u(layout->coord_bits));
@@ -66,7 +59,7 @@ void barycentric(const Codec& codec, Defines& defines, std::vector<std::uint32_t
 }
 
 void dense(const Codec& codec, Defines& defines, std::vector<std::uint32_t>& words) {
-  const Polyhedron base = base_of(codec, 0);
+  const Polyhedron base = base_of(codec);
   const std::uint64_t faces = base.faces.size();
   // unique_normals() = F d^2 / 2 + 2 for every d the codec may have been built with.
   const std::uint64_t d2 = 2 * (codec.unique_normals() - 2) / faces;

@@ -6,6 +6,7 @@
 // without an OpenCL platform or device.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <string>
 #include <vector>
 
@@ -59,22 +60,8 @@ class OpenCl {
   bool correctly_rounded = false;  // the device offers -cl-fp32-correctly-rounded-divide-sqrt
 
   std::vector<float> decode(const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes, bool rounded) {
-    const std::string text = dec.source + kKernel;
-    const char* src = text.c_str();
     cl_int err;
-    cl_program program = clCreateProgramWithSource(context_, 1, &src, nullptr, &err);
-    cl_check(err, "clCreateProgramWithSource");
-    err = clBuildProgram(program, 1, &device_, rounded ? "-cl-fp32-correctly-rounded-divide-sqrt" : "", nullptr, nullptr);
-    if (err != CL_SUCCESS) {
-      std::size_t size = 0;
-      clGetProgramBuildInfo(program, device_, CL_PROGRAM_BUILD_LOG, 0, nullptr, &size);
-      std::string log(size, '\0');
-      clGetProgramBuildInfo(program, device_, CL_PROGRAM_BUILD_LOG, size, log.data(), nullptr);
-      clReleaseProgram(program);
-      throw std::runtime_error("clBuildProgram failed:\n" + log);
-    }
-    cl_kernel kernel = clCreateKernel(program, "normpack_test_decode", &err);
-    cl_check(err, "clCreateKernel");
+    cl_kernel kernel = kernel_for(dec.source + kKernel, rounded);
     const std::vector<std::uint32_t> one{0};
     const auto& words = dec.words.empty() ? one : dec.words;
     cl_mem w = clCreateBuffer(context_, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, words.size() * 4,
@@ -97,12 +84,34 @@ class OpenCl {
     cl_check(clEnqueueReadBuffer(queue_, out, CL_TRUE, 0, result.size() * 4, result.data(), 0, nullptr, nullptr),
              "clEnqueueReadBuffer");
     for (cl_mem m : {w, in, out}) clReleaseMemObject(m);
-    clReleaseKernel(kernel);
-    clReleaseProgram(program);
     return result;
   }
 
  private:
+  // One program a source and build option, kept for the program's life (a
+  // trial decodes twice with the same one).
+  cl_kernel kernel_for(const std::string& text, bool rounded) {
+    const std::string key = (rounded ? "1" : "0") + text;
+    if (const auto it = kernels_.find(key); it != kernels_.end()) return it->second;
+    const char* src = text.c_str();
+    cl_int err;
+    cl_program program = clCreateProgramWithSource(context_, 1, &src, nullptr, &err);
+    cl_check(err, "clCreateProgramWithSource");
+    err = clBuildProgram(program, 1, &device_, rounded ? "-cl-fp32-correctly-rounded-divide-sqrt" : "", nullptr, nullptr);
+    if (err != CL_SUCCESS) {
+      std::size_t size = 0;
+      clGetProgramBuildInfo(program, device_, CL_PROGRAM_BUILD_LOG, 0, nullptr, &size);
+      std::string log(size, '\0');
+      clGetProgramBuildInfo(program, device_, CL_PROGRAM_BUILD_LOG, size, log.data(), nullptr);
+      clReleaseProgram(program);
+      throw std::runtime_error("clBuildProgram failed:\n" + log);
+    }
+    cl_kernel kernel = clCreateKernel(program, "normpack_test_decode", &err);
+    cl_check(err, "clCreateKernel");
+    clReleaseProgram(program);  // the kernel holds it
+    return kernels_[key] = kernel;
+  }
+
   OpenCl() {
     cl_uint platforms = 0;
     if (clGetPlatformIDs(0, nullptr, &platforms) != CL_SUCCESS || platforms == 0)
@@ -129,6 +138,7 @@ class OpenCl {
   cl_device_id device_ = nullptr;
   cl_context context_ = nullptr;
   cl_command_queue queue_ = nullptr;
+  std::map<std::string, cl_kernel> kernels_;
 };
 
 void run_decoder(const std::string& decoder, bool every) {

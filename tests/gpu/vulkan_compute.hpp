@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdint>
 #include <cstring>
+#include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -70,27 +71,11 @@ class Vulkan {
   // Decodes `codes` in a compute shader; `dispatches` > 1 repeats the
   // dispatch (for timing: seconds_last is the last one's submit-to-idle time).
   std::vector<float> decode(const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes, int dispatches = 1) {
-    std::string message;
-    const auto spirv = compile_spirv(dec.version + dec.source + kComputeMain, "comp", "-V", message);
-    if (spirv.empty()) throw std::runtime_error("glslangValidator failed:\n" + message);
+    const VkPipeline pipeline = pipeline_for(dec.version + dec.source + kComputeMain);
     Buffer words = make_buffer(std::max<std::size_t>(4, dec.words.size() * 4));
     Buffer in = make_buffer(codes.size() * 4), out = make_buffer(codes.size() * 12);
     if (!dec.words.empty()) std::memcpy(words.map, dec.words.data(), dec.words.size() * 4);
     std::memcpy(in.map, codes.data(), codes.size() * 4);
-
-    VkShaderModuleCreateInfo smci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
-    smci.codeSize = spirv.size() * 4;
-    smci.pCode = spirv.data();
-    VkShaderModule module;
-    VK_CHECK(vkCreateShaderModule(device_, &smci, nullptr, &module));
-    VkComputePipelineCreateInfo cpci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
-    cpci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
-    cpci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
-    cpci.stage.module = module;
-    cpci.stage.pName = "main";
-    cpci.layout = pipeline_layout_;
-    VkPipeline pipeline;
-    VK_CHECK(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &cpci, nullptr, &pipeline));
 
     VkDescriptorSetAllocateInfo dsai{VK_STRUCTURE_TYPE_DESCRIPTOR_SET_ALLOCATE_INFO};
     dsai.descriptorPool = pool_;
@@ -139,8 +124,6 @@ class Vulkan {
 
     VK_CHECK(vkResetCommandPool(device_, command_pool_, 0));
     VK_CHECK(vkResetDescriptorPool(device_, pool_, 0));
-    vkDestroyPipeline(device_, pipeline, nullptr);
-    vkDestroyShaderModule(device_, module, nullptr);
     for (Buffer* b : {&words, &in, &out}) destroy(*b);
     return result;
   }
@@ -226,6 +209,30 @@ class Vulkan {
     VK_CHECK(vkAllocateCommandBuffers(device_, &cbai, &commands_));
   }
 
+  // One pipeline a source, kept for the program's life (a trial decodes
+  // twice with the same one: its codes, then the round trip's).
+  VkPipeline pipeline_for(const std::string& source) {
+    if (const auto it = pipelines_.find(source); it != pipelines_.end()) return it->second;
+    std::string message;
+    const auto spirv = compile_spirv(source, "comp", "-V", message);
+    if (spirv.empty()) throw std::runtime_error("glslangValidator failed:\n" + message);
+    VkShaderModuleCreateInfo smci{VK_STRUCTURE_TYPE_SHADER_MODULE_CREATE_INFO};
+    smci.codeSize = spirv.size() * 4;
+    smci.pCode = spirv.data();
+    VkShaderModule module;
+    VK_CHECK(vkCreateShaderModule(device_, &smci, nullptr, &module));
+    VkComputePipelineCreateInfo cpci{VK_STRUCTURE_TYPE_COMPUTE_PIPELINE_CREATE_INFO};
+    cpci.stage = {VK_STRUCTURE_TYPE_PIPELINE_SHADER_STAGE_CREATE_INFO};
+    cpci.stage.stage = VK_SHADER_STAGE_COMPUTE_BIT;
+    cpci.stage.module = module;
+    cpci.stage.pName = "main";
+    cpci.layout = pipeline_layout_;
+    VkPipeline pipeline;
+    VK_CHECK(vkCreateComputePipelines(device_, VK_NULL_HANDLE, 1, &cpci, nullptr, &pipeline));
+    vkDestroyShaderModule(device_, module, nullptr);
+    return pipelines_[source] = pipeline;
+  }
+
   Buffer make_buffer(std::size_t bytes) {
     Buffer b;
     VkBufferCreateInfo bci{VK_STRUCTURE_TYPE_BUFFER_CREATE_INFO};
@@ -264,6 +271,7 @@ class Vulkan {
   VkDescriptorPool pool_ = VK_NULL_HANDLE;
   VkCommandPool command_pool_ = VK_NULL_HANDLE;
   VkCommandBuffer commands_ = VK_NULL_HANDLE;
+  std::map<std::string, VkPipeline> pipelines_;
 };
 
 }  // namespace normpack_gpu_test
