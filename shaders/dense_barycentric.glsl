@@ -10,7 +10,7 @@
 // Words: the base vertices as 3 floats each from word 0; edge e's vertex
 // indices p < q from NP_DENSE_EDGE_WORDS + 2 e; face f's indices a0 < a1 < a2
 // from NP_DENSE_FACE_WORDS + 3 f. The integers are decoded exactly (32-bit
-// arithmetic, no product above 2^32); the lattice sum is the CPU's float
+// arithmetic, no product reaching 2^32); the lattice sum is the CPU's float
 // decode, operation for operation (lattice.glsl, which this decode needs first).
 NP_F3 normpack_decode(uint code NP_DATA_PARAM) {
   if (code > NP_DENSE_LAST) return np_f3(0.0f, 0.0f, 0.0f);
@@ -32,9 +32,10 @@ NP_F3 normpack_decode(uint code NP_DATA_PARAM) {
 #if NP_DENSE_HAS_INTERIOR
   uint f = r / NP_DENSE_INTERIOR;
   uint s = r - f * NP_DENSE_INTERIOR;
-  // n: the largest with n (n + 1) / 2 <= s; the float root is within one of
-  // it (8 s + 1 < 2^32), the integer steps make it exact.
-  uint n = np_uint(floor((sqrt(np_float(8u * s + 1u)) - 1.0f) * 0.5f));
+  // n: the largest with n (n + 1) / 2 <= s. The float root is within one of
+  // it (8 s + 1 is formed in float: s reaches 2^30 on the tetrahedron at 32
+  // bits, past 2^32 / 8), the integer steps make it exact (n (n + 1) < 2^32).
+  uint n = np_uint(floor((sqrt(8.0f * np_float(s) + 1.0f) - 1.0f) * 0.5f));
   while (n > 0u && n * (n + 1u) / 2u > s) n -= 1u;
   while ((n + 1u) * (n + 2u) / 2u <= s) n += 1u;
   uint k = s - n * (n + 1u) / 2u + 1u;

@@ -111,6 +111,9 @@ inline std::vector<Trial> trials(const std::string& decoder) {
   } else if (decoder == "dense-barycentric") {
     add("dense-barycentric", "covering-34", 6, {24, 32});
     out.push_back({{"dense-barycentric", "covering-130", 16}, true});
+    // The fewest faces, the most interior points a face (T near 2^30 at 32
+    // bits): the triangular root's integers at their largest.
+    out.push_back({{"dense-barycentric", "tetrahedron", 32}, false});
   } else {
     add("subdivision", "icosahedron", 5, {24});
     out.push_back({{"table", "lattice-115", 16}, true});

@@ -15,6 +15,12 @@
 #include "gpu/vulkan_compute.hpp"
 #endif
 
+// Under LeakSanitizer (the ASan stage of scripts/test.sh): Mesa 22.3's
+// lavapipe loses 48-byte allocations of its own (40 in this program), past
+// any handle the test holds; suppressed for that library only, so that a
+// leak of the test's or normpack's own still fails.
+extern "C" const char* __lsan_default_suppressions() { return "leak:libvulkan_lvp.so\n"; }
+
 namespace {
 
 using normpack::gpu::ShaderDecoder;
