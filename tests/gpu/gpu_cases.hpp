@@ -131,13 +131,16 @@ inline double angle(const double a[3], const double b[3]) {
 struct Outcome {
   double worst = 0;                  // largest angle from direction(code), radians
   std::size_t valid = 0, same_bits = 0;  // valid codes, and those decoded to the CPU's bits
+  std::size_t failures = 0;          // codes that broke a rule below
 };
 
 // Checks a device's decode `got` (3 floats a code) of `codes`: every valid
 // code within gpu_allowance of direction(code), every invalid code (0, 0, 0),
 // and, for a bit-identical decoder (or `require_bits`), the CPU's bits.
+// `report` false: count the failures in the outcome only (for the test
+// that a broken decoder is caught).
 inline Outcome check(const Codec& codec, const normpack::gpu::ShaderDecoder& dec, const std::vector<std::uint32_t>& codes,
-                     const std::vector<float>& got, bool require_bits, const std::string& where) {
+                     const std::vector<float>& got, bool require_bits, const std::string& where, bool report = true) {
   Outcome o;
   std::vector<normpack::Float3> cpu(codes.size());
   codec.decode(codes, cpu);
@@ -146,7 +149,7 @@ inline Outcome check(const Codec& codec, const normpack::gpu::ShaderDecoder& dec
     const float* g = &got[3 * n];
     const std::uint32_t code = codes[n];
     auto fail = [&](const std::string& what) {
-      if (++failures <= 5)
+      if (++failures <= 5 && report)
         ADD_FAILURE() << where << " " << codec.name() << " code " << code << ": " << what << " (device " << g[0]
                       << ", " << g[1] << ", " << g[2] << "; CPU " << cpu[n].x << ", " << cpu[n].y << ", " << cpu[n].z
                       << ")";
@@ -169,7 +172,8 @@ inline Outcome check(const Codec& codec, const normpack::gpu::ShaderDecoder& dec
     if (!(std::abs(length - 1) <= 1e-6)) fail("length " + std::to_string(length));
     o.worst = std::max(o.worst, a);
   }
-  EXPECT_EQ(failures, 0u) << where << " " << codec.name();
+  if (report) EXPECT_EQ(failures, 0u) << where << " " << codec.name();
+  o.failures = failures;
   return o;
 }
 
@@ -256,6 +260,22 @@ inline void run_trials(const std::string& decoder, bool every, normpack::gpu::Sh
                   dec.gpu_allowance, o.valid ? 100.0 * o.same_bits / o.valid : 100.0);
     }
   }
+}
+
+// The checks can fail: octahedral:16 with one constant of its decoder
+// changed (the fold's scale, NP_OCT_S + 1) must break them on most codes.
+inline void check_broken_decoder_is_caught(
+    const std::function<std::vector<float>(const normpack::gpu::ShaderDecoder&, const std::vector<std::uint32_t>&)>& run,
+    normpack::gpu::ShaderLanguage language) {
+  const auto codec = normpack::make_codec({"octahedral", "", 16});
+  auto dec = normpack::gpu::make_shader_decoder(*codec, language);
+  const std::string from = "int z = NP_OCT_S - ";
+  const auto at = dec.source.find(from);
+  ASSERT_NE(at, std::string::npos);
+  dec.source.replace(at, from.size(), "int z = NP_OCT_S + 1 - ");
+  const auto codes = every_code(16);
+  const Outcome o = check(*codec, dec, codes, run(dec, codes), false, "broken", false);
+  EXPECT_GT(o.failures, codes.size() / 2) << "a broken decoder passed on " << codes.size() - o.failures << " codes";
 }
 
 }  // namespace normpack_gpu_test

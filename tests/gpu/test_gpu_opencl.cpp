@@ -164,7 +164,21 @@ void run_decoder(const std::string& decoder, bool every) {
   normpack_gpu_test::run_trials(decoder, every, ShaderLanguage::opencl_c, variants);
 }
 
+void run_broken() {
+  std::string why;
+  OpenCl* cl = OpenCl::get(why);
+  if (!cl) GTEST_SKIP() << why;
+  normpack_gpu_test::check_broken_decoder_is_caught(
+      [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) { return cl->decode(dec, codes, false); },
+      ShaderLanguage::opencl_c);
+}
+
 #else
+
+void run_broken() {
+  GTEST_SKIP() << "built without OpenCL: CMake found no OpenCL loader and headers (Debian ocl-icd-opencl-dev, "
+                  "opencl-c-headers)";
+}
 
 void run_decoder(const std::string&, bool) {
   GTEST_SKIP() << "built without OpenCL: CMake found no OpenCL loader and headers (Debian ocl-icd-opencl-dev, "
@@ -173,6 +187,7 @@ void run_decoder(const std::string&, bool) {
 
 #endif
 
+TEST(gpu_opencl_decode, a_broken_decoder_constant_is_caught) { run_broken(); }
 TEST(gpu_opencl_decode, octahedral_every_code_to_16_bits) { run_decoder("octahedral", true); }
 TEST(gpu_opencl_decode, octahedral_sampled_at_24_and_32_bits) { run_decoder("octahedral", false); }
 TEST(gpu_opencl_decode, barycentric_every_code_to_16_bits) { run_decoder("barycentric", true); }

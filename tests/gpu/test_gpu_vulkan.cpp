@@ -42,7 +42,21 @@ void run_decoder(const std::string& decoder, bool every) {
                                   }}});
 }
 
+void run_broken() {
+  if (normpack_gpu_test::glslang_path().empty()) GTEST_SKIP() << "glslangValidator not found (Debian glslang-tools)";
+  std::string why;
+  Vulkan* vk = Vulkan::get(why);
+  if (!vk) GTEST_SKIP() << why;
+  normpack_gpu_test::check_broken_decoder_is_caught(
+      [&](const ShaderDecoder& dec, const std::vector<std::uint32_t>& codes) { return vk->decode(dec, codes); },
+      ShaderLanguage::glsl450);
+}
+
 #else
+
+void run_broken() {
+  GTEST_SKIP() << "built without Vulkan: CMake found no Vulkan loader and headers (Debian libvulkan-dev)";
+}
 
 void run_decoder(const std::string&, bool) {
   GTEST_SKIP() << "built without Vulkan: CMake found no Vulkan loader and headers (Debian libvulkan-dev)";
@@ -50,6 +64,7 @@ void run_decoder(const std::string&, bool) {
 
 #endif
 
+TEST(gpu_vulkan_decode, a_broken_decoder_constant_is_caught) { run_broken(); }
 TEST(gpu_vulkan_decode, octahedral_every_code_to_16_bits) { run_decoder("octahedral", true); }
 TEST(gpu_vulkan_decode, octahedral_sampled_at_24_and_32_bits) { run_decoder("octahedral", false); }
 TEST(gpu_vulkan_decode, barycentric_every_code_to_16_bits) { run_decoder("barycentric", true); }
