@@ -80,13 +80,20 @@ inline std::vector<std::uint32_t> edge_codes(const Codec& codec, const std::stri
   return out;
 }
 
-// At least `total` codes (4 M in the plain build): the edge codes, then
-// uniformly random ones below 2^bits.
+// At least `total` valid codes (4.2 M in the plain build): the edge codes,
+// then uniformly random ones below 2^bits, the invalid ones among them kept
+// (about half of the barycentric layout's: i + j > d).
 inline std::vector<std::uint32_t> sampled_codes(const Codec& codec, const std::string& decoder, std::size_t total) {
   std::vector<std::uint32_t> codes = edge_codes(codec, decoder);
+  std::size_t valid = 0;
+  for (std::uint32_t c : codes) valid += codec.is_valid(c);
   std::mt19937_64 rng(0x5eed0000u + codec.bits());
   const std::uint64_t mask = codec.bits() == 32 ? 0xFFFFFFFFull : (std::uint64_t{1} << codec.bits()) - 1;
-  while (codes.size() < total) codes.push_back(static_cast<std::uint32_t>(rng() & mask));
+  while (valid < total) {
+    const auto c = static_cast<std::uint32_t>(rng() & mask);
+    codes.push_back(c);
+    valid += codec.is_valid(c);
+  }
   return codes;
 }
 
