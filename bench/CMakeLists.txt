@@ -19,3 +19,15 @@ endif()
 
 # The large mesh of bench/tool-vs-cat.sh (the command line against cat).
 add_executable(make_big_mesh make_big_mesh.cpp)
+
+# The shader decoders' throughput through Vulkan (lavapipe on a machine
+# without a GPU: labelled CPU emulation). Built where the Vulkan loader and
+# glslangValidator are found; it shares the test's compute runner.
+find_package(Vulkan QUIET)
+find_program(NORMPACK_GLSLANG glslangValidator)
+if(Vulkan_FOUND AND NORMPACK_GLSLANG)
+  add_executable(normpack_gpu_bench bench_gpu_decode.cpp)
+  target_link_libraries(normpack_gpu_bench PRIVATE normpack::normpack_static Vulkan::Vulkan)
+  target_include_directories(normpack_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+  target_compile_definitions(normpack_gpu_bench PRIVATE "NORMPACK_GLSLANG=\"${NORMPACK_GLSLANG}\"" "NORMPACK_SPIRV_VAL=\"\"")
+endif()

@@ -26,6 +26,11 @@ packages=(
   python3-dask python3-distributed                         # python/tests: chunked encode on a dask LocalCluster
   python3-pytest                                           # the Python test suite (scripts/test.sh)
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
+  # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):
+  glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
+  libvulkan-dev mesa-vulkan-drivers  # Vulkan loader and headers; lavapipe, a Vulkan device on the CPU
+  ocl-icd-opencl-dev opencl-c-headers pocl-opencl-icd  # OpenCL loader and headers; pocl, an OpenCL device on the CPU
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # examples/render_bunny_gpu: OpenGL ES 3.0 offscreen on llvmpipe
 )
 
 missing=()
