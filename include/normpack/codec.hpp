@@ -185,6 +185,11 @@ class Codec {
   EncodeReport encode(SoaFloat3 in, std::span<std::uint32_t> out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, MutableSoaFloat3 out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Snorm16x3> out) const;
+  // 16-bit codes as they are stored (the codes of codecs of 16 bits or
+  // fewer), widened a block at a time inside the batch: the same results as
+  // the uint32 calls on the same values, without a uint32 copy of the input.
+  DecodeReport decode(std::span<const std::uint16_t> in, std::span<Float3> out) const;
+  DecodeReport decode(std::span<const std::uint16_t> in, MutableStridedFloat3 out) const;
 
  private:
   friend class CodecCore;

@@ -40,11 +40,6 @@ namespace {
 // this size run their library call serially inside our own parallel loop.
 constexpr std::size_t kChunk = std::size_t{1} << 15;
 
-// The library decodes a batch whose output reaches this many bytes with
-// non-temporal stores (kStreamingDecodeBytes, src/core/codec_core.hpp, private
-// to the library): a staged decode hands it pieces at least this large so that
-// 16-bit codes stream too.
-constexpr std::size_t kStreamingBytes = std::size_t{32} << 20;
 
 struct Counted {
   std::size_t invalid_count = 0;
@@ -364,29 +359,14 @@ class PyCodec {
             *ostride == 12 ? codec_->decode(src, std::span<Float3>(reinterpret_cast<Float3*>(obase), n))
                            : codec_->decode(src, MutableStridedFloat3{obase, static_cast<std::size_t>(*ostride), n});
         total.add(r.invalid_count, r.first_invalid);
-      } else if (codes_plain && reader.size == 2 && ostride && n * 12 >= kStreamingBytes) {
-        // uint16 codes into a large float32 output: widened piece by piece,
-        // each piece's output at least kStreamingBytes, each piece decoded by
-        // one library call (threads and streaming stores its own).
-        const std::size_t pieces = n / ((kStreamingBytes + 11) / 12), per = (n + pieces - 1) / pieces;
-        // Kept for the thread's next call: faulting in tens of MB afresh
-        // costs about as much as the decode itself.
-        static thread_local std::vector<std::uint32_t> wide_buffer;
-        if (wide_buffer.size() < per) wide_buffer.resize(per);
-        std::uint32_t* const wide = wide_buffer.data();
-        const auto* src = reinterpret_cast<const std::uint16_t*>(cbase);
-        for (std::size_t p = 0; p < pieces; ++p) {
-          const std::size_t b = p * per, m = std::min(n, b + per) - b;
-          run_chunks(m, [&](std::size_t lo, std::size_t hi, Counted&) {
-            for (std::size_t k = lo; k < hi; ++k) wide[k] = src[b + k];
-          });
-          const std::span<const std::uint32_t> in(wide, m);
-          const DecodeReport r =
-              *ostride == 12 ? codec_->decode(in, std::span<Float3>(reinterpret_cast<Float3*>(obase) + b, m))
-                             : codec_->decode(in, MutableStridedFloat3{obase + static_cast<py::ssize_t>(b) * *ostride,
-                                                                       static_cast<std::size_t>(*ostride), m});
-          total.add(r.invalid_count, r.invalid_count ? b + r.first_invalid : kNoIndex);
-        }
+      } else if (codes_plain && reader.size == 2 && ostride) {
+        // uint16 codes: the library widens them a block at a time inside its
+        // own batch (threads and streaming stores its own), no copy here.
+        const std::span<const std::uint16_t> src(reinterpret_cast<const std::uint16_t*>(cbase), n);
+        const DecodeReport r =
+            *ostride == 12 ? codec_->decode(src, std::span<Float3>(reinterpret_cast<Float3*>(obase), n))
+                           : codec_->decode(src, MutableStridedFloat3{obase, static_cast<std::size_t>(*ostride), n});
+        total.add(r.invalid_count, r.first_invalid);
       } else {
         const bool f32 = is_float(out, 4);
         total = run_chunks(n, [&](std::size_t b, std::size_t e, Counted& part) {

@@ -158,6 +158,39 @@ DecodeReport Codec::decode(std::span<const std::uint32_t> in, MutableStridedFloa
 
 namespace {
 constexpr std::size_t kLocalBlock = 1024;
+// uint16 codes are widened into blocks of this many on the stack: large
+// enough that a kernel call's fixed cost is lost in its work (a 16-bit decode
+// runs at a few codes a nanosecond), small enough to stay in L1 and L2.
+constexpr std::size_t kWideBlock = 8192;
+
+// In runs of 16, a trip count the compiler vectorizes at -O2 (a loop of
+// unknown count it leaves scalar, which cost a fifth of a 16-bit decode).
+void widen(const std::uint16_t* in, std::size_t n, std::uint32_t* out) {
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+    for (std::size_t k = 0; k < 16; ++k) out[i + k] = in[i + k];
+  for (; i < n; ++i) out[i] = in[i];
+}
+}  // namespace
+
+DecodeReport Codec::decode(std::span<const std::uint16_t> in, std::span<Float3> out) const {
+  return decode(in, MutableStridedFloat3{reinterpret_cast<std::byte*>(out.data()), sizeof(Float3), out.size()});
+}
+
+DecodeReport Codec::decode(std::span<const std::uint16_t> in, MutableStridedFloat3 out) const {
+  check_sizes(in.size(), out.count, out.stride);
+  const bool streaming = in.size() * out.stride >= kStreamingDecodeBytes;
+  return run_batch<DecodeReport>(in.size(), [&](std::size_t b, std::size_t e, DecodeReport& r) {
+    std::uint32_t block[kWideBlock];
+    for (std::size_t s = b; s < e; s += kWideBlock) {
+      const std::size_t n = std::min(kWideBlock, e - s);
+      widen(in.data() + s, n, block);
+      DecodeReport local;
+      core(*this).decode_strided(block, n, out.data + s * out.stride, out.stride, local, streaming);
+      if (local.invalid_count && r.invalid_count == 0) r.first_invalid = s - b + local.first_invalid;
+      r.invalid_count += local.invalid_count;
+    }
+  });
 }
 
 EncodeReport Codec::encode(SoaFloat3 in, std::span<std::uint32_t> out) const {
