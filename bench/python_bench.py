@@ -14,9 +14,10 @@ normpack's best at these bits, octahedral) is timed both ways, rep by rep: the
 library's span call on the buffers (`C++ call`, timed in C++) and the Python
 call (float32 (N, 3) in, codes out, float32 (N, 3) out). `overhead` is the
 Python call's time over the C++ call's, minus one. Codes of 16 bits and fewer
-are uint16 in Python (the library writes uint32), so those rows include the
-narrowing and widening; a second row gives them with uint32 codes (encode's
-out=), the library's own call. Prints a Markdown table (docs/python.md keeps one).
+are uint16 in Python: their encode rows include the narrowing (the library
+writes uint32), their decode rows compare with the library's uint16 call (the
+one the binding makes); a second row gives them with uint32 codes (encode's
+out=), against the library's uint32 calls. Prints a Markdown table (docs/python.md keeps one).
 """
 
 import argparse
@@ -108,7 +109,7 @@ def measure(args, v, bits):
         c.encode(v[:1024])  # lazy tables, as the C++ bench builds them before timing
         wide = np.empty(count, np.uint32)
         back = np.empty_like(v)
-        best = {k: float("inf") for k in ("ce", "cd", "pe", "pd", "we", "wd")}
+        best = {k: float("inf") for k in ("ce", "cd", "cd16", "pe", "pd", "we", "wd")}
         for _ in range(args.reps):
             ce, cd = _normpack._time_library_calls(c._c, v, wide, back)
             best["ce"], best["cd"] = min(best["ce"], ce), min(best["cd"], cd)
@@ -119,12 +120,17 @@ def measure(args, v, bits):
 
             best["pe"] = min(best["pe"], best_time(1, encode))
             best["pd"] = min(best["pd"], best_time(1, lambda: c.decode(held["codes"], out=back)))
+            if held["codes"].dtype == np.uint16:
+                best["cd16"] = min(best["cd16"], _normpack._time_library_decode16(c._c, held["codes"], back))
             if bits <= 16:
                 # uint32 codes (encode's out=): the library's call unstaged.
                 best["we"] = min(best["we"], best_time(1, lambda: c.encode(v, out=wide)))
                 best["wd"] = min(best["wd"], best_time(1, lambda: c.decode(wide, out=back)))
         mps = {k: count / t / 1e6 for k, t in best.items()}
-        yield name, [row["encode_mps"], mps["ce"], mps["pe"], row["decode_mps"], mps["cd"], mps["pd"]]
+        # uint16 codes decode through the library's uint16 call: that call,
+        # not the uint32 one, is the C++ call the binding wraps.
+        cd = mps["cd16"] if bits <= 16 else mps["cd"]
+        yield name, [row["encode_mps"], mps["ce"], mps["pe"], row["decode_mps"], cd, mps["pd"]]
         if bits <= 16:
             yield name + " (uint32 codes)", [row["encode_mps"], mps["ce"], mps["we"], row["decode_mps"], mps["cd"],
                                              mps["wd"]]

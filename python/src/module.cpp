@@ -705,6 +705,20 @@ PYBIND11_MODULE(_normpack, m) {
   // bench/python_bench.py's yardstick: the library's own span calls on the
   // same buffers, timed here, so that a Python call and the C++ call it wraps
   // alternate in one process on one codec (whose adaptive paths then match).
+  // The library's uint16 decode call on these buffers, timed in C++: the
+  // yardstick of the binding's own overhead for 16-bit codes.
+  m.def("_time_library_decode16", [](const PyCodec& c, const py::array_t<std::uint16_t, py::array::c_style>& codes,
+                                     py::array_t<float, py::array::c_style>& out) {
+    const std::size_t n = static_cast<std::size_t>(codes.size());
+    if (out.size() != static_cast<py::ssize_t>(3 * n))
+      throw py::value_error("_time_library_decode16: out must hold 3 floats per code");
+    const std::span<const std::uint16_t> cs(codes.data(), n);
+    const std::span<Float3> back(reinterpret_cast<Float3*>(out.mutable_data()), n);
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    c.codec().decode(cs, back);
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
   m.def("_time_library_calls", [](const PyCodec& c, const py::array_t<float, py::array::c_style>& vectors,
                                   py::array_t<std::uint32_t, py::array::c_style>& codes,
                                   py::array_t<float, py::array::c_style>& out) {
