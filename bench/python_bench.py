@@ -14,9 +14,8 @@ normpack's best at these bits, octahedral) is timed both ways, rep by rep: the
 library's span call on the buffers (`C++ call`, timed in C++) and the Python
 call (float32 (N, 3) in, codes out, float32 (N, 3) out). `overhead` is the
 Python call's time over the C++ call's, minus one. Codes of 16 bits and fewer
-are uint16 in Python: their encode rows include the narrowing (the library
-writes uint32), their decode rows compare with the library's uint16 call (the
-one the binding makes); a second row gives them with uint32 codes (encode's
+are uint16 in Python: their rows compare with the library's uint16 calls (the
+ones the binding makes); a second row gives them with uint32 codes (encode's
 out=), against the library's uint32 calls. Prints a Markdown table (docs/python.md keeps one).
 """
 
@@ -91,6 +90,14 @@ def main():
                     count, name, be, ce, pe, 100 * (ce / pe - 1), bd, cd, pd, 100 * (cd / pd - 1)), flush=True)
 
 
+def pair(library, python, best, library_key, python_key):
+    """Times the library's call (in C++) and the Python call, in the order
+    library, Python, Python, library, keeping each one's best."""
+    for key in (library_key, python_key, python_key, library_key):
+        t = library() if key == library_key else python()
+        best[key] = min(best[key], t)
+
+
 def measure(args, v, bits):
     """One round: `normpack bench`, then each of its codecs in this process: the
     library's own span call on these buffers (timed in C++) and the Python call
@@ -109,28 +116,34 @@ def measure(args, v, bits):
         c.encode(v[:1024])  # lazy tables, as the C++ bench builds them before timing
         wide = np.empty(count, np.uint32)
         back = np.empty_like(v)
-        best = {k: float("inf") for k in ("ce", "cd", "cd16", "pe", "pd", "we", "wd")}
+        best = {k: float("inf") for k in ("ce", "ce16", "cd", "cd16", "pe", "pd", "we", "wd")}
+        narrow = np.empty(count, np.uint16) if bits <= 16 else None
         for _ in range(args.reps):
-            ce, cd = _normpack._time_library_calls(c._c, v, wide, back)
-            best["ce"], best["cd"] = min(best["ce"], ce), min(best["cd"], cd)
+            # Each pair in the order C++, Python, Python, C++: the first call
+            # after another runs on that one's cache and memory state, and the
+            # pattern gives that to neither side alone.
             held = {}
 
             def encode():
                 held["codes"] = c.encode(v)
 
-            best["pe"] = min(best["pe"], best_time(1, encode))
-            best["pd"] = min(best["pd"], best_time(1, lambda: c.decode(held["codes"], out=back)))
-            if held["codes"].dtype == np.uint16:
-                best["cd16"] = min(best["cd16"], _normpack._time_library_decode16(c._c, held["codes"], back))
+            pair(lambda: _normpack._time_library_encode(c._c, v, narrow if bits <= 16 else wide),
+                 lambda: best_time(1, encode), best, "ce16" if bits <= 16 else "ce", "pe")
+            codes = held["codes"]
+            pair(lambda: _normpack._time_library_decode(c._c, codes, back),
+                 lambda: best_time(1, lambda: c.decode(codes, out=back)), best,
+                 "cd16" if codes.dtype == np.uint16 else "cd", "pd")
             if bits <= 16:
                 # uint32 codes (encode's out=): the library's call unstaged.
-                best["we"] = min(best["we"], best_time(1, lambda: c.encode(v, out=wide)))
-                best["wd"] = min(best["wd"], best_time(1, lambda: c.decode(wide, out=back)))
+                pair(lambda: _normpack._time_library_encode(c._c, v, wide),
+                     lambda: best_time(1, lambda: c.encode(v, out=wide)), best, "ce", "we")
+                pair(lambda: _normpack._time_library_decode(c._c, wide, back),
+                     lambda: best_time(1, lambda: c.decode(wide, out=back)), best, "cd", "wd")
         mps = {k: count / t / 1e6 for k, t in best.items()}
-        # uint16 codes decode through the library's uint16 call: that call,
-        # not the uint32 one, is the C++ call the binding wraps.
-        cd = mps["cd16"] if bits <= 16 else mps["cd"]
-        yield name, [row["encode_mps"], mps["ce"], mps["pe"], row["decode_mps"], cd, mps["pd"]]
+        # uint16 codes go through the library's uint16 calls: those, not the
+        # uint32 ones, are the C++ calls the binding wraps.
+        ce, cd = (mps["ce16"], mps["cd16"]) if bits <= 16 else (mps["ce"], mps["cd"])
+        yield name, [row["encode_mps"], ce, mps["pe"], row["decode_mps"], cd, mps["pd"]]
         if bits <= 16:
             yield name + " (uint32 codes)", [row["encode_mps"], mps["ce"], mps["we"], row["decode_mps"], mps["cd"],
                                              mps["wd"]]

@@ -186,10 +186,14 @@ class Codec {
   DecodeReport decode(std::span<const std::uint32_t> in, MutableSoaFloat3 out) const;
   DecodeReport decode(std::span<const std::uint32_t> in, std::span<Snorm16x3> out) const;
   // 16-bit codes as they are stored (the codes of codecs of 16 bits or
-  // fewer), widened a block at a time inside the batch: the same results as
-  // the uint32 calls on the same values, without a uint32 copy of the input.
+  // fewer), widened or narrowed a block at a time inside the batch: the same
+  // results as the uint32 calls on the same values, without a uint32 copy.
+  // Encoding into uint16 throws std::invalid_argument for a codec of more
+  // than 16 bits.
   DecodeReport decode(std::span<const std::uint16_t> in, std::span<Float3> out) const;
   DecodeReport decode(std::span<const std::uint16_t> in, MutableStridedFloat3 out) const;
+  EncodeReport encode(std::span<const Float3> in, std::span<std::uint16_t> out) const;
+  EncodeReport encode(StridedFloat3 in, std::span<std::uint16_t> out) const;
 
  private:
   friend class CodecCore;

@@ -286,6 +286,14 @@ class PyCodec {
                                    ? codec_->encode(std::span<const Float3>(reinterpret_cast<const Float3*>(base), n), dst)
                                    : codec_->encode(StridedFloat3{base, static_cast<std::size_t>(*stride), n}, dst);
         total.add(r.invalid_count, r.first_invalid);
+      } else if (stride) {
+        // uint16 codes: the library narrows them a block at a time inside its
+        // own batch.
+        const std::span<std::uint16_t> dst(reinterpret_cast<std::uint16_t*>(codes), n);
+        const EncodeReport r = *stride == 12
+                                   ? codec_->encode(std::span<const Float3>(reinterpret_cast<const Float3*>(base), n), dst)
+                                   : codec_->encode(StridedFloat3{base, static_cast<std::size_t>(*stride), n}, dst);
+        total.add(r.invalid_count, r.first_invalid);
       } else if (is_float(in, 4)) {
         total = run_chunks(n, [&](std::size_t b, std::size_t e, Counted& part) {
           const std::size_t m = e - b;
@@ -705,18 +713,37 @@ PYBIND11_MODULE(_normpack, m) {
   // bench/python_bench.py's yardstick: the library's own span calls on the
   // same buffers, timed here, so that a Python call and the C++ call it wraps
   // alternate in one process on one codec (whose adaptive paths then match).
-  // The library's uint16 decode call on these buffers, timed in C++: the
-  // yardstick of the binding's own overhead for 16-bit codes.
-  m.def("_time_library_decode16", [](const PyCodec& c, const py::array_t<std::uint16_t, py::array::c_style>& codes,
-                                     py::array_t<float, py::array::c_style>& out) {
+  // The library's encode call into these codes (uint16 or uint32, as given),
+  // timed in C++: the yardstick of the binding's own encode overhead.
+  m.def("_time_library_encode", [](const PyCodec& c, const py::array_t<float, py::array::c_style>& vectors,
+                                   py::array& codes) {
     const std::size_t n = static_cast<std::size_t>(codes.size());
-    if (out.size() != static_cast<py::ssize_t>(3 * n))
-      throw py::value_error("_time_library_decode16: out must hold 3 floats per code");
-    const std::span<const std::uint16_t> cs(codes.data(), n);
-    const std::span<Float3> back(reinterpret_cast<Float3*>(out.mutable_data()), n);
+    if (vectors.size() != static_cast<py::ssize_t>(3 * n) || !(codes.flags() & py::array::c_style) ||
+        !codes.writeable() || codes.dtype().kind() != 'u' || (codes.itemsize() != 2 && codes.itemsize() != 4))
+      throw py::value_error("_time_library_encode: 3 floats per code, and writeable C-ordered uint16 or uint32 codes");
+    const std::span<const Float3> in(reinterpret_cast<const Float3*>(vectors.data()), n);
+    const bool narrow = codes.itemsize() == 2;
+    void* data = codes.mutable_data();
     py::gil_scoped_release release;
     const auto t0 = std::chrono::steady_clock::now();
-    c.codec().decode(cs, back);
+    if (narrow) c.codec().encode(in, std::span<std::uint16_t>(static_cast<std::uint16_t*>(data), n));
+    else c.codec().encode(in, std::span<std::uint32_t>(static_cast<std::uint32_t*>(data), n));
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  });
+  // The library's decode call on these codes (uint16 or uint32, as given),
+  // timed in C++: the yardstick of the binding's own decode overhead.
+  m.def("_time_library_decode", [](const PyCodec& c, const py::array& codes, py::array_t<float, py::array::c_style>& out) {
+    const std::size_t n = static_cast<std::size_t>(codes.size());
+    if (out.size() != static_cast<py::ssize_t>(3 * n) || !(codes.flags() & py::array::c_style) ||
+        codes.dtype().kind() != 'u' || (codes.itemsize() != 2 && codes.itemsize() != 4))
+      throw py::value_error("_time_library_decode: C-ordered uint16 or uint32 codes, and 3 floats per code");
+    const std::span<Float3> back(reinterpret_cast<Float3*>(out.mutable_data()), n);
+    const bool narrow = codes.itemsize() == 2;
+    const void* data = codes.data();
+    py::gil_scoped_release release;
+    const auto t0 = std::chrono::steady_clock::now();
+    if (narrow) c.codec().decode(std::span<const std::uint16_t>(static_cast<const std::uint16_t*>(data), n), back);
+    else c.codec().decode(std::span<const std::uint32_t>(static_cast<const std::uint32_t*>(data), n), back);
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   });
   m.def("_time_library_calls", [](const PyCodec& c, const py::array_t<float, py::array::c_style>& vectors,

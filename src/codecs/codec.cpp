@@ -173,6 +173,36 @@ void widen(const std::uint16_t* in, std::size_t n, std::uint32_t* out) {
 }
 }  // namespace
 
+namespace {
+void narrow(const std::uint32_t* in, std::size_t n, std::uint16_t* out) {
+  std::size_t i = 0;
+  for (; i + 16 <= n; i += 16)
+    for (std::size_t k = 0; k < 16; ++k) out[i + k] = static_cast<std::uint16_t>(in[i + k]);
+  for (; i < n; ++i) out[i] = static_cast<std::uint16_t>(in[i]);
+}
+}  // namespace
+
+EncodeReport Codec::encode(std::span<const Float3> in, std::span<std::uint16_t> out) const {
+  return encode(StridedFloat3{reinterpret_cast<const std::byte*>(in.data()), sizeof(Float3), in.size()}, out);
+}
+
+EncodeReport Codec::encode(StridedFloat3 in, std::span<std::uint16_t> out) const {
+  if (bits() > 16)
+    throw std::invalid_argument(name() + ": uint16 codes hold 16 bits, this codec's take " + std::to_string(bits()));
+  check_sizes(in.count, out.size(), in.stride);
+  return run_batch<EncodeReport>(in.count, [&](std::size_t b, std::size_t e, EncodeReport& r) {
+    std::uint32_t block[kWideBlock];
+    for (std::size_t s = b; s < e; s += kWideBlock) {
+      const std::size_t n = std::min(kWideBlock, e - s);
+      EncodeReport local;
+      core(*this).encode_strided(in.data + s * in.stride, in.stride, n, block, local);
+      narrow(block, n, out.data() + s);
+      if (local.invalid_count && r.invalid_count == 0) r.first_invalid = s - b + local.first_invalid;
+      r.invalid_count += local.invalid_count;
+    }
+  });
+}
+
 DecodeReport Codec::decode(std::span<const std::uint16_t> in, std::span<Float3> out) const {
   return decode(in, MutableStridedFloat3{reinterpret_cast<std::byte*>(out.data()), sizeof(Float3), out.size()});
 }

@@ -1,9 +1,12 @@
-// Decoding 16-bit codes as they are stored (Codec::decode of uint16 spans):
+// 16-bit codes as they are stored (Codec::decode of uint16 spans, and
+// Codec::encode into them):
 // every code of 16-bit codecs of each family gives the uint32 call's floats
 // bit for bit and the same report (invalid codes, their first index), on
 // one thread and several, contiguous and strided.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstring>
 #include <numeric>
 #include <vector>
@@ -41,6 +44,32 @@ TEST(DecodeUint16, EveryCodeAsTheUint32CallGivesIt) {
     }
     set_batch_threads(0);
   }
+}
+
+TEST(DecodeUint16, EncodingIntoUint16GivesTheUint32CallsCodes) {
+  std::vector<Float3> v(300'000);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const float t = 0.001f * static_cast<float>(i);
+    v[i] = {std::cos(t), std::sin(1.7f * t), std::cos(0.3f * t) - 0.5f};
+  }
+  v[12345] = {0, 0, 0};  // no direction: reported, as by the uint32 call
+  for (const CodecSpec spec : {CodecSpec{"subdivision", "covering-17", 16}, CodecSpec{"octahedral", "", 16},
+                               CodecSpec{"barycentric", "octahedron", 11}}) {
+    SCOPED_TRACE(spec.name());
+    const auto codec = make_codec(spec);
+    for (unsigned threads : {1u, 0u}) {
+      set_batch_threads(threads);
+      std::vector<std::uint32_t> wide(v.size());
+      std::vector<std::uint16_t> narrow(v.size());
+      const EncodeReport a = codec->encode(v, wide), b = codec->encode(v, narrow);
+      EXPECT_EQ(a.invalid_count, b.invalid_count);
+      EXPECT_EQ(a.first_invalid, b.first_invalid);
+      EXPECT_TRUE(std::equal(wide.begin(), wide.end(), narrow.begin())) << "threads " << threads;
+    }
+    set_batch_threads(0);
+  }
+  std::vector<std::uint16_t> too_narrow(v.size());
+  EXPECT_THROW(make_codec({"barycentric", "covering-34", 24})->encode(v, too_narrow), std::invalid_argument);
 }
 
 TEST(DecodeUint16, SizesMustMatch) {
