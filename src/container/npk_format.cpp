@@ -206,11 +206,12 @@ void append_section(ByteWriter& w, std::string_view tag, std::span<const std::by
   if (report) report->push_back({std::string(tag), start, payload.size(), raw.size(), z});
 }
 
-void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
-                   std::uint32_t flags) {
-  const std::size_t start = w.out.size();
+namespace {
+// The header's fields up to the base name: the same in both versions.
+void append_header_fields(ByteWriter& w, std::uint8_t version, const Codec& codec, std::uint64_t normal_count,
+                          std::uint64_t invalid_count, std::uint32_t flags) {
   w.bytes(std::as_bytes(std::span(kNpkMagic)));
-  w.u8(1);  // this layout is version 1
+  w.u8(version);
   w.u8(static_cast<std::uint8_t>(codec.bits()));
   w.u8(static_cast<std::uint8_t>(codec.method().size()));
   w.u8(static_cast<std::uint8_t>(codec.base().size()));
@@ -221,6 +222,13 @@ void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count
   w.f64(codec.error_bound());
   w.text(codec.method());
   w.text(codec.base());
+}
+}  // namespace
+
+void append_header(ByteWriter& w, const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
+                   std::uint32_t flags) {
+  const std::size_t start = w.out.size();
+  append_header_fields(w, 1, codec, normal_count, invalid_count, flags);
   w.u32(crc32(std::span<const std::byte>(w.out).subspan(start)));
 }
 
@@ -268,18 +276,7 @@ std::uint64_t section_checksum_v2(std::span<const std::byte> section_header, std
 std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
                                  std::uint32_t flags, std::uint32_t chunk_normals) {
   ByteWriter w;
-  w.bytes(std::as_bytes(std::span(kNpkMagic)));
-  w.u8(2);
-  w.u8(static_cast<std::uint8_t>(codec.bits()));
-  w.u8(static_cast<std::uint8_t>(codec.method().size()));
-  w.u8(static_cast<std::uint8_t>(codec.base().size()));
-  w.u32(flags);
-  w.u64(normal_count);
-  w.u64(invalid_count);
-  w.u64(base_fingerprint(codec.base()));
-  w.f64(codec.error_bound());
-  w.text(codec.method());
-  w.text(codec.base());
+  append_header_fields(w, 2, codec, normal_count, invalid_count, flags);
   w.u32(chunk_normals);
   w.u64(xxh3_64(w.out));
   return std::move(w.out);
