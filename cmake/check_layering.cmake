@@ -26,6 +26,8 @@
 #              the frontier), and research/dense.hpp.
 #   gpu        src/gpu: the shader decoders' host side (normpack/gpu.hpp), on
 #              the codecs' public and research API: above codecs.
+#   vectors    src/vectors: the vector codec (normpack/vector_codec.hpp), a
+#              direction codec and a magnitude quantizer: above codecs.
 #   mesh       src/mesh: mesh I/O, on the api and util only.
 #   container  src/container: the .npk format, on everything below.
 #   cli        cli/: everything.
@@ -43,9 +45,10 @@ set(allowed_bounds api core util geometry bounds)
 set(allowed_kernels api core util geometry bounds kernels)
 set(allowed_codecs api core util geometry bounds kernels codecs)
 set(allowed_gpu api core util geometry bounds kernels codecs gpu)
+set(allowed_vectors api core util geometry bounds kernels codecs vectors)
 set(allowed_mesh api util mesh)
-set(allowed_container api core util geometry bounds kernels codecs mesh container)
-set(allowed_cli api core util geometry bounds kernels codecs gpu mesh container cli)
+set(allowed_container api core util geometry bounds kernels codecs vectors mesh container)
+set(allowed_cli api core util geometry bounds kernels codecs gpu vectors mesh container cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
@@ -62,7 +65,7 @@ function(layer_of path out)
     endforeach()
   elseif(path MATCHES "^include/normpack/[^/]+$")
     set(layer api)
-  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|mesh|container)/")
+  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|vectors|mesh|container)/")
     set(layer ${CMAKE_MATCH_1})
   elseif(path MATCHES "^cli/")
     set(layer cli)

@@ -1,8 +1,6 @@
 // The codec base: input policy, batch loops, float conversion.
 #include "core/codec_core.hpp"
-
-#include <tbb/parallel_for.h>
-#include <tbb/task_arena.h>
+#include "core/parallel_batch.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -93,36 +91,14 @@ namespace {
 
 std::atomic<unsigned> g_batch_threads{0};
 
-// Runs body(begin, end, report) over [0, count): on this thread for small
-// batches or set_batch_threads(1), else in chunks on several threads, the
-// chunks' reports merged in order (so identical to one thread's).
+// The chunks' reports merged in order: identical to one thread's.
 template <class Report, class Body>
 Report run_batch(std::size_t count, Body body) {
+  const std::vector<Report> reports = run_batch_chunks<Report>(count, body);
   Report report;
-  const unsigned threads = g_batch_threads.load(std::memory_order_relaxed);
-  if (count < kParallelBatch || threads == 1) {
-    body(0, count, report);
-    return report;
-  }
-  constexpr std::size_t kChunk = std::size_t{1} << 15;
-  const std::size_t chunks = (count + kChunk - 1) / kChunk;
-  std::vector<Report> reports(chunks);
-  const auto run = [&] {
-    tbb::parallel_for(std::size_t{0}, chunks, [&](std::size_t c) {
-      const std::size_t b = c * kChunk, e = std::min(count, b + kChunk);
-      body(b, e, reports[c]);
-    });
-  };
-  if (threads == 0) {
-    run();
-  } else {
-    // "At most": TBB itself takes at most 2^16, and no machine has the cores.
-    tbb::task_arena arena(static_cast<int>(std::min(threads, 4096u)));
-    arena.execute(run);
-  }
-  for (std::size_t c = 0; c < chunks; ++c) {
+  for (std::size_t c = 0; c < reports.size(); ++c) {
     if (reports[c].invalid_count == 0) continue;
-    if (report.invalid_count == 0) report.first_invalid = c * kChunk + reports[c].first_invalid;
+    if (report.invalid_count == 0) report.first_invalid = batch_chunk_begin(c) + reports[c].first_invalid;
     report.invalid_count += reports[c].invalid_count;
   }
   return report;
