@@ -24,6 +24,7 @@
 #include "json_output.hpp"
 #include "normpack/codec.hpp"
 #include "npk_files.hpp"
+#include "vector_files.hpp"
 #include "progress.hpp"
 #include "mesh/ply_stream.hpp"
 #include "util/huge_pages.hpp"
@@ -273,6 +274,7 @@ void decode_npk(const DecodeArgs& a, const InputFile& input) {
       output.commit();
       written = output.bytes_written();
     } else {
+      if (info->vectors) throw usage_error(a.in + " holds vectors (format version 3): decode it to .f32");
       if (!info->has_mesh)
         throw usage_error(a.in +
                           " holds normals only (no mesh section: raw input or --normals-only); decode it to .f32");
@@ -315,16 +317,28 @@ void decode_npk(const DecodeArgs& a, const InputFile& input) {
     progress.done();
     const std::string codec_name = info->spec.name();
     if (a.json) {
-      print_json({{"input", a.in},
-                  {"output", a.out},
-                  {"codec", codec_name},
-                  {"eps_max_deg", degrees(info->error_bound)},
-                  {"bound_checked", info->bound_checked},
-                  {"normals", info->normal_count},
-                  {"invalid_normals", info->invalid_count},
-                  {"mesh", info->has_mesh},
-                  {"output_bytes", written}});
+      nlohmann::json j{{"input", a.in},
+                       {"output", a.out},
+                       {"codec", codec_name},
+                       {"eps_max_deg", degrees(info->error_bound)},
+                       {"bound_checked", info->bound_checked},
+                       {"normals", info->normal_count},
+                       {"invalid_normals", info->invalid_count},
+                       {"mesh", info->has_mesh},
+                       {"output_bytes", written}};
+      if (info->vectors) {
+        j["codec"] = info->vectors->name();
+        j["direction_codec"] = codec_name;
+        j["bits"] = info->spec.bits + info->vectors->magnitude_bits;
+        j.update(vector_bounds_json(info->vector_bounds));
+      }
+      print_json(j);
     } else if (!a.quiet) {
+      if (info->vectors)
+        std::fprintf(stderr, "%s -> %s: %llu vectors (%s; %s)\n", a.in.c_str(), a.out.c_str(),
+                     static_cast<unsigned long long>(info->normal_count), info->vectors->name().c_str(),
+                     describe_vector_bounds(info->vector_bounds).c_str());
+      else
       std::fprintf(stderr, "%s -> %s: %llu normals (%s, %s bound %.6f degrees%s)%s\n", a.in.c_str(), a.out.c_str(),
                    static_cast<unsigned long long>(info->normal_count), codec_name.c_str(),
                    info->bound_checked ? "certified" : "stated", degrees(info->error_bound),
@@ -356,6 +370,7 @@ void setup_encode(CLI::App* cmd) {
       "Exit codes: 0 done, 1 usage (bad options, or a codec that cannot be built: no such method, base or bits), "
       "2 bad input (out of memory too, naming the input), 3 --max-error not reachable, 4 output failed.");
   static EncodeArgs a;
+  static VectorRequest vr;
   cmd->add_option("input", a.in, "Input mesh (.ply .off .obj) or raw normals (.f32: float32 x y z)")->required();
   cmd->add_option("-o,--output", a.out, "Output .npk file (or .u32 raw codes)")->required();
   add_codec_request_options(cmd, a.codec);
@@ -381,11 +396,29 @@ void setup_encode(CLI::App* cmd) {
       ->check(CLI::Range(1u, 1u << 24))
       ->capture_default_str()
       ->group("Contents");
+  add_vector_options(cmd, vr);
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "Print what was done as JSON on stdout")->group("Output");
   cmd->add_flag("--force", a.force, kForceHelp)->group("Output");
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
+    check_vector_request(cmd, vr);
+    if (vr.vectors) {
+      if (a.codec.name || a.codec.bits || a.codec.max_error_deg || a.codec.method || a.codec.base ||
+          a.normals_only || a.angle || cmd->count("--format-version"))
+        throw usage_error("--vectors chooses its codec from the vector targets (--max-angle, --max-rel-magnitude, "
+                          "--max-abs-error, --max-rel-error); --codec, --bits, --max-error, --method, --base, "
+                          "--normals-only, --angle-weighted and --format-version are for unit normals");
+      vr.table_free = a.codec.table_free;
+      EncodeOutput o{a.out, a.force, a.quiet, a.json, a.zstd, a.zstd_level,
+                     cmd->count("--chunk-normals") ? a.chunk_normals : 0};
+      try {
+        encode_vectors(a.in, vr, o);
+      } catch (const std::bad_alloc&) {
+        throw input_error(a.in + ": out of memory encoding it into " + a.out);
+      }
+      return;
+    }
     if (extension_of(a.out) == ".u32") {
       if (a.normals_only || a.zstd || a.angle || cmd->count("--format-version") || cmd->count("--chunk-normals"))
         throw usage_error("--normals-only, --angle-weighted, --zstd, --format-version and --chunk-normals are for .npk "

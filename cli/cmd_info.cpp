@@ -8,6 +8,7 @@
 #include "exit_codes.hpp"
 #include "file_io.hpp"
 #include "json_output.hpp"
+#include "vector_files.hpp"
 #include "npk_files.hpp"
 
 namespace normpack::cli {
@@ -55,6 +56,32 @@ void setup_info(CLI::App* cmd) {
                        {"stream_memory_bytes", info.stream_memory},
                        {"chunk_normals", info.chunk_normals},
                        {"sizes", sizes_json(info, 0)}});
+        if (info.vectors) {
+          // A vector file: its codec, its bits per vector, and its bounds.
+          nlohmann::json& j = all.back();
+          j["codec"] = info.vectors->name();
+          j["direction_codec"] = codec;
+          j["bits"] = info.spec.bits + info.vectors->magnitude_bits;
+          j["direction_bits"] = info.spec.bits;
+          j["magnitude_bits"] = info.vectors->magnitude_bits;
+          j["magnitude_scale"] = info.vectors->scale == MagnitudeScale::logarithmic ? "logarithmic" : "linear";
+          j["magnitude_range"] = {info.vectors->min_magnitude, info.vectors->max_magnitude};
+          j["vectors"] = info.normal_count;
+          j["invalid_vectors"] = info.invalid_count;
+          j.update(vector_bounds_json(info.vector_bounds));
+        }
+        continue;
+      }
+      if (info.vectors) {
+        std::printf("%s: normpack file of vectors, format version %u\n", f.c_str(), static_cast<unsigned>(info.version));
+        std::printf("  codec %s, %u bits a vector (direction %u, magnitude %u)\n", info.vectors->name().c_str(),
+                    info.spec.bits + info.vectors->magnitude_bits, info.spec.bits, info.vectors->magnitude_bits);
+        std::printf("  %s bounds: %s\n", checked ? "certified" : "stated",
+                    describe_vector_bounds(info.vector_bounds).c_str());
+        std::printf("  %llu vectors, %llu NaN or infinite (stored as they were)\n",
+                    static_cast<unsigned long long>(info.normal_count),
+                    static_cast<unsigned long long>(info.invalid_count));
+        std::fputs(describe_sizes(info, 0).c_str(), stdout);
         continue;
       }
       std::printf("%s: normpack file, format version %u\n", f.c_str(), static_cast<unsigned>(info.version));

@@ -20,6 +20,7 @@
 #include "json_output.hpp"
 #include "npk_files.hpp"
 #include "progress.hpp"
+#include "vector_files.hpp"
 
 namespace normpack::cli {
 namespace {
@@ -205,10 +206,25 @@ void setup_verify(CLI::App* cmd) {
       ->check(CLI::Range(1, 22))
       ->capture_default_str()
       ->group("Contents");
+  static VectorRequest vr;
+  add_vector_options(cmd, vr);
   cmd->add_flag("-q,--quiet", a.quiet, "No messages or progress bar on stderr (errors still)")->group("Output");
   cmd->add_flag("--json", a.json, "One JSON object per input (an array) on stdout")->group("Output");
   cmd->callback([cmd] {
     if (cmd->count("--zstd-level")) a.zstd = true;
+    check_vector_request(cmd, vr);
+    if (vr.vectors) {
+      // Vectors: each input round-tripped through the vector codec its
+      // targets choose, the measured largest errors beside the bounds.
+      if (a.codec.name || a.codec.bits || a.codec.max_error_deg || a.codec.method || a.codec.base)
+        throw usage_error("--vectors chooses its codec from the vector targets; --codec, --bits, --max-error, "
+                          "--method and --base are for unit normals");
+      vr.table_free = a.codec.table_free;
+      bool all_ok = true;
+      for (const std::string& path : a.inputs) all_ok = verify_vectors(path, vr, a.quiet, a.json) && all_ok;
+      if (!all_ok) throw Failure{Exit::unreachable, "a vector round trip broke its certified bounds"};
+      return;
+    }
     nlohmann::json all = nlohmann::json::array();
     // The codec first, when an input needs one: a request it cannot meet is
     // the whole command's error (usage, or exit 3), whatever the inputs.

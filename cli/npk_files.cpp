@@ -145,6 +145,16 @@ NpkInfo inspect_npk_file(const std::string& path, const NpkReadOptions& options,
   try {
     const NpkInfo info = inspect_npk(input, options);
     bound_checked = check_npk_bound(info, options).has_value();
+    if (info.vectors && info.normal_count > info.invalid_count) {
+      // The vector bounds too: the reader rebuilds the codec (its direction
+      // codec and its bins) and compares them with the file's.
+      bound_checked = false;
+      if (info.spec.bits <= options.max_bound_build_bits) {
+        NpkReader reader(input, options);
+        reader.vector_codec();
+        bound_checked = true;
+      }
+    }
     return info;
   } catch (const NpkError& e) {
     throw input_error(npk_error_message(path, e));

@@ -34,6 +34,7 @@
 #include "normpack/codec.hpp"
 #include "normpack/mesh.hpp"
 #include "normpack/vec3.hpp"
+#include "normpack/vector_codec.hpp"
 
 namespace normpack {
 
@@ -42,8 +43,11 @@ class StreamWriter;
 struct StreamReader;
 }  // namespace npk_detail
 
-// The format version this build writes by default (and the newest it reads).
+// The format version this build writes by default for unit normals; and
+// the version of files of arbitrary vectors (VectorCodec), the newest it
+// reads.
 constexpr std::uint8_t kNpkVersion = 2;
+constexpr std::uint8_t kNpkVectorVersion = 3;
 
 // The first 8 bytes of every .npk file: "\x89NPK\r\n\x1a\n" (as PNG's, they
 // catch text-mode transfers and truncation at the first newline).
@@ -103,8 +107,13 @@ struct NpkSection {
 // nothing decompressed or decoded).
 struct NpkInfo {
   std::uint8_t version = kNpkVersion;
-  std::uint32_t chunk_normals = 0;   // version 2: normals per NRML section (0 in version 1)
-  CodecSpec spec;                    // make_codec(spec) decodes it
+  std::uint32_t chunk_normals = 0;   // versions 2, 3: normals per NRML section (0 in version 1)
+  CodecSpec spec;                    // make_codec(spec) decodes it (version 3: the directions)
+  // Version 3: the vector codec (VectorCodec(*vectors) decodes the file),
+  // and the bounds the file states, checked against that codec's by the
+  // readers (read_npk, NpkReader), not by inspect_npk.
+  std::optional<VectorCodecSpec> vectors;
+  VectorBounds vector_bounds;
   std::uint64_t base_fingerprint = 0;
   double error_bound = 0;            // radians: the codec's error_bound(), as written
   std::uint64_t normal_count = 0;    // normals, valid or not
@@ -178,6 +187,13 @@ struct NpkReadOptions {
 std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> normals,
                                  const NpkWriteOptions& options = {});
 
+// Arbitrary vectors (format version 3, chunked as version 2): zero vectors
+// are coded (exactly), NaN and infinite ones stored as they were, bit for
+// bit; a vector whose magnitude is outside the codec's range is an error
+// (std::invalid_argument naming its index), never clamped.
+std::vector<std::byte> write_npk(const VectorCodec& codec, std::span<const Float3> vectors,
+                                 const NpkWriteOptions& options = {});
+
 // A mesh. Its normals (Mesh::normals()) are coded; when it has none,
 // `computed` must hold one per vertex (e.g. compute_vertex_normals) and
 // decoding appends them to "vertex" as nx ny nz float32. With `with_mesh`
@@ -245,6 +261,10 @@ class NpkMemorySink final : public NpkSink {
 class NpkWriter {
  public:
   NpkWriter(const Codec& codec, NpkSink& sink, const NpkWriteOptions& options = {});
+  // A file of arbitrary vectors (version 3; options.version is ignored):
+  // add() takes the vectors and throws std::invalid_argument, naming the
+  // vector, for a magnitude outside the codec's range.
+  NpkWriter(const VectorCodec& codec, NpkSink& sink, const NpkWriteOptions& options = {});
   ~NpkWriter();
   NpkWriter(const NpkWriter&) = delete;
   NpkWriter& operator=(const NpkWriter&) = delete;
@@ -306,6 +326,11 @@ class NpkReader {
   // The file's codec. Built (a table codec: its 2^bits directions) when the
   // first chunk with codes has passed its checksum, or when first asked for.
   const Codec& codec() const;
+  // Version 3: the file's vector codec (built, and its bounds checked
+  // against the file's, when the first chunk with codes has passed its
+  // checksum, or when first asked for); nullptr for a file of unit normals.
+  // next() then gives the decoded vectors.
+  const VectorCodec* vector_codec() const;
   // The next chunk's normals, replacing `normals`: each valid one decoded,
   // each invalid one as it was, rounded to float; the file-wide indices of
   // the invalid ones are appended to `invalid` when given. False, leaving

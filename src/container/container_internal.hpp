@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "normpack/container.hpp"
+#include "normpack/vector_codec.hpp"
 
 namespace normpack::npk_detail {
 
@@ -112,6 +113,9 @@ std::vector<std::byte> pack_codes(std::span<const std::uint32_t> codes, unsigned
 // Unpacks exactly count codes from packed (whose size must be
 // packed_bytes(count, bits)); returns false when a padding bit is set.
 bool unpack_codes(std::span<const std::byte> packed, unsigned bits, std::span<std::uint32_t> out);
+// The same for vector codes of up to 64 bits (format version 3).
+std::vector<std::byte> pack_codes(std::span<const std::uint64_t> codes, unsigned bits);
+bool unpack_codes(std::span<const std::byte> packed, unsigned bits, std::span<std::uint64_t> out);
 
 // The zstd stage. compress: one zstd frame with its content size.
 std::vector<std::byte> zstd_compress(std::span<const std::byte> raw, int level);
@@ -173,7 +177,7 @@ const Codec* file_codec(NpkInfo& info, const NpkReadOptions& options, std::uniqu
 void precheck_file_codec(NpkInfo& info, const NpkReadOptions& options);
 // options.codec is the file's codec.
 bool uses_given_codec(const NpkInfo& info, const NpkReadOptions& options);
-// The file is version 2: the magic, then 2.
+// The file is chunked: the magic, then version 2 (normals) or 3 (vectors).
 bool is_version2(const NpkSource& source);
 // make_codec(info.spec), its failure an NpkError.
 std::unique_ptr<Codec> build_file_codec(const NpkInfo& info);
@@ -209,9 +213,16 @@ constexpr std::uint32_t kMaxChunkNormals = std::uint32_t{1} << 24;
 // of its stored payload (8 bytes, little-endian): computable when the
 // payload was streamed before its header's sizes were known.
 std::uint64_t section_checksum_v2(std::span<const std::byte> section_header, std::uint64_t payload_hash);
-// A header of version 2 (normal and invalid counts as given).
+// A header of version 2 (normal and invalid counts as given), or of version
+// 3 when `vectors` is given (codec is then its direction codec).
 std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
-                                 std::uint32_t flags, std::uint32_t chunk_normals);
+                                 std::uint32_t flags, std::uint32_t chunk_normals,
+                                 const VectorCodec* vectors = nullptr);
+// Version 3's vector block: scale, magnitude bits, 2 reserved bytes, lo, hi,
+// step, and the five bounds (NaN where one does not apply).
+constexpr std::size_t kVectorBlock = 4 + 3 * 8 + 5 * 8;
+// The bits of a chunk's codes: the direction codec's, or a vector code's.
+unsigned code_bits(const NpkInfo& info);
 // A 24-byte section header.
 std::vector<std::byte> section_header(std::string_view tag, bool zstd, std::uint64_t stored, std::uint64_t raw);
 // Normals in chunk j (0-based) of a file of n normals in chunks of c.

@@ -134,6 +134,49 @@ bool unpack_codes(std::span<const std::byte> packed, unsigned bits, std::span<st
   return acc == 0 && at == packed.size();  // padding bits zero, nothing left over
 }
 
+namespace {
+__extension__ typedef unsigned __int128 Bits128;  // a 64-bit code and up to 7 pending bits
+}
+
+std::vector<std::byte> pack_codes(std::span<const std::uint64_t> codes, unsigned bits) {
+  std::vector<std::byte> out(packed_bytes(codes.size(), bits));
+  Bits128 acc = 0;
+  unsigned have = 0;
+  std::size_t at = 0;
+  for (std::uint64_t c : codes) {
+    acc |= Bits128{c} << have;
+    have += bits;
+    while (have >= 8) {
+      out[at++] = static_cast<std::byte>(static_cast<std::uint8_t>(acc));
+      acc >>= 8;
+      have -= 8;
+    }
+  }
+  if (have > 0) out[at++] = static_cast<std::byte>(static_cast<std::uint8_t>(acc));
+  return out;
+}
+
+bool unpack_codes(std::span<const std::byte> packed, unsigned bits, std::span<std::uint64_t> out) {
+  const Bits128 mask = (Bits128{1} << bits) - 1;
+  Bits128 acc = 0;
+  unsigned have = 0;
+  std::size_t at = 0;
+  for (std::uint64_t& c : out) {
+    while (have < bits) {
+      acc |= Bits128{static_cast<std::uint8_t>(packed[at++])} << have;
+      have += 8;
+    }
+    c = static_cast<std::uint64_t>(acc & mask);
+    acc >>= bits;
+    have -= bits;
+  }
+  return acc == 0 && at == packed.size();
+}
+
+unsigned code_bits(const NpkInfo& info) {
+  return info.vectors ? info.spec.bits + info.vectors->magnitude_bits : info.spec.bits;
+}
+
 std::vector<std::byte> zstd_compress(std::span<const std::byte> raw, int level) {
   std::vector<std::byte> out(ZSTD_compressBound(raw.size()));
   const std::size_t n = ZSTD_compress(out.data(), out.size(), raw.data(), raw.size(), level);
@@ -274,9 +317,25 @@ std::uint64_t section_checksum_v2(std::span<const std::byte> section_header, std
 }
 
 std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count, std::uint64_t invalid_count,
-                                 std::uint32_t flags, std::uint32_t chunk_normals) {
+                                 std::uint32_t flags, std::uint32_t chunk_normals, const VectorCodec* vectors) {
   ByteWriter w;
-  append_header_fields(w, 2, codec, normal_count, invalid_count, flags);
+  append_header_fields(w, vectors ? 3 : 2, codec, normal_count, invalid_count, flags);
+  if (vectors) {
+    const VectorCodecSpec& v = vectors->spec();
+    const VectorBounds& b = vectors->bounds();
+    w.u8(static_cast<std::uint8_t>(v.scale));
+    w.u8(static_cast<std::uint8_t>(v.magnitude_bits));
+    w.u8(0);
+    w.u8(0);
+    w.f64(v.min_magnitude);
+    w.f64(v.max_magnitude);
+    w.f64(v.magnitude_step);
+    w.f64(b.max_angle);
+    w.f64(b.max_abs_error);
+    w.f64(b.max_rel_magnitude.value_or(NAN));
+    w.f64(b.max_rel_error.value_or(NAN));
+    w.f64(b.max_abs_magnitude.value_or(NAN));
+  }
   w.u32(chunk_normals);
   w.u64(xxh3_64(w.out));
   return std::move(w.out);
@@ -357,9 +416,9 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   }
   r.take(8, "magic");
   info.version = r.u8("version");
-  if (info.version == 0 || info.version > kNpkVersion)
+  if (info.version == 0 || info.version > kNpkVectorVersion)
     throw NpkError(8, "unsupported format version " + std::to_string(info.version) + " (this build reads versions 1 to " +
-                          std::to_string(kNpkVersion) + ")");
+                          std::to_string(kNpkVectorVersion) + ")");
   const unsigned bits = r.u8("bits");
   const std::size_t lm = r.u8("method name length"), lb = r.u8("base name length");
   if (lm == 0 || lm > kMaxNameLength)

@@ -78,7 +78,8 @@ bool is_version2(const NpkSource& source) {
   if (source.size() < 9) return false;
   std::byte head[9];
   source.read(0, head);
-  return std::memcmp(head, kNpkMagic, 8) == 0 && static_cast<std::uint8_t>(head[8]) == 2;
+  const auto version = static_cast<std::uint8_t>(head[8]);
+  return std::memcmp(head, kNpkMagic, 8) == 0 && (version == 2 || version == kNpkVectorVersion);
 }
 
 void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check) {
@@ -96,9 +97,14 @@ void estimate_memory_v2(NpkInfo& info, const NpkReadOptions* check) {
   std::vector<MemoryTerm> stream;
   // Per chunk normal: its code (4), its decoded direction (12), its place in
   // the caller's chunk (12); and the chunk's stored and raw payloads.
+  // (a vector's code is 8).
   stream.push_back({"one chunk of " + std::to_string(c) + " normals (header: " + std::to_string(info.chunk_normals) +
                         " a chunk)",
-                    saturating_add(saturating_mul(28, c), saturating_add(most_stored, most_raw)), 48});
+                    saturating_add(saturating_mul(info.vectors ? 32 : 28, c), saturating_add(most_stored, most_raw)),
+                    48});
+  if (info.vectors)
+    stream.push_back({"the vector codec's magnitude bins", saturating_mul(12, std::uint64_t{1} << info.vectors->magnitude_bits),
+                      kHeaderFixed + info.spec.method.size() + info.spec.base.size() + 1});
   if (const std::uint64_t t = info.normal_count > info.invalid_count ? table_bytes(info.spec) : 0)
     stream.push_back({"the codec's table of directions (" + info.spec.method + " at " +
                           std::to_string(info.spec.bits) + " bits)",
@@ -141,14 +147,16 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
     if (static_cast<std::uint8_t>(fixed[i]) != kNpkMagic[i])
       throw NpkError(i, "not a normpack .npk file: wrong magic (expected 89 4E 50 4B 0D 0A 1A 0A)");
   info.version = static_cast<std::uint8_t>(fixed[8]);
-  if (info.version != 2) throw NpkError(8, "not a version-2 file");
+  if (info.version != 2 && info.version != kNpkVectorVersion) throw NpkError(8, "not a version-2 or -3 file");
+  const bool vectors = info.version == kNpkVectorVersion;
   const unsigned bits = static_cast<std::uint8_t>(fixed[9]);
   const std::size_t lm = static_cast<std::uint8_t>(fixed[10]), lb = static_cast<std::uint8_t>(fixed[11]);
   if (lm == 0 || lm > kMaxNameLength)
     throw NpkError(10, "method name length " + std::to_string(lm) + " is outside 1.." + std::to_string(kMaxNameLength));
   if (lb > kMaxNameLength)
     throw NpkError(11, "base name length " + std::to_string(lb) + " is over " + std::to_string(kMaxNameLength));
-  const std::size_t hashed = kHeaderFixed + lm + lb + 4, header_end = hashed + 8;
+  const std::size_t block_at = kHeaderFixed + lm + lb;
+  const std::size_t hashed = block_at + (vectors ? kVectorBlock : 0) + 4, header_end = hashed + 8;
   if (size < header_end)
     throw NpkError(static_cast<std::size_t>(size), "header: truncated: the header needs " +
                                                        std::to_string(header_end) + " bytes, the file has " +
@@ -168,8 +176,39 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
   info.spec.method = r.text(lm, "method name");
   info.spec.base = r.text(lb, "base name");
   info.spec.bits = bits;
+  if (vectors) {
+    VectorCodecSpec v;
+    v.direction = info.spec;
+    const std::uint8_t scale = r.u8("magnitude scale");
+    if (scale != static_cast<std::uint8_t>(MagnitudeScale::logarithmic) &&
+        scale != static_cast<std::uint8_t>(MagnitudeScale::linear))
+      throw NpkError(block_at, "magnitude scale " + std::to_string(scale) + " is not 1 (logarithmic) or 2 (linear)");
+    v.scale = static_cast<MagnitudeScale>(scale);
+    v.magnitude_bits = r.u8("magnitude bits");
+    if (v.magnitude_bits < 1 || v.magnitude_bits > kMaxMagnitudeBits)
+      throw NpkError(block_at + 1, "magnitude bits " + std::to_string(v.magnitude_bits) + " is outside 1.." +
+                                       std::to_string(kMaxMagnitudeBits));
+    if (r.u8("reserved") != 0 || r.u8("reserved") != 0)
+      throw NpkError(block_at + 2, "reserved bytes of the vector block are not 0");
+    v.min_magnitude = r.f64("smallest magnitude");
+    v.max_magnitude = r.f64("largest magnitude");
+    v.magnitude_step = r.f64("magnitude step");
+    info.vector_bounds.max_angle = r.f64("angle bound");
+    info.vector_bounds.max_abs_error = r.f64("absolute error bound");
+    const auto optional_bound = [&](const char* what) -> std::optional<double> {
+      const double b = r.f64(what);
+      if (std::isnan(b)) return std::nullopt;
+      return b;
+    };
+    info.vector_bounds.max_rel_magnitude = optional_bound("relative magnitude bound");
+    info.vector_bounds.max_rel_error = optional_bound("relative error bound");
+    info.vector_bounds.max_abs_magnitude = optional_bound("absolute magnitude bound");
+    info.vectors = v;
+  }
   info.chunk_normals = r.u32("chunk normals");
   if (bits < 1 || bits > 32) throw NpkError(9, "bits " + std::to_string(bits) + " is outside 1..32");
+  if (vectors && flags != 0) throw NpkError(12, "a file of vectors (version 3) has no flags; these are " +
+                                                    std::to_string(flags));
   if (flags & ~kKnownFlags) {
     char b[16];
     std::snprintf(b, sizeof b, "0x%08x", flags & ~kKnownFlags);
@@ -192,7 +231,7 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
   if (info.spec.base.empty() && info.base_fingerprint != 0)
     throw NpkError(32, "base fingerprint is not 0 for a codec without a base");
   if (info.chunk_normals < 1 || info.chunk_normals > kMaxChunkNormals)
-    throw NpkError(kHeaderFixed + lm + lb, "chunk size " + std::to_string(info.chunk_normals) +
+    throw NpkError(hashed - 4, "chunk size " + std::to_string(info.chunk_normals) +
                                                " normals is outside 1..2^24");
 
   // The section table: NRML sections, one per chunk, then MESH. Each takes
@@ -231,7 +270,7 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
                                     " is over the reader's limit of " + std::to_string(options.max_section_bytes));
     if (k < chunks) {
       const std::uint64_t m = chunk_size(info.normal_count, info.chunk_normals, k);
-      const std::uint64_t most = chunk_raw_most(m, bits);
+      const std::uint64_t most = chunk_raw_most(m, code_bits(info));
       if (sec.raw_bytes < 4 || sec.raw_bytes > most)
         throw NpkError(here + 16, "section NRML " + std::to_string(k) + ": raw size " +
                                       std::to_string(sec.raw_bytes) + " is outside the 4.." + std::to_string(most) +
@@ -349,23 +388,41 @@ struct StreamReader {
     }
     const std::uint64_t nvalid = m - ninv;
     const std::size_t codes_at = r.position();
-    const std::uint64_t want_bytes = packed_bytes(nvalid, info.spec.bits);
+    const unsigned bits = code_bits(info);
+    const std::uint64_t want_bytes = packed_bytes(nvalid, bits);
     if (r.remaining() != want_bytes)
       fail(codes_at, std::to_string(r.remaining()) + " bytes of codes, not the " + std::to_string(want_bytes) +
-                         " of " + std::to_string(nvalid) + " codes at " + std::to_string(info.spec.bits) + " bits");
-    if (nvalid > 0 && !codec) {
-      if (info.normal_count == info.invalid_count)
-        fail(0, "codes in a file whose header says every normal is invalid (" + std::to_string(ninv) + " of " +
-                    std::to_string(m) + " in this chunk)");
-      codec = file_codec(info, options, built);  // the first chunk with codes, its checksum checked
-    }
-    codes.resize(static_cast<std::size_t>(nvalid));
-    if (!unpack_codes(r.take(want_bytes, "codes"), info.spec.bits, codes))
-      fail(codes_at + want_bytes - 1, "padding bits after the last code are not 0");
-    decoded.resize(codes.size());
-    if (!codes.empty()) {
-      const DecodeReport report = codec->decode(codes, decoded);
-      if (!report.ok()) throw_bad_codes(sec, codes_at, *codec, codes, report);
+                         " of " + std::to_string(nvalid) + " codes at " + std::to_string(bits) + " bits");
+    if (nvalid > 0 && info.normal_count == info.invalid_count)
+      fail(0, "codes in a file whose header says every normal is invalid (" + std::to_string(ninv) + " of " +
+                  std::to_string(m) + " in this chunk)");
+    decoded.resize(static_cast<std::size_t>(nvalid));
+    if (info.vectors) {
+      if (nvalid > 0) vector_codec();  // the first chunk with codes, its checksum checked
+      vector_codes.resize(static_cast<std::size_t>(nvalid));
+      if (!unpack_codes(r.take(want_bytes, "codes"), bits, vector_codes))
+        fail(codes_at + want_bytes - 1, "padding bits after the last code are not 0");
+      if (!vector_codes.empty()) {
+        const DecodeReport report = vcodec->decode(vector_codes, decoded);
+        if (!report.ok()) {
+          char code[32];
+          std::snprintf(code, sizeof code, "0x%llx",
+                        static_cast<unsigned long long>(vector_codes[report.first_invalid]));
+          fail(codes_at + report.first_invalid * bits / 8,
+               std::to_string(report.invalid_count) + " code(s) that " + vcodec->name() +
+                   " cannot produce; the first is code " + code + " (code " + std::to_string(report.first_invalid) +
+                   " of the chunk)");
+        }
+      }
+    } else {
+      if (nvalid > 0 && !codec) codec = file_codec(info, options, built);  // the first chunk with codes
+      codes.resize(static_cast<std::size_t>(nvalid));
+      if (!unpack_codes(r.take(want_bytes, "codes"), bits, codes))
+        fail(codes_at + want_bytes - 1, "padding bits after the last code are not 0");
+      if (!codes.empty()) {
+        const DecodeReport report = codec->decode(codes, decoded);
+        if (!report.ok()) throw_bad_codes(sec, codes_at, *codec, codes, report);
+      }
     }
     // Valid codes fill the positions the bitmap leaves free.
     Invalid here;
@@ -394,6 +451,43 @@ struct StreamReader {
     // A reader that takes only the normals has still read a checked file.
     if (next_chunk == chunks && info.has_mesh) check_section_checksum(source, info.sections.back());
     return true;
+  }
+
+  // Version 3's codec, built once, its bounds checked against the file's.
+  const VectorCodec& vector_codec() {
+    if (vcodec) return *vcodec;
+    const std::size_t block = kHeaderFixed + info.spec.method.size() + info.spec.base.size();
+    if (info.spec.bits > options.max_bits)
+      throw NpkError(9, "the codec needs " + std::to_string(info.spec.bits) + " direction bits, over the reader's limit of " +
+                            std::to_string(options.max_bits));
+    try {
+      vcodec = std::make_unique<VectorCodec>(*info.vectors);
+    } catch (const std::invalid_argument& e) {
+      throw NpkError(block, std::string("the vector codec cannot be built: ") + e.what());
+    }
+    NpkReadOptions given = options;
+    given.codec = &vcodec->direction();
+    check_npk_bound(info, given);  // the direction bound, exactly as written
+    info.bound_checked = true;
+    const VectorBounds& want = vcodec->bounds();
+    const VectorBounds& got = info.vector_bounds;
+    // Bounds are computed with sin and asin, whose last bits can differ
+    // between C libraries: equal within 1e-12 relative.
+    const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); };
+    const auto same_optional = [&](const std::optional<double>& a, const std::optional<double>& b) {
+      return a.has_value() == b.has_value() && (!a || same(*a, *b));
+    };
+    const std::pair<bool, const char*> checks[] = {
+        {same(want.max_angle, got.max_angle), "angle"},
+        {same(want.max_abs_error, got.max_abs_error), "absolute error"},
+        {same_optional(want.max_rel_magnitude, got.max_rel_magnitude), "relative magnitude"},
+        {same_optional(want.max_rel_error, got.max_rel_error), "relative error"},
+        {same_optional(want.max_abs_magnitude, got.max_abs_magnitude), "absolute magnitude"}};
+    for (std::size_t i = 0; i < 5; ++i)
+      if (!checks[i].first)
+        throw NpkError(block + 28 + 8 * i, std::string("the stated ") + checks[i].second +
+                                               " bound is not the certified bound of " + vcodec->name());
+    return *vcodec;
   }
 
   std::optional<Mesh> mesh(std::span<const Float3> normals) {
@@ -427,6 +521,9 @@ struct StreamReader {
   std::vector<std::byte> stored, unpacked;
   std::vector<std::uint32_t> codes;
   std::vector<Float3> decoded;
+  // Version 3.
+  std::unique_ptr<VectorCodec> vcodec;
+  std::vector<std::uint64_t> vector_codes;
   std::vector<std::size_t> local_invalid;
   Invalid invalid_values;  // for the mesh: every invalid normal's original value
   std::vector<std::byte> invalid_bytes;
@@ -439,6 +536,7 @@ NpkReader::NpkReader(const NpkSource& source, const NpkReadOptions& options)
 NpkReader::~NpkReader() = default;
 const NpkInfo& NpkReader::info() const { return impl_->info; }
 const Codec& NpkReader::codec() const {
+  if (impl_->info.vectors) return impl_->vector_codec().direction();
   if (!impl_->codec) {  // built when first needed (a file without codes may never need it)
     impl_->codec = npk_detail::file_codec(impl_->info, impl_->options, impl_->built);
     if (!impl_->codec) {
@@ -447,6 +545,9 @@ const Codec& NpkReader::codec() const {
     }
   }
   return *impl_->codec;
+}
+const VectorCodec* NpkReader::vector_codec() const {
+  return impl_->info.vectors ? &impl_->vector_codec() : nullptr;
 }
 bool NpkReader::next(std::vector<Float3>& normals, std::vector<std::size_t>* invalid) {
   return impl_->next(normals, invalid);

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <array>
 #include <bit>
+#include <cmath>
+#include <cstdio>
 #include <functional>
 #include <memory>
 
@@ -219,11 +221,20 @@ namespace npk_detail {
 class StreamWriter {
  public:
   StreamWriter(const Codec& c, NpkSink& s, const NpkWriteOptions& o, std::uint32_t flags, std::array<ScalarType, 3> t,
-       RawValue raw, std::uint64_t expected)
-      : codec(c), sink(s), options(o), flags(flags), types(t), raw_value(std::move(raw)), expected(expected) {
-    check_options(o);
-    if (o.version != 2) throw std::invalid_argument("NpkWriter writes format version 2 only (version 1 is whole-file)");
-    const std::vector<std::byte> h = npk_detail::header_v2(codec, 0, 0, flags, o.chunk_normals);
+       RawValue raw, std::uint64_t expected, const VectorCodec* v = nullptr)
+      : codec(c), vectors(v), sink(s), options(o), flags(flags), types(t), raw_value(std::move(raw)),
+        expected(expected) {
+    if (vectors) {
+      NpkWriteOptions chunked = o;  // a vector file is chunked whatever version was asked for
+      chunked.version = 2;
+      check_options(chunked);
+      options.version = kNpkVectorVersion;
+    } else {
+      check_options(o);
+    }
+    if (!vectors && o.version != 2)
+      throw std::invalid_argument("NpkWriter writes format version 2 only (version 1 is whole-file)");
+    const std::vector<std::byte> h = npk_detail::header_v2(codec, 0, 0, flags, o.chunk_normals, vectors);
     sink.append(h);
     offset = h.size();
   }
@@ -260,6 +271,7 @@ class StreamWriter {
   }
 
   void write_chunk(std::span<const Float3> normals) {
+    if (vectors) return write_vector_chunk(normals);
     const std::size_t m = normals.size();
     invalid.clear();
     // Most chunks have no normal without a direction: encoded as they are,
@@ -292,6 +304,48 @@ class StreamWriter {
     }
     const std::vector<std::byte> packed = npk_detail::pack_codes(codes, codec.bits());
     p.bytes(packed);
+    write_section("NRML", p.out);
+    normal_count += m;
+    invalid_count += invalid.size();
+    if (options.progress && expected > 0)
+      options.progress(std::min(1.0, static_cast<double>(normal_count) / static_cast<double>(expected)));
+  }
+
+  // Version 3: NaN and infinite vectors kept as they were, the others
+  // (zero ones too) coded.
+  void write_vector_chunk(std::span<const Float3> in) {
+    const std::size_t m = in.size();
+    invalid.clear();
+    vector_codes.resize(m);
+    const VectorEncodeReport r = vectors->encode(in, vector_codes);
+    if (r.out_of_range_count) {
+      const Float3 v = in[r.first_out_of_range];
+      char what[160];
+      std::snprintf(what, sizeof what, "vector %llu (%.9g %.9g %.9g): its magnitude %.9g is outside the codec's range [%.9g, %.9g]",
+                    static_cast<unsigned long long>(normal_count + r.first_out_of_range), v.x, v.y, v.z,
+                    std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z),
+                    vectors->spec().min_magnitude, vectors->spec().max_magnitude);
+      throw std::invalid_argument(what);
+    }
+    if (r.invalid_count) {
+      std::size_t kept = 0;
+      for (std::size_t i = 0; i < m; ++i) {
+        const Float3 v = in[i];
+        if (std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z)) vector_codes[kept++] = vector_codes[i];
+        else invalid.push_back(i);
+      }
+      vector_codes.resize(kept);
+    }
+    ByteWriter p;
+    p.u32(static_cast<std::uint32_t>(invalid.size()));
+    if (!invalid.empty()) {
+      for (int k = 0; k < 3; ++k) p.u8(static_cast<std::uint8_t>(ScalarType::float32));
+      std::vector<std::uint8_t> bitmap((m + 7) / 8, 0);
+      for (std::size_t i : invalid) bitmap[i / 8] |= static_cast<std::uint8_t>(1u << (i % 8));
+      p.bytes(std::as_bytes(std::span(bitmap)));
+      for (std::size_t i : invalid) put_float32s(p, in[i]);
+    }
+    p.bytes(npk_detail::pack_codes(std::span<const std::uint64_t>(vector_codes), vectors->bits()));
     write_section("NRML", p.out);
     normal_count += m;
     invalid_count += invalid.size();
@@ -381,9 +435,13 @@ class StreamWriter {
 
   NpkInfo finish() {
     end_normals();
-    sink.overwrite(0, npk_detail::header_v2(codec, normal_count, invalid_count, flags, options.chunk_normals));
+    sink.overwrite(0, npk_detail::header_v2(codec, normal_count, invalid_count, flags, options.chunk_normals, vectors));
     NpkInfo info;
-    info.version = 2;
+    info.version = vectors ? kNpkVectorVersion : 2;
+    if (vectors) {
+      info.vectors = vectors->spec();
+      info.vector_bounds = vectors->bounds();
+    }
     info.chunk_normals = options.chunk_normals;
     info.spec = {codec.method(), codec.base(), codec.bits()};
     info.base_fingerprint = base_fingerprint(codec.base());
@@ -400,6 +458,7 @@ class StreamWriter {
 
  private:
   const Codec& codec;
+  const VectorCodec* vectors;
   NpkSink& sink;
   NpkWriteOptions options;
   std::uint32_t flags;
@@ -411,6 +470,7 @@ class StreamWriter {
   std::vector<Float3> pending, valid;
   std::vector<std::size_t> invalid;
   std::vector<std::uint32_t> codes;
+  std::vector<std::uint64_t> vector_codes;
   std::vector<NpkSection> sections;
   // The streamed section.
   std::string stream_tag;
@@ -424,6 +484,9 @@ class StreamWriter {
 
 NpkWriter::NpkWriter(const Codec& codec, NpkSink& sink, const NpkWriteOptions& options)
     : impl_(std::make_unique<npk_detail::StreamWriter>(codec, sink, options, 0, kFloat32s, nullptr, 0)) {}
+NpkWriter::NpkWriter(const VectorCodec& codec, NpkSink& sink, const NpkWriteOptions& options)
+    : impl_(std::make_unique<npk_detail::StreamWriter>(codec.direction(), sink, options, 0, kFloat32s, nullptr, 0,
+                                                       &codec)) {}
 NpkWriter::~NpkWriter() = default;
 void NpkWriter::add(std::span<const Float3> normals) { impl_->add(normals); }
 NpkInfo NpkWriter::finish() { return impl_->finish(); }
@@ -482,6 +545,15 @@ std::vector<std::byte> write_npk(const Codec& codec, std::span<const Float3> nor
   NpkMemorySink sink;
   npk_detail::StreamWriter w(codec, sink, options, 0, kFloat32s, nullptr, normals.size());
   w.add(normals);
+  w.finish();
+  return std::move(sink.bytes);
+}
+
+std::vector<std::byte> write_npk(const VectorCodec& codec, std::span<const Float3> vectors,
+                                 const NpkWriteOptions& options) {
+  NpkMemorySink sink;
+  npk_detail::StreamWriter w(codec.direction(), sink, options, 0, kFloat32s, nullptr, vectors.size(), &codec);
+  w.add(vectors);
   w.finish();
   return std::move(sink.bytes);
 }

@@ -332,9 +332,9 @@ TEST(ContainerErrors, WrongMagicAndVersion) {
   EXPECT_NE(error_of(b).find("byte 1: not a normpack"), std::string::npos) << error_of(b);
   EXPECT_FALSE(is_npk(b));
   b = sample_file(false);
-  b[8] = std::byte{3};
+  b[8] = std::byte{4};
   fix_header_crc(b);
-  EXPECT_NE(error_of(b).find("byte 8: unsupported format version 3 (this build reads versions 1 to 2)"),
+  EXPECT_NE(error_of(b).find("byte 8: unsupported format version 4 (this build reads versions 1 to 3)"),
             std::string::npos)
       << error_of(b);
   b[8] = std::byte{0};
