@@ -48,6 +48,8 @@ struct StreamReader;
 // reads.
 constexpr std::uint8_t kNpkVersion = 2;
 constexpr std::uint8_t kNpkVectorVersion = 3;
+// Bytes of version 3's vector block, after the base name (docs/format.md).
+constexpr std::size_t kNpkVectorBlockBytes = 68;
 
 // The first 8 bytes of every .npk file: "\x89NPK\r\n\x1a\n" (as PNG's, they
 // catch text-mode transfers and truncation at the first newline).

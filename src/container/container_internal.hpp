@@ -220,7 +220,8 @@ std::vector<std::byte> header_v2(const Codec& codec, std::uint64_t normal_count,
                                  const VectorCodec* vectors = nullptr);
 // Version 3's vector block: scale, magnitude bits, 2 reserved bytes, lo, hi,
 // step, and the five bounds (NaN where one does not apply).
-constexpr std::size_t kVectorBlock = 4 + 3 * 8 + 5 * 8;
+constexpr std::size_t kVectorBlock = kNpkVectorBlockBytes;
+static_assert(kVectorBlock == 4 + 3 * 8 + 5 * 8);
 // The bits of a chunk's codes: the direction codec's, or a vector code's.
 unsigned code_bits(const NpkInfo& info);
 // A 24-byte section header.
