@@ -31,7 +31,7 @@ message(STATUS "normpack Python package: for ${Python3_EXECUTABLE} (${Python3_VE
 set(package_dir ${PROJECT_BINARY_DIR}/python/normpack)
 # NO_EXTRAS: no link-time optimisation of the whole static library into the
 # module (minutes of build for nothing: the hot loops are the library's).
-pybind11_add_module(normpack_python_ext MODULE NO_EXTRAS src/module.cpp)
+pybind11_add_module(normpack_python_ext MODULE NO_EXTRAS src/module.cpp src/vector_bindings.cpp)
 target_link_libraries(normpack_python_ext PRIVATE normpack::normpack_static TBB::tbb)
 target_compile_options(normpack_python_ext PRIVATE -Wall -Wextra)
 set_target_properties(normpack_python_ext PROPERTIES OUTPUT_NAME _normpack LIBRARY_OUTPUT_DIRECTORY ${package_dir})
@@ -50,7 +50,7 @@ endforeach()
 set(dist_info ${PROJECT_BINARY_DIR}/python/normpack-${PROJECT_VERSION}.dist-info)
 file(WRITE ${dist_info}/METADATA "Metadata-Version: 2.1\nName: normpack\nVersion: ${PROJECT_VERSION}\n"
   "Summary: ${PROJECT_DESCRIPTION}\nLicense: MIT\n")
-file(WRITE ${dist_info}/entry_points.txt "[numcodecs.codecs]\nnormpack = normpack.numcodecs:NormPack\n")
+file(WRITE ${dist_info}/entry_points.txt "[numcodecs.codecs]\nnormpack = normpack.numcodecs:NormPack\nnormpack_vectors = normpack.numcodecs:NormPackVectors\n")
 # The interpreter the module was built for: scripts/test.sh runs pytest with it.
 file(WRITE ${PROJECT_BINARY_DIR}/python/PYTHON "${Python3_EXECUTABLE}\n")
 add_custom_target(normpack_python ALL DEPENDS ${copied} normpack_python_ext)

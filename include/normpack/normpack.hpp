@@ -15,4 +15,5 @@
 #include "normpack/gpu.hpp"
 #include "normpack/mesh.hpp"
 #include "normpack/vec3.hpp"
+#include "normpack/vector_codec.hpp"
 #include "normpack/version.hpp"

@@ -20,7 +20,11 @@ counts them. Wrong shapes and dtypes raise ``ValueError`` naming what was
 expected. Every batch runs with the GIL released, on the library's threads
 (:func:`set_batch_threads`). Codecs are immutable and thread-safe.
 
-Modules: :mod:`normpack.numcodecs` (the zarr filter ``NormPack``). Meshes and
+Arbitrary vectors (a direction and a magnitude, certified bounds on both):
+:class:`VectorCodec`, :func:`for_vector_targets` (:mod:`normpack.vectors`).
+
+Modules: :mod:`normpack.numcodecs` (the zarr filters ``NormPack`` and
+``NormPackVectors``). Meshes and
 files: :func:`read_mesh`, :func:`save_npk`, :func:`load_npk`,
 :func:`inspect_npk`. The guide is docs/python.md.
 """
@@ -38,7 +42,7 @@ __version__ = _normpack.version
 __all__ = [
     "Codec", "Report", "InvalidVectorError", "InvalidCodeError", "best", "for_max_error", "methods",
     "set_batch_threads", "batch_threads", "Mesh", "read_mesh", "NpkFile", "save_npk", "load_npk",
-    "inspect_npk", "__version__",
+    "inspect_npk", "VectorCodec", "for_vector_targets", "magnitude_range", "__version__",
 ]
 
 
@@ -363,6 +367,11 @@ class NpkFile:
 
     @property
     def codec(self):
+        """The file's :class:`Codec`, or for a file of vectors its :class:`VectorCodec`."""
+        if "vectors" in self.info:
+            v = dict(self.info["vectors"])
+            v.update(method=self.info["method"], base=self.info["base"], bits=self.info["bits"])
+            return VectorCodec._from_spec(v)
         return Codec(self.info["method"], self.info["base"], self.info["bits"])
 
     def __repr__(self):
@@ -416,8 +425,14 @@ def save_npk(path, codec, data, *, zstd=False, zstd_level=19, with_mesh=True):
     Normals without a direction are stored as they were, bit for bit, and
     listed. ``zstd`` compresses each section that it shrinks (``zstd_level``
     1..22). The file is replaced atomically, as the CLI does."""
+    if isinstance(codec, VectorCodec):
+        # Arbitrary vectors: format version 3 (NaN and infinite vectors kept as they were).
+        blob = _normpack.npk_bytes_from_vectors(codec._v, _np.ascontiguousarray(data, dtype=_np.float32),
+                                                bool(zstd), int(zstd_level))
+        _write_replacing(path, blob)
+        return len(blob)
     if not isinstance(codec, Codec):
-        raise ValueError("save_npk: codec must be a normpack.Codec, got %s" % type(codec).__name__)
+        raise ValueError("save_npk: codec must be a normpack.Codec or VectorCodec, got %s" % type(codec).__name__)
     if isinstance(data, Mesh):
         computed = None if data.has_normals else data.computed_normals()
         blob = _normpack.npk_bytes_from_mesh(codec._c, data._m, computed, bool(with_mesh), bool(zstd), int(zstd_level))
@@ -452,3 +467,6 @@ def inspect_npk(path, *, max_memory=None, max_bits=32):
     info = _normpack.inspect_npk(_read_bytes(path), limit, int(max_bits))
     info["error_bound_deg"] = _math.degrees(info["error_bound"])
     return info
+
+
+from .vectors import VectorCodec, for_vector_targets, magnitude_range  # noqa: E402  (uses _parse_name above)

@@ -32,7 +32,7 @@ from numcodecs.registry import register_codec
 
 import normpack as _np_
 
-__all__ = ["NormPack"]
+__all__ = ["NormPack", "NormPackVectors"]
 
 
 class NormPack(_NumcodecsCodec):
@@ -127,3 +127,79 @@ class NormPack(_NumcodecsCodec):
 
 
 register_codec(NormPack)
+
+
+class NormPackVectors(_NumcodecsCodec):
+    """Arbitrary 3-vectors to normpack vector codes (uint64), with certified
+    bounds on angle, magnitude and error (:class:`normpack.VectorCodec`).
+
+    Give the targets (``max_angle_deg``, ``max_rel_magnitude``,
+    ``max_abs_error``, ``max_rel_error``: at least one magnitude target) and
+    the declared ``magnitude_range=(lo, hi)`` that every vector of the array
+    must fall in (zero vectors are exact whatever it is); or ``codec``, a
+    :class:`normpack.VectorCodec`. The config stores the codec's spec (its
+    bins' step included), so a store reads back with the same codec. A chunk
+    with a magnitude outside the range raises ``ValueError``: never clamped.
+    zarr's default fill value 0 pads with zero vectors, which this codec
+    codes exactly."""
+
+    codec_id = "normpack_vectors"
+
+    def __init__(self, max_angle_deg=None, max_rel_magnitude=None, max_abs_error=None, max_rel_error=None,
+                 magnitude_range=None, codec=None, spec=None, dtype="<f4", table_free=False):
+        self.dtype = np.dtype(dtype)
+        if self.dtype not in (np.float32, np.float64):
+            raise ValueError("NormPackVectors: dtype must be float32 or float64, got %s" % self.dtype)
+        if spec is not None:
+            self._codec = _np_.VectorCodec._from_spec(spec)
+        elif codec is not None:
+            self._codec = codec
+        else:
+            self._codec = _np_.for_vector_targets(max_angle_deg=max_angle_deg, max_rel_magnitude=max_rel_magnitude,
+                                                  max_abs_error=max_abs_error, max_rel_error=max_rel_error,
+                                                  magnitude_range=magnitude_range, table_free=table_free)
+        self.codec = self._codec.name
+        self.bounds = self._codec.bounds
+
+    def get_config(self):
+        return {"id": self.codec_id, "spec": dict(self._codec.spec), "bounds": self.bounds, "dtype": self.dtype.str}
+
+    @classmethod
+    def from_config(cls, config):
+        config = dict(config)
+        config.pop("id", None)
+        bounds = config.pop("bounds", None)
+        c = cls(spec=config.pop("spec"), **config)
+        if bounds is not None:
+            for k, v in bounds.items():
+                if not math.isclose(float(v), c.bounds.get(k, float("nan")), rel_tol=1e-9):
+                    raise ValueError("NormPackVectors: the config's %s bound %r is not %r, this normpack's "
+                                     "certified bound of %s" % (k, v, c.bounds.get(k), c.codec))
+        return c
+
+    def encode(self, buf):
+        a = ensure_ndarray(buf)
+        if a.ndim == 0 or a.shape[-1] != 3:
+            raise ValueError("NormPackVectors.encode: a chunk must hold whole 3-vectors (last axis 3), got shape %r"
+                             % (a.shape,))
+        if a.dtype != self.dtype:
+            raise ValueError("NormPackVectors.encode: this filter is for %s arrays, got a %s chunk"
+                             % (self.dtype, a.dtype))
+        return self._codec.encode(a)
+
+    def decode(self, buf, out=None):
+        codes = ensure_contiguous_ndarray(buf).view(np.uint64)
+        v = self._codec.decode(codes).astype(self.dtype, copy=False)
+        if out is None:
+            return v
+        target = ensure_contiguous_ndarray(out)
+        if target.nbytes != v.nbytes:
+            raise ValueError("NormPackVectors.decode: out holds %d bytes, expected %d" % (target.nbytes, v.nbytes))
+        target.view(self.dtype).reshape(v.shape)[...] = v
+        return out
+
+    def __repr__(self):
+        return "NormPackVectors(codec=%r)" % (self.codec,)
+
+
+register_codec(NormPackVectors)

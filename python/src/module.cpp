@@ -535,6 +535,16 @@ py::dict info_dict(const NpkInfo& i) {
     sections.append(e);
   }
   d["sections"] = sections;
+  if (i.vectors) {
+    py::dict v;
+    v["name"] = i.vectors->name();
+    v["scale"] = i.vectors->scale == MagnitudeScale::logarithmic ? "log" : "linear";
+    v["magnitude_bits"] = i.vectors->magnitude_bits;
+    v["min_magnitude"] = i.vectors->min_magnitude;
+    v["max_magnitude"] = i.vectors->max_magnitude;
+    v["magnitude_step"] = i.vectors->magnitude_step;
+    d["vectors"] = v;
+  }
   return d;
 }
 
@@ -559,6 +569,8 @@ MeshFormat parse_format(const std::string& f) {
 }
 
 }  // namespace
+
+void bind_vectors(py::module_& m);  // vector_bindings.cpp
 
 PYBIND11_MODULE(_normpack, m) {
   m.doc() = "normpack's C++ binding; use the package normpack, which documents it.";
@@ -595,6 +607,7 @@ PYBIND11_MODULE(_normpack, m) {
       .def("encode", &PyCodec::encode, py::arg("vectors"), py::arg("out") = py::none())
       .def("decode", &PyCodec::decode);
 
+  bind_vectors(m);
   m.def("set_batch_threads", &set_batch_threads, py::arg("threads"));
   m.def("batch_threads", &batch_threads);
   m.def("best_codec", [](unsigned bits, bool table_free) -> py::object {
