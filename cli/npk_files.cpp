@@ -1,6 +1,8 @@
 // .npk files as the commands read and report them.
 #include "npk_files.hpp"
 
+#include "normpack/frontier.hpp"
+
 #include <cstdio>
 #include <new>
 #include <span>
@@ -149,7 +151,10 @@ NpkInfo inspect_npk_file(const std::string& path, const NpkReadOptions& options,
       // The vector bounds too: the reader rebuilds the codec (its direction
       // codec and its bins) and compares them with the file's.
       bound_checked = false;
-      if (info.spec.bits <= options.max_bound_build_bits) {
+      // Cheap to rebuild: a small codec, or a table-free frontier row.
+      const std::optional<CodecChoice> row = best_codec(info.spec.bits, true);
+      const bool table_free_row = row && row->spec.name() == info.spec.name();
+      if (info.spec.bits <= options.max_bound_build_bits || table_free_row) {
         NpkReader reader(input, options);
         reader.vector_codec();
         bound_checked = true;
