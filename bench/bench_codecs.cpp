@@ -34,6 +34,7 @@
 #include "codecs/common/nearest_grid.hpp"
 #include "kernels/targets.hpp"
 #include "normpack/codec.hpp"
+#include "normpack/vector_codec.hpp"
 
 #ifdef NORMPACK_HAVE_MESHOPTIMIZER
 #include <meshoptimizer.h>
@@ -258,6 +259,80 @@ void register_on_target() {
             ->UseRealTime();
       }
 }
+
+// ---- vectors: what the magnitude adds to the direction path -----------------
+// The same direction codec as BM_Encode/BM_Decode of the same name, on the
+// same directions scaled by magnitudes spread over 1e-2..1e2 (log) or 0..100
+// (linear): the difference is the magnitude's work (|v|, its bin, the
+// multiply), measured side by side in one run.
+const std::vector<normpack::Float3>& scaled() {
+  static const std::vector<normpack::Float3> v = [] {
+    std::vector<normpack::Float3> out(normals());
+    std::mt19937_64 rng(43);
+    std::uniform_real_distribution<double> u(-2, 2);
+    for (auto& f : out) {
+      const float m = static_cast<float>(std::pow(10.0, u(rng)));
+      f = {f.x * m, f.y * m, f.z * m};
+    }
+    return out;
+  }();
+  return v;
+}
+
+const normpack::VectorCodec& vector_codec(const char* method, const char* base, unsigned bits, bool log_scale) {
+  static std::vector<std::unique_ptr<normpack::VectorCodec>> cache;
+  for (const auto& c : cache)
+    if (c->direction().method() == method && c->direction().bits() == bits &&
+        (c->spec().scale == normpack::MagnitudeScale::logarithmic) == log_scale)
+      return *c;
+  normpack::VectorCodecSpec s;
+  s.direction = {method, base, bits};
+  s.scale = log_scale ? normpack::MagnitudeScale::logarithmic : normpack::MagnitudeScale::linear;
+  s.magnitude_bits = 12;
+  s.min_magnitude = log_scale ? 0.0099 : 0.0;
+  s.max_magnitude = 101;
+  cache.push_back(std::make_unique<normpack::VectorCodec>(s));
+  codec(method, base, bits);  // warms the direction codec's grid as BM_Encode's is
+  std::vector<std::uint64_t> codes(kCount);
+  for (std::uint64_t done = 0; done < normpack::kLabelledGridAfter; done += kCount) cache.back()->encode(scaled(), codes);
+  return *cache.back();
+}
+
+void BM_VectorEncode(benchmark::State& state, const char* method, const char* base, unsigned bits, bool log_scale) {
+  const Threads threads(static_cast<unsigned>(state.range(0)));
+  const auto& c = vector_codec(method, base, bits, log_scale);
+  std::vector<std::uint64_t> codes(kCount);
+  for (auto _ : state) {
+    c.encode(scaled(), codes);
+    benchmark::DoNotOptimize(codes.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kCount);
+}
+
+void BM_VectorDecode(benchmark::State& state, const char* method, const char* base, unsigned bits, bool log_scale) {
+  const Threads threads(static_cast<unsigned>(state.range(0)));
+  const auto& c = vector_codec(method, base, bits, log_scale);
+  std::vector<std::uint64_t> codes(kCount);
+  c.encode(scaled(), codes);
+  std::vector<normpack::Float3> out(kCount);
+  for (auto _ : state) {
+    c.decode(codes, out);
+    benchmark::DoNotOptimize(out.data());
+  }
+  state.SetItemsProcessed(state.iterations() * kCount);
+}
+
+#define NORMPACK_VECTOR_BENCH(name, method, base, bits)                                                          \
+  BENCHMARK_CAPTURE(BM_Encode, name, method, base, bits)->Arg(1)->Unit(benchmark::kMillisecond);                 \
+  BENCHMARK_CAPTURE(BM_VectorEncode, name##_log, method, base, bits, true)->Arg(1)->Unit(benchmark::kMillisecond); \
+  BENCHMARK_CAPTURE(BM_VectorEncode, name##_linear, method, base, bits, false)                                   \
+      ->Arg(1)                                                                                                   \
+      ->Unit(benchmark::kMillisecond);                                                                           \
+  BENCHMARK_CAPTURE(BM_Decode, name, method, base, bits)->Arg(1)->Unit(benchmark::kMillisecond);                 \
+  BENCHMARK_CAPTURE(BM_VectorDecode, name##_log, method, base, bits, true)->Arg(1)->Unit(benchmark::kMillisecond);
+
+NORMPACK_VECTOR_BENCH(vectors_dense_barycentric_lattice115_16, "dense-barycentric", "lattice-115", 16)
+NORMPACK_VECTOR_BENCH(vectors_dense_barycentric_covering130_24, "dense-barycentric", "covering-130", 24)
 
 }  // namespace
 
