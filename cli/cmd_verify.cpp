@@ -216,12 +216,16 @@ void setup_verify(CLI::App* cmd) {
     if (vr.vectors) {
       // Vectors: each input round-tripped through the vector codec its
       // targets choose, the measured largest errors beside the bounds.
-      if (a.codec.name || a.codec.bits || a.codec.max_error_deg || a.codec.method || a.codec.base)
+      if (a.codec.name || a.codec.bits || a.codec.max_error_deg || a.codec.method || a.codec.base ||
+          a.normals_only || a.zstd || a.angle)
         throw usage_error("--vectors chooses its codec from the vector targets; --codec, --bits, --max-error, "
-                          "--method and --base are for unit normals");
+                          "--method, --base, --normals-only, --zstd and --angle-weighted are for unit normals");
       vr.table_free = a.codec.table_free;
       bool all_ok = true;
-      for (const std::string& path : a.inputs) all_ok = verify_vectors(path, vr, a.quiet, a.json) && all_ok;
+      nlohmann::json reports = nlohmann::json::array();
+      for (const std::string& path : a.inputs)
+        all_ok = verify_vectors(path, vr, a.quiet, a.json ? &reports : nullptr) && all_ok;
+      if (a.json) print_json(reports);
       if (!all_ok) throw Failure{Exit::unreachable, "a vector round trip broke its certified bounds"};
       return;
     }

@@ -147,6 +147,7 @@ NpkInfo inspect_npk_file(const std::string& path, const NpkReadOptions& options,
   try {
     const NpkInfo info = inspect_npk(input, options);
     bound_checked = check_npk_bound(info, options).has_value();
+    if (info.vectors && info.normal_count == info.invalid_count) bound_checked = false;  // no codes: no codec built
     if (info.vectors && info.normal_count > info.invalid_count) {
       // The vector bounds too: the reader rebuilds the codec (its direction
       // codec and its bins) and compares them with the file's.

@@ -2,6 +2,7 @@
 // bounds (normpack/vector_codec.hpp, docs/vectors.md).
 #include "vector_files.hpp"
 
+#include <cfloat>
 #include <cmath>
 #include <cstring>
 #include <cstdio>
@@ -96,29 +97,42 @@ std::vector<Float3> read_vectors(const std::string& in, const VectorRequest& r) 
       if (!p[k] || p[k]->is_list)
         throw input_error(in + ": the vertex element has no scalar property " + quote_token(names[k]));
     }
+    // Read as float32, as raw vectors are (the bounds hold against these
+    // values); a value that float32 cannot hold is refused, not made infinite.
     std::vector<Float3> v(e.count);
-    for (std::size_t i = 0; i < e.count; ++i)
-      v[i] = {static_cast<float>(p[0]->value(i)), static_cast<float>(p[1]->value(i)), static_cast<float>(p[2]->value(i))};
+    for (std::size_t i = 0; i < e.count; ++i) {
+      double x[3];
+      for (int k = 0; k < 3; ++k) {
+        x[k] = p[k]->value(i);
+        if (std::isfinite(x[k]) && std::abs(x[k]) > FLT_MAX)
+          throw input_error(in + ": vertex " + std::to_string(i) + ": " + quote_token(names[k]) + " = " +
+                            std::to_string(x[k]) + " is beyond the float32 range that vectors are coded in");
+      }
+      v[i] = {static_cast<float>(x[0]), static_cast<float>(x[1]), static_cast<float>(x[2])};
+    }
     return v;
   }
   throw input_error(in + ": the mesh has no vertex element");
 }
 
 // A magnitude outside the declared range is an error, never clamped.
-void check_in_range(std::span<const Float3> vectors, std::size_t first, double lo, double hi, const std::string& in) {
+void check_in_range(std::span<const Float3> vectors, std::size_t first, double lo, double hi, const std::string& in,
+                    bool raw) {
   for (std::size_t i = 0; i < vectors.size(); ++i) {
     const Float3 v = vectors[i];
     const double m = std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z);
     if (m > 0 && std::isfinite(m) && (m < lo || m > hi)) {
       char what[200];
-      std::snprintf(what, sizeof what, "vector %zu (byte %zu) has magnitude %.9g, outside --magnitude-range [%.9g, %.9g]",
-                    first + i, (first + i) * 12, m, lo, hi);
+      char at[48] = "";
+      if (raw) std::snprintf(at, sizeof at, " (byte %zu)", (first + i) * 12);
+      std::snprintf(what, sizeof what, "vector %zu%s has magnitude %.9g, outside --magnitude-range [%.9g, %.9g]",
+                    first + i, at, m, lo, hi);
       throw input_error(in + ": " + what);
     }
   }
 }
 
-VectorCodecSpec choose(const VectorRequest& r, std::span<const Float3> vectors, const std::string& in) {
+VectorCodecSpec choose(const VectorRequest& r, std::span<const Float3> vectors, const std::string& in, bool raw) {
   VectorTargets t;
   t.max_angle_deg = r.max_angle_deg;
   t.max_rel_magnitude = r.max_rel_magnitude;
@@ -141,14 +155,16 @@ VectorCodecSpec choose(const VectorRequest& r, std::span<const Float3> vectors, 
     t.min_magnitude = 1;  // only zero (or invalid) vectors: any range codes them
     t.max_magnitude = 1;
   }
-  if (r.range) check_in_range(vectors, 0, t.min_magnitude, t.max_magnitude, in);
+  if (r.range) check_in_range(vectors, 0, t.min_magnitude, t.max_magnitude, in, raw);
+  if (!r.range && data && data->second > FLT_MAX)
+    check_in_range(vectors, 0, 0, FLT_MAX, in, raw);  // names the vector too long for float32 to decode
   std::optional<VectorCodecSpec> spec;
   try {
     spec = fewest_bits_for_vectors(t);
   } catch (const std::invalid_argument& e) {
     throw usage_error(e.what());
   }
-  if (!spec) throw unreachable_error("no vector code of at most 64 bits meets these targets");
+  if (!spec) throw unreachable_error("no vector code (at most 32 direction and 20 magnitude bits) meets these targets");
   return *spec;
 }
 
@@ -245,7 +261,7 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
       raw_input->read(at * 12, std::as_writable_bytes(std::span(chunk).first(m)));
       if (r.range) {
         const auto [lo, hi] = parse_range(*r.range);
-        check_in_range(std::span<const Float3>(chunk).first(m), at, lo, hi, in);
+        check_in_range(std::span<const Float3>(chunk).first(m), at, lo, hi, in, true);
         continue;
       }
       std::size_t lo = SIZE_MAX, hi = SIZE_MAX;
@@ -254,6 +270,7 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
         const Float3 v = chunk[i];
         const double mag = std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z);
         if (!(mag > 0) || !std::isfinite(mag)) continue;
+        if (mag > FLT_MAX) check_in_range(std::span<const Float3>(chunk).first(m), at, 0, FLT_MAX, in, true);
         if (mag < mlo) mlo = mag, lo = i;
         if (mag > mhi) mhi = mag, hi = i;
       }
@@ -261,12 +278,12 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
       if (hi != SIZE_MAX) extremes.push_back(chunk[hi]);
     }
     progress.stage("choosing the codec");
-    codec.emplace(choose(r, extremes, in));
+    codec.emplace(choose(r, extremes, in, true));
   } else {
     vectors = read_vectors(in, r);
     count = vectors.size();
     progress.stage("choosing the codec");
-    codec.emplace(choose(r, vectors, in));
+    codec.emplace(choose(r, vectors, in, false));
   }
   NpkWriteOptions opt;
   opt.zstd = o.zstd;
@@ -308,9 +325,9 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
   }
 }
 
-bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, bool json) {
+bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, nlohmann::json* json) {
   const std::vector<Float3> vectors = read_vectors(in, r);
-  const VectorCodec codec(choose(r, vectors, in));
+  const VectorCodec codec(choose(r, vectors, in, extension(in) == ".f32"));
   const std::vector<std::byte> bytes = write_npk(codec, vectors);
   NpkContent back;
   try {
@@ -356,7 +373,7 @@ bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, b
     j["zero_vectors"] = zero;
     j["measured"] = measured;
     j["ok"] = ok;
-    print_json(j);
+    json->push_back(j);
   } else if (!quiet) {
     std::printf("%s: %zu vectors (%zu zero, %zu NaN or infinite), codec %s, %u bits a vector\n", in.c_str(),
                 vectors.size(), zero, kept, codec.name().c_str(), codec.bits());

@@ -37,7 +37,8 @@ struct EncodeOutput {
 };
 void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeOutput& out);
 // Round trip in memory; returns false (and says so) when a bound is broken.
-bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, bool json);
+// With `json`, appends the input's report to it instead of printing.
+bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, nlohmann::json* json);
 
 // The certified bounds under the keys max_angle_deg, max_abs_error,
 // max_rel_magnitude, max_rel_error, max_abs_magnitude (those that apply).

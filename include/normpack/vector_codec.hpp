@@ -2,7 +2,8 @@
 // a direction and a magnitude, with certified bounds on the angle, the
 // magnitude and the vector itself.
 //
-// A vector v = m u is coded as one fixed-width integer below 2^bits():
+// A vector v = m u is coded as one fixed-width integer below 2^bits() (at
+// most 32 + kMaxMagnitudeBits = 52 bits):
 // its direction u by a normpack Codec (the low direction bits) and its
 // magnitude m by a scalar quantizer over a declared range [lo, hi] (the
 // magnitude bits above them), so that any vector decodes alone. Magnitude
@@ -91,8 +92,9 @@ class VectorCodec {
   // Throws std::invalid_argument naming what is wrong: the direction spec
   // (as make_codec; a codec whose bound does not cover its own encoder,
   // Codec::bound_covers_encoder()), magnitude bits outside 1..kMaxMagnitudeBits, a range
-  // that is not finite with lo <= hi (lo > 0 for logarithmic, lo >= 0 for
-  // linear), or direction plus magnitude bits over 64. O(2^magnitude_bits)
+  // that is not finite with lo <= hi <= FLT_MAX (lo > 0 for logarithmic,
+  // lo >= 0 for linear), a magnitude_step that is not the range's (one
+  // that reaches hi in fewer bins), or bounds that are not finite. O(2^magnitude_bits)
   // time and memory plus the direction codec's construction.
   explicit VectorCodec(const VectorCodecSpec& spec);
   ~VectorCodec();
@@ -152,11 +154,14 @@ struct VectorTargets {
 // The spec with the fewest total bits whose certified bounds meet every
 // target (ties: the smaller direction error), the direction codec being the
 // frontier's best at its bits (best_codec, 8 to 32 bits): a logarithmic
-// scale when a relative target is set, else linear. nullopt when no spec of
-// at most 64 bits meets them. Throws std::invalid_argument for a target that
+// scale when a relative target is set, else linear. nullopt when no spec
+// meets them. The search takes each direction codec's float allowance as
+// 1e-6 rad (more than any frontier codec's) rather than building the codec,
+// so "fewest" is under that allowance; the chosen spec's own bounds are no
+// larger. Throws std::invalid_argument for a target that
 // is not a positive finite number, or a bad range (a relative target needs
-// min_magnitude > 0). Builds direction codecs and quantizers as it searches
-// (milliseconds to about a second); thread-safe.
+// min_magnitude > 0). Builds no direction codec; builds the quantizers it
+// tries (bins up to 2^20: milliseconds); thread-safe.
 std::optional<VectorCodecSpec> fewest_bits_for_vectors(const VectorTargets& targets);
 
 // The smallest and largest non-zero magnitude among the finite vectors of

@@ -62,7 +62,9 @@ class VectorCodec:
 
     def encode(self, vectors):
         """Codes (uint64, the leading shape) of ``vectors`` (..., 3), float32 or
-        float64 (rounded to float32 first, as the CLI reads them). Raises
+        float64 (rounded to float32 first, as the CLI reads them: the bounds
+        hold against the float32 values, and against float64 ones up to that
+        rounding, 2**-24 relative). Raises
         ``ValueError`` for NaN or infinite vectors and for magnitudes outside
         the range (count and first index). O(n); GIL released."""
         a = _np.asarray(vectors)
@@ -124,8 +126,12 @@ def for_vector_targets(*, max_angle_deg=None, max_rel_magnitude=None, max_abs_er
                          "the data's)")
     lo, hi = magnitude_range
     rel = max_rel_magnitude is not None or max_rel_error is not None
-    if max_abs_error is not None and not rel:
-        lo = 0.0 if lo is None else lo
+    if lo is None:
+        if rel:
+            raise ValueError("for_vector_targets: a relative target needs magnitude_range=(lo, hi) with lo > 0")
+        lo = 0.0
+    if hi is None:
+        raise ValueError("for_vector_targets: magnitude_range needs its largest magnitude")
     spec = _normpack.fewest_bits_for_vectors(max_angle_deg, max_rel_magnitude, max_abs_error, max_rel_error,
                                              float(lo), float(hi), bool(table_free))
     if spec is None:

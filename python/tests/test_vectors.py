@@ -47,8 +47,10 @@ def test_round_trip_is_within_every_certified_bound(targets):
     for key, target in targets.items():
         assert vc.bounds[key] <= target
     # The magnitude bound is reached, to float rounding: a loosened bound fails.
+    # (to 20 float ulps of the magnitude, as tests/vectors checks it).
     key = "max_rel_magnitude" if "max_rel_magnitude" in vc.bounds else "max_abs_magnitude"
-    assert got[key] > 0.5 * vc.bounds[key]
+    slack = 20 * 2.0 ** -24 * (1.0 if key == "max_rel_magnitude" else vc.spec["max_magnitude"])
+    assert got[key] > vc.bounds[key] - slack
 
 
 def test_nan_and_out_of_range_are_errors_naming_the_vector():

@@ -8,6 +8,7 @@
 #include <xxhash.h>
 
 #include "container/container_internal.hpp"
+#include "vectors/magnitude_quantizer.hpp"
 #include "normpack/research/catalogue.hpp"
 #include "util/huge_pages.hpp"
 #include "util/quote_token.hpp"
@@ -203,6 +204,28 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
     info.vector_bounds.max_rel_magnitude = optional_bound("relative magnitude bound");
     info.vector_bounds.max_rel_error = optional_bound("relative error bound");
     info.vector_bounds.max_abs_magnitude = optional_bound("absolute magnitude bound");
+    // The bins must be buildable (finite range and step, values within
+    // float) before anything trusts them, even in a file without codes.
+    try {
+      vectors::make_magnitude_quantizer(v.scale, v.magnitude_bits, v.min_magnitude, v.max_magnitude,
+                                        v.magnitude_step);
+    } catch (const std::invalid_argument& e) {
+      throw NpkError(block_at + 4, std::string("the magnitude bins cannot be built: ") + e.what());
+    }
+    const bool log_scale = v.scale == MagnitudeScale::logarithmic;
+    const VectorBounds& b = info.vector_bounds;
+    const auto bad = [](double x) { return !(std::isfinite(x) && x >= 0); };
+    if (bad(b.max_angle) || b.max_angle > kPi) throw NpkError(block_at + 28, "the angle bound is not in [0, pi]");
+    if (bad(b.max_abs_error)) throw NpkError(block_at + 36, "the absolute error bound is not a finite number >= 0");
+    if (log_scale != b.max_rel_magnitude.has_value() || (b.max_rel_magnitude && bad(*b.max_rel_magnitude)))
+      throw NpkError(block_at + 44, std::string("the relative magnitude bound must be ") +
+                                        (log_scale ? "a finite number >= 0" : "NaN (a linear scale has none)"));
+    if (log_scale != b.max_rel_error.has_value() || (b.max_rel_error && bad(*b.max_rel_error)))
+      throw NpkError(block_at + 52, std::string("the relative error bound must be ") +
+                                        (log_scale ? "a finite number >= 0" : "NaN (a linear scale has none)"));
+    if (log_scale == b.max_abs_magnitude.has_value() || (b.max_abs_magnitude && bad(*b.max_abs_magnitude)))
+      throw NpkError(block_at + 60, std::string("the absolute magnitude bound must be ") +
+                                        (log_scale ? "NaN (a logarithmic scale has none)" : "a finite number >= 0"));
     info.vectors = v;
   }
   info.chunk_normals = r.u32("chunk normals");
@@ -473,7 +496,9 @@ struct StreamReader {
     const VectorBounds& got = info.vector_bounds;
     // Bounds are computed with sin and asin, whose last bits can differ
     // between C libraries: equal within 1e-12 relative.
-    const auto same = [](double a, double b) { return std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b)); };
+    const auto same = [](double a, double b) {
+      return a == b || std::abs(a - b) <= 1e-12 * std::max(std::abs(a), std::abs(b));
+    };
     const auto same_optional = [&](const std::optional<double>& a, const std::optional<double>& b) {
       return a.has_value() == b.has_value() && (!a || same(*a, *b));
     };

@@ -70,6 +70,11 @@ MagnitudeQuantizer make_magnitude_quantizer(MagnitudeScale scale, unsigned bits,
     throw std::invalid_argument("magnitude step " + std::to_string(step) + " does not reach the range's top " +
                                 std::to_string(hi));
   if (!std::isfinite(q.edges[n])) throw std::invalid_argument("magnitude bins overflow a double");
+  // A stated step must be the one that just reaches hi: a larger one would
+  // code magnitudes past hi, beyond what the bounds assume.
+  if (hi > lo && q.edges[n - 1] >= hi)
+    throw std::invalid_argument("magnitude step " + std::to_string(step) + " reaches the range's top " +
+                                std::to_string(hi) + " a bin early: it is not the range's step");
   q.estimate_scale = log_scale ? (q.step > 1 ? 1.0 / std::log(q.step) : 0.0) : (q.step > 0 ? 1.0 / q.step : 0.0);
   q.values.resize(n);
   q.deviation = 0;
@@ -79,6 +84,9 @@ MagnitudeQuantizer make_magnitude_quantizer(MagnitudeScale scale, unsigned bits,
     // Logarithmic: the value that makes the relative errors at both ends
     // equal, (c - a) / a = (b - c) / b; linear: the centre.
     const double c = log_scale ? 2 * a * b / (a + b) : 0.5 * (a + b);
+    if (!(c <= FLT_MAX))
+      throw std::invalid_argument("magnitude bin " + std::to_string(i + 1) + " decodes to " + std::to_string(c) +
+                                  ", past the largest float");
     const float f = static_cast<float>(c);
     q.values[i] = f;
     const double fc = f;
@@ -121,6 +129,9 @@ VectorBounds vector_bounds(double theta, const MagnitudeQuantizer& q) {
     b.max_abs_magnitude = (D + P * top + Z) * margin;
     b.max_abs_error = (std::sqrt(D * D + q.hi * top * s2) + P * top + Z) * margin;
   }
+  for (double v : {b.max_angle, b.max_abs_error, b.max_rel_magnitude.value_or(0), b.max_rel_error.value_or(0),
+                   b.max_abs_magnitude.value_or(0)})
+    if (!std::isfinite(v)) throw std::invalid_argument("the magnitude range gives no finite bound");
   return b;
 }
 

@@ -52,7 +52,7 @@ std::optional<VectorCodecSpec> fewest_bits_for_vectors(const VectorTargets& t) {
     return it->second;
   };
   std::optional<VectorCodecSpec> best;
-  unsigned best_bits = 65;
+  unsigned best_bits = kFrontierMaxBits + kMaxMagnitudeBits + 1;
   for (unsigned d = kFrontierMinBits; d <= kFrontierMaxBits && d + 1 <= best_bits; ++d) {
     const std::optional<CodecChoice> choice = best_codec(d, t.table_free_only);
     if (!choice) continue;

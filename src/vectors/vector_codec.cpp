@@ -43,9 +43,6 @@ VectorCodec::VectorCodec(const VectorCodecSpec& spec) : spec_(spec) {
     throw std::invalid_argument(direction_->name() +
                                 " keeps a published encoder that its bound does not cover: no certified vector "
                                 "bound can rest on it (docs/methods.md lists the methods)");
-  if (direction_->bits() + spec.magnitude_bits > 64)
-    throw std::invalid_argument("direction bits " + std::to_string(direction_->bits()) + " plus magnitude bits " +
-                                std::to_string(spec.magnitude_bits) + " is over 64");
   auto q = std::make_unique<vectors::MagnitudeQuantizer>(vectors::make_magnitude_quantizer(
       spec.scale, spec.magnitude_bits, spec.min_magnitude, spec.max_magnitude, spec.magnitude_step));
   spec_.magnitude_step = q->step;
@@ -59,7 +56,7 @@ float VectorCodec::bin_value(std::uint32_t c) const { return quantizer_->values.
 std::optional<std::uint64_t> VectorCodec::encode(Float3 v) const {
   const double m = magnitude_of(v);
   if (m == 0) return 0;
-  if (!std::isfinite(m) || m < spec_.min_magnitude || m > quantizer_->edges.back()) return std::nullopt;
+  if (!std::isfinite(m) || m < spec_.min_magnitude || m > spec_.max_magnitude) return std::nullopt;
   const std::optional<std::uint32_t> d = direction_->encode(v);
   if (!d) return std::nullopt;
   return std::uint64_t{*d} | (std::uint64_t{(quantizer_->bin(m) + 1)} << direction_bits());
@@ -88,7 +85,7 @@ VectorEncodeReport VectorCodec::encode(std::span<const Float3> in, std::span<std
     throw std::invalid_argument("VectorCodec::encode: " + std::to_string(in.size()) + " vectors but " +
                                 std::to_string(out.size()) + " codes");
   const unsigned d = direction_bits();
-  const double lo = spec_.min_magnitude, top = quantizer_->edges.back();
+  const double lo = spec_.min_magnitude, top = spec_.max_magnitude;
   const vectors::MagnitudeQuantizer& q = *quantizer_;
   const auto body = [&](std::size_t b, std::size_t e, VectorEncodeReport& r) {
     std::uint32_t dirs[kBlock];

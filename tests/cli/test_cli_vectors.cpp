@@ -79,7 +79,7 @@ TEST(CliVectors, EachModeEncodesDecodesAndReportsItsBoundsUnderTheFixedKeys) {
     EXPECT_EQ(j.at("bound_checked"), true);
     const unsigned bits = j.at("bits");
     EXPECT_EQ(bits, j.at("direction_bits").get<unsigned>() + j.at("magnitude_bits").get<unsigned>());
-    EXPECT_EQ(std::filesystem::file_size(npk) > v.size() * bits / 8, true);
+    EXPECT_GE(std::filesystem::file_size(npk), v.size() * bits / 8);
     const Errors e = errors(v, read_field(back));
     EXPECT_LE(e.angle, j.at("max_angle_deg").get<double>()) << m;
     EXPECT_LE(e.abs_error, j.at("max_abs_error").get<double>()) << m;
@@ -98,7 +98,7 @@ TEST(CliVectors, EachModeEncodesDecodesAndReportsItsBoundsUnderTheFixedKeys) {
     // verify measures the largest errors and prints them beside the bounds.
     r = run("verify " + q(in) + " --vectors " + m + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
-    const nlohmann::json vj = nlohmann::json::parse(r.out);
+    const nlohmann::json vj = nlohmann::json::parse(r.out).at(0);
     EXPECT_EQ(vj.at("ok"), true);
     EXPECT_LE(vj.at("measured").at("max_angle_deg").get<double>(), vj.at("max_angle_deg").get<double>());
     EXPECT_NEAR(vj.at("measured").at("max_angle_deg").get<double>(), e.angle, 1e-9);

@@ -8,6 +8,7 @@
 #include <cstring>
 #include <fstream>
 #include <random>
+#include <tuple>
 #include <vector>
 
 #include "normpack/container.hpp"
@@ -137,6 +138,55 @@ TEST(NpkVectors, AStatedBoundThatIsNotTheCodecsIsRefused) {
   } catch (const NpkError& e) {
     EXPECT_EQ(e.byte_offset(), angle_at) << e.what();
     EXPECT_NE(std::string(e.what()).find("angle bound"), std::string::npos) << e.what();
+  }
+}
+
+// A hostile vector block, its header checksum made right: each refused at
+// its byte, before any chunk, even in a file of NaN vectors only.
+TEST(NpkVectors, AHostileVectorBlockIsRefusedAtItsByte) {
+  const VectorCodec vc(small_spec());
+  std::vector<Float3> v(20, Float3{NAN, 0, 0});
+  const std::vector<std::byte> good = write_npk(vc, v);
+  const std::size_t block = 48 + vc.direction().method().size() + vc.direction().base().size();
+  const std::size_t hashed = block + kNpkVectorBlockBytes + 4;
+  const auto with = [&](std::size_t at, const void* bytes, std::size_t n) {
+    std::vector<std::byte> b = good;
+    std::memcpy(b.data() + at, bytes, n);
+    const std::uint64_t h = xxh3_64(std::span<const std::byte>(b).first(hashed));
+    std::memcpy(b.data() + hashed, &h, 8);
+    return b;
+  };
+  struct Bad {
+    std::size_t at;
+    double value;
+    const char* says;
+  };
+  const Bad bad[] = {{block + 4, NAN, "cannot be built"},   {block + 12, 1e39, "largest float"},
+                     {block + 20, 0.5, "ratio >= 1"},       {block + 20, 1.5, "a bin early"},
+                     {block + 28, -1, "angle bound"},       {block + 36, INFINITY, "absolute error"},
+                     {block + 44, NAN, "relative magnitude"}, {block + 60, 1.0, "absolute magnitude"}};
+  for (const Bad& x : bad) {
+    const std::vector<std::byte> b = with(x.at, &x.value, 8);
+    try {
+      inspect_npk(b);
+      ADD_FAILURE() << "accepted " << x.value << " at byte " << x.at;
+    } catch (const NpkError& e) {
+      EXPECT_NE(std::string(e.what()).find(x.says), std::string::npos) << e.what();
+      EXPECT_LE(e.byte_offset(), x.at) << e.what();
+      EXPECT_GE(e.byte_offset(), block) << e.what();
+    }
+  }
+  for (const auto& [at, byte, says] : {std::tuple{block, std::uint8_t{3}, "magnitude scale 3"},
+                                       std::tuple{block + 1, std::uint8_t{21}, "magnitude bits 21"},
+                                       std::tuple{block + 2, std::uint8_t{1}, "reserved"}}) {
+    const std::vector<std::byte> b = with(at, &byte, 1);
+    try {
+      inspect_npk(b);
+      ADD_FAILURE() << "accepted byte " << int(byte) << " at " << at;
+    } catch (const NpkError& e) {
+      EXPECT_NE(std::string(e.what()).find(says), std::string::npos) << e.what();
+      EXPECT_EQ(e.byte_offset(), at) << e.what();
+    }
   }
 }
 

@@ -31,7 +31,7 @@ struct Measured {
 void measure(const VectorCodec& vc, Float3 v, Measured& out) {
   const auto code = vc.encode(v);
   const double mv = norm(to_vec3(v));
-  if (mv != 0 && (mv < vc.spec().min_magnitude || mv > vc.bin_edge((1u << vc.magnitude_bits()) - 1))) {
+  if (mv != 0 && (mv < vc.spec().min_magnitude || mv > vc.spec().max_magnitude)) {
     ASSERT_FALSE(code) << "a magnitude " << mv << " outside the range was coded";
     return;
   }
@@ -79,6 +79,9 @@ std::vector<double> adversarial_magnitudes(const VectorCodec& vc) {
   }
   ms.push_back(lo > 0 ? lo : std::nextafter(0.0f, 1.0f));
   ms.push_back(hi);
+  // Past hi, though inside the last bin's reach: refused (measure checks).
+  ms.push_back(std::nextafter(static_cast<float>(hi), INFINITY));
+  ms.push_back(vc.bin_edge(bins));
   return ms;
 }
 
@@ -97,6 +100,10 @@ const Case kCases[] = {
     // Denormal and tiny magnitudes, where the float product underflows.
     {{"barycentric", "covering-34", 10}, MagnitudeScale::logarithmic, 9, 1e-44, 1e-30},
     {{"table", "lattice-115", 16}, MagnitudeScale::linear, 10, 0, 1e-38},
+    // One magnitude only (bins of no width), the top of float, and 2^20 bins.
+    {{"barycentric", "covering-34", 10}, MagnitudeScale::logarithmic, 4, 2, 2},
+    {{"dense-barycentric", "covering-34", 10}, MagnitudeScale::linear, 6, 0, 3.4e38},
+    {{"dense-barycentric", "covering-34", 8}, MagnitudeScale::logarithmic, 20, 1e-3, 1e3},
 };
 
 VectorCodecSpec spec_of(const Case& c) {
@@ -137,7 +144,7 @@ TEST(VectorBounds, HoldForEveryDirectionCodeAndAdversarialMagnitudes) {
     // The magnitude bounds are reached (to float rounding): a loosened
     // bound, or bins that err less than they claim, fail here.
     const VectorBounds& b = vc.bounds();
-    if (c.lo > 1e-30 && c.hi > 1e-30) {
+    if (c.lo > 1e-30 && c.hi > 1e-30 && c.hi > c.lo) {
       if (b.max_rel_magnitude) EXPECT_GT(got.rel_magnitude, *b.max_rel_magnitude - 20 * kU) << vc.name();
       if (b.max_abs_magnitude) EXPECT_GT(got.abs_magnitude, *b.max_abs_magnitude - 20 * kU * c.hi) << vc.name();
     }
@@ -275,6 +282,34 @@ TEST(VectorChoice, SearchAllowanceCoversEveryFrontierCodec) {
       if (choice->spec.method == "geodesic" && d > 13) continue;
       EXPECT_LE(make_codec(choice->spec)->float_allowance(), vectors::kSearchFloatAllowance) << choice->spec.name();
     }
+}
+
+// The same, for the direction codecs the search picks above 16 bits: a
+// sample of each frontier row's codes (its corner and edge codes first).
+TEST(VectorBounds, FrontierCodecsFloatLengthIsWithinEightUlps) {
+  std::mt19937_64 rng(1);
+  for (bool table_free : {true, false})
+    for (unsigned d = 17; d <= kFrontierMaxBits; ++d) {
+      const auto choice = best_codec(d, table_free);
+      ASSERT_TRUE(choice);
+      if (choice->spec.method == "geodesic") continue;  // 17 bits: a table of 2^17 rounded exact directions, 7 s to build
+      const auto codec = make_codec(choice->spec);
+      std::uniform_int_distribution<std::uint64_t> pick(0, (std::uint64_t{1} << d) - 1);
+      double worst = 0;
+      for (int i = 0; i < 100000 / static_cast<int>(scale()); ++i) {
+        const std::uint32_t c = static_cast<std::uint32_t>(i < 2000 ? i : pick(rng));
+        if (const auto f = codec->decode(c)) worst = std::max(worst, std::abs(norm(to_vec3(*f)) - 1));
+      }
+      EXPECT_LE(worst, 8 * kU) << choice->spec.name();
+    }
+}
+
+// A step larger than the range's codes magnitudes past hi: refused.
+TEST(VectorCodec, AStepThatIsNotTheRangesIsRefused) {
+  VectorCodecSpec s = spec_of(kCases[0]);
+  s.magnitude_step = 2;  // reaches 1e3 from 1e-3 in 20 of the 63 bins
+  EXPECT_NE(normpack_test::invalid_argument_message([&] { VectorCodec{s}; }).find("a bin early"),
+            std::string::npos);
 }
 
 // The choice meets every target and nothing with fewer bits does.
