@@ -17,6 +17,9 @@ set(NORMPACK_SANITIZE "" CACHE STRING "Sanitizers to build with, e.g. address,un
 # OFF leaves it out (the sanitizer stage: an instrumented module does not load
 # into an uninstrumented interpreter).
 option(NORMPACK_BUILD_PYTHON "Build the Python package where pybind11 and NumPy are found" ON)
+# The HDF5 filter plugin (hdf5/, docs/hdf5.md) is built wherever CMake finds
+# HDF5's C library (Debian: libhdf5-dev); OFF leaves it out.
+option(NORMPACK_BUILD_HDF5 "Build the HDF5 filter plugin where HDF5 is found" ON)
 option(NORMPACK_BUILD_FUZZERS "Build the libFuzzer targets in fuzz/ (clang only; instruments everything)" OFF)
 
 # The tests drive the command-line tool too (NORMPACK_CLI in tests/).
@@ -57,6 +60,7 @@ endforeach()
 if(NORMPACK_BUILD_CLI)
   add_subdirectory(cli)
 endif()
+add_subdirectory(hdf5)  # before tests/, fuzz/ and python/, which use its targets
 if(NORMPACK_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -100,3 +100,20 @@ if(OpenCL_FOUND)
   target_link_libraries(test_gpu_opencl PRIVATE OpenCL::OpenCL)
   target_compile_definitions(test_gpu_opencl PRIVATE NORMPACK_HAVE_OPENCL=1)
 endif()
+
+# The HDF5 filter (hdf5/, docs/hdf5.md), where HDF5 was found: the plugin
+# linked and registered, and HDF5's tools loading it from HDF5_PLUGIN_PATH
+# (those tests skip, naming them, without Debian's hdf5-tools, and under the
+# sanitizers, whose plugin the uninstrumented tools cannot load).
+if(TARGET h5z_normpack)
+  find_program(NORMPACK_H5DUMP h5dump)
+  find_program(NORMPACK_H5REPACK h5repack)
+  add_executable(hdf5_filter_tests hdf5/hdf5_filter_tests.cpp)
+  target_link_libraries(hdf5_filter_tests PRIVATE h5z_normpack normpack_h5_chunk GTest::gtest GTest::gtest_main)
+  target_compile_definitions(hdf5_filter_tests PRIVATE
+    NORMPACK_H5DUMP="$<$<BOOL:${NORMPACK_H5DUMP}>:${NORMPACK_H5DUMP}>"
+    NORMPACK_H5REPACK="$<$<BOOL:${NORMPACK_H5REPACK}>:${NORMPACK_H5REPACK}>"
+    NORMPACK_HDF5_PLUGIN_DIR="${NORMPACK_HDF5_PLUGIN_DIR}"
+    $<$<BOOL:${NORMPACK_SANITIZE}>:NORMPACK_SANITIZED_BUILD>)
+  gtest_discover_tests(hdf5_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endif()

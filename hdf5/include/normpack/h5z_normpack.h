@@ -1,0 +1,100 @@
+/* The normpack HDF5 filter: 3-vector datasets (unit normals) compressed with
+ * a certified maximum angular error, every chunk decoding alone.
+ *
+ * Readers need nothing but the plugin (libh5z_normpack.so) on
+ * HDF5_PLUGIN_PATH; writers use the H5Pset_normpack_* calls below, or
+ * H5Pset_filter with the cd_values laid out below (h5repack -f UD=...).
+ * Usage, the stored parameters and the chunk layout: docs/hdf5.md.
+ *
+ * Datasets the filter accepts (its can_apply; anything else fails with an
+ * HDF5 error saying why): float32 or float64 in native (little-endian) byte
+ * order, whose chunks hold whole 3-vectors: the fastest-varying chunk
+ * dimension is 3, or the element type is an array[3] of those floats.
+ *
+ * Every value read back is within the dataset's certified bound (cd_values
+ * words 8 and 9, degrees: the codec's error_bound() + float_allowance()) of
+ * the direction written. Only directions are kept: a vector of length 2 reads
+ * back of length 1. Vectors without a direction (zero, NaN, infinite) are
+ * kept bit for bit. A chunk that is corrupt or truncated fails the read with
+ * an HDF5 error; it never yields data.
+ *
+ * Thread safety: as HDF5's (the filter keeps one codec per name for the
+ * process, built once under a lock). */
+#ifndef NORMPACK_H5Z_NORMPACK_H
+#define NORMPACK_H5Z_NORMPACK_H
+
+#include <hdf5.h>
+
+/* PROVISIONAL: an id from the range 256-511 that HDF5 sets aside for testing.
+ * Files written with it are readable by this plugin only while no other
+ * filter of the reader's HDF5 uses 421 (some ids of the range, 305 LZO and 307
+ * BZIP2 among them, were registered before it was set aside: 421 is none of
+ * those). A permanent id (32000 and up) is
+ * assigned by The HDF Group on request (help@hdfgroup.org, with the filter's
+ * name, a contact, a short description and where its source and docs are);
+ * it is then listed in their registered-filters page. When it is assigned,
+ * this define changes and the plugin can register under both, to keep reading the files of 421. */
+#define H5Z_FILTER_NORMPACK 421
+
+/* cd_values: 12 unsigned int words, in every file the same layout (h5py
+ * reads at most 16). The writer gives words 0-2 and those its request kind
+ * names (shorter lists are padded with 0); set_local fills in the rest, so
+ * that the file says by itself how it was coded. A double is two words, its
+ * low 32 bits first (the order of a little-endian double's bytes). Methods
+ * and bases are stored by number: the tables H5Z_normpack_method_name and
+ * H5Z_normpack_base_name (docs/hdf5.md lists them), which only ever grow. */
+#define H5Z_NORMPACK_CD_VERSION 1u     /* word 0: the layout of these words */
+#define H5Z_NORMPACK_MODE_UNIT 0u      /* word 1: unit normals (directions) */
+#define H5Z_NORMPACK_MODE_VECTOR 1u    /* word 1: vectors with length (reserved; refused today) */
+#define H5Z_NORMPACK_BY_MAX_ERROR 0u   /* word 2: words 10,11 a target error, degrees (double) */
+#define H5Z_NORMPACK_BY_BITS 1u        /* word 2: word 5 a number of bits (8..32) */
+#define H5Z_NORMPACK_BY_CODEC 2u       /* word 2: words 5,6,7 bits, method and base numbers */
+#define H5Z_NORMPACK_CD_ELEM_SIZE 3     /* set_local: 4 (float32) or 8 (float64) */
+#define H5Z_NORMPACK_CD_CHUNK_VECTORS 4 /* set_local: vectors in one chunk */
+#define H5Z_NORMPACK_CD_BITS 5          /* bits per code */
+#define H5Z_NORMPACK_CD_METHOD 6        /* method number, from 1 (H5Z_normpack_method_name) */
+#define H5Z_NORMPACK_CD_BASE 7          /* base polyhedron number; 0 for a method without one */
+#define H5Z_NORMPACK_CD_BOUND 8         /* words 8,9: the certified bound, degrees, float rounding included */
+#define H5Z_NORMPACK_CD_TARGET 10       /* words 10,11: the target asked for, degrees (0: asked by bits or codec) */
+#define H5Z_NORMPACK_CD_NELMTS 12
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* Registers the filter with the HDF5 library the program runs with, for a
+ * program that links the plugin rather than loading it from
+ * HDF5_PLUGIN_PATH. Idempotent. Returns a negative value on failure. */
+int H5Z_normpack_register(void);
+
+/* Adds the filter to a dataset creation property list (registering it first
+ * where needed). Returns a negative value on failure, with an HDF5 error
+ * pushed; the codec is resolved when the dataset is created (set_local),
+ * which fails for a target no codec of up to 32 bits reaches.
+ * - max_error: the fewest bits whose certified bound plus float rounding is
+ *   at most max_error_deg degrees, among the codecs needing no table;
+ * - bits: the codec with the smallest certified bound at that many bits
+ *   (8..32), needing no table;
+ * - codec: a codec by name, METHOD:BASE:BITS or METHOD:BITS (`normpack
+ *   methods`); table codecs build their table on first use. */
+herr_t H5Pset_normpack_max_error(hid_t dcpl, double max_error_deg);
+herr_t H5Pset_normpack_bits(hid_t dcpl, unsigned bits);
+herr_t H5Pset_normpack_codec(hid_t dcpl, const char* codec_name);
+
+/* The names behind method and base numbers (NULL for a number not in the
+ * table; base 0 is "", no base), and the numbers and bits of a codec name
+ * (METHOD:BASE:BITS or METHOD:BITS); returns a negative value for a name
+ * with a method or base not in the tables, or malformed. O(1); thread-safe. */
+const char* H5Z_normpack_method_name(unsigned method);
+const char* H5Z_normpack_base_name(unsigned base);
+int H5Z_normpack_codec_numbers(const char* codec_name, unsigned* method, unsigned* base, unsigned* bits);
+
+/* How many chunks this process has decoded through the filter: reads of a
+ * hyperslab decode only the chunks they touch. Thread-safe. */
+unsigned long long H5Z_normpack_chunks_decoded(void);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif /* NORMPACK_H5Z_NORMPACK_H */
