@@ -30,3 +30,15 @@ if(normpack_egl_FOUND)
            COMMAND example_render_bunny_gpu ${CMAKE_CURRENT_SOURCE_DIR}/bun_zipper_res4.ply)
   set_tests_properties(example_render_bunny_gpu PROPERTIES SKIP_RETURN_CODE 77)
 endif()
+
+# The paper's use case through HDF5, in C (docs/hdf5.md): a time-dependent
+# normal field written through the normpack filter, one step and one subset
+# across steps read back within the stored bound. Where the plugin is built.
+if(TARGET h5z_normpack)
+  enable_language(C)
+  add_executable(example_hdf5_time_series hdf5_time_series.c)
+  target_link_libraries(example_hdf5_time_series PRIVATE h5z_normpack m)
+  target_compile_options(example_hdf5_time_series PRIVATE -Wall -Wextra)
+  add_test(NAME example_hdf5_time_series
+           COMMAND example_hdf5_time_series ${CMAKE_CURRENT_BINARY_DIR}/normals_time_series.h5 16 20000 4096 0.1)
+endif()

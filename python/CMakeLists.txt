@@ -54,6 +54,15 @@ file(WRITE ${dist_info}/entry_points.txt "[numcodecs.codecs]\nnormpack = normpac
 # The interpreter the module was built for: scripts/test.sh runs pytest with it.
 file(WRITE ${PROJECT_BINARY_DIR}/python/PYTHON "${Python3_EXECUTABLE}\n")
 add_custom_target(normpack_python ALL DEPENDS ${copied} normpack_python_ext)
+# normpack.h5 loads the HDF5 filter plugin from the package's plugins/ folder,
+# in the build tree and where the package is installed.
+if(TARGET h5z_normpack)
+  add_custom_target(normpack_python_h5_plugin ALL
+    COMMAND ${CMAKE_COMMAND} -E make_directory ${package_dir}/plugins
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different $<TARGET_FILE:h5z_normpack> ${package_dir}/plugins/
+    DEPENDS h5z_normpack
+    COMMENT "normpack.h5: the HDF5 filter plugin into ${package_dir}/plugins")
+endif()
 
 # `cmake --install`: the package and its metadata (the numcodecs.codecs entry
 # point with it) into a folder on the interpreter's path under the prefix,
