@@ -5,7 +5,8 @@ Writes T steps of N unit normals (float32, chunks of one step and C vectors)
 three ways: uncompressed, through the normpack filter (max_error_deg), and
 through ZFP in fixed-rate mode at the same bits per vector. Reports, for each,
 the bytes stored, the bytes each read touches (the stored sizes of the chunks
-it reads), the median time of the read (HDF5's chunk cache off; the file in
+it reads; of an uncompressed file, the bytes selected, which HDF5 reads
+alone), the median time of the read (HDF5's chunk cache off; the file in
 the page cache, so the time is HDF5's and the decoder's, not the disk's), and
 the largest angle between a normal written and the direction read back.
 
@@ -37,13 +38,15 @@ ZFP_ID = 32013
 
 
 def field(steps, n):
-    """A sphere's normals turning and rippling in time (examples/hdf5_time_series.c's field)."""
+    """A sphere's normals turning and rippling in time, along a spiral whose
+    consecutive points are neighbours, as a mesh's vertex order mostly keeps
+    them (examples/hdf5_time_series.c's field)."""
     i = np.arange(n, dtype=np.float64)
     z = 1 - 2 * (i + 0.5) / n
     r = np.sqrt(1 - z * z)
     out = np.empty((steps, n, 3), np.float32)
     for t in range(steps):
-        phi = 2.399963229728653 * i + 0.05 * t
+        phi = 1.8 * np.sqrt(n) * np.arccos(z) + 0.05 * t
         x, y = r * np.cos(phi), r * np.sin(phi)
         w = z + 0.1 * np.sin(0.3 * t + 4 * x)
         v = np.stack([x, y, w], axis=1)
@@ -66,7 +69,7 @@ def median_time(fn, repeat):
     return statistics.median(times)
 
 
-def hdf5_row(label, path, data, chunk, step_sel, subset_sel, repeat):
+def hdf5_row(label, path, data, chunk, step_sel, subset_sel, repeat, filtered=True):
     steps, n, _ = data.shape
     with h5py.File(path, "r", rdcc_nbytes=0) as f:
         d = f["n"]
@@ -86,8 +89,12 @@ def hdf5_row(label, path, data, chunk, step_sel, subset_sel, repeat):
 
         t0 = step_sel
         i0, i1 = subset_sel
-        step_bytes = touched(range(t0, t0 + 1), range(0, n))
-        subset_bytes = touched(range(steps), range(i0, i1))
+        if filtered:
+            step_bytes = touched(range(t0, t0 + 1), range(0, n))
+            subset_bytes = touched(range(steps), range(i0, i1))
+        else:  # HDF5 reads an unfiltered chunk's selected bytes only
+            step_bytes = n * 3 * data.itemsize
+            subset_bytes = steps * (i1 - i0) * 3 * data.itemsize
         step_time = median_time(lambda: d[t0], repeat)
         subset_time = median_time(lambda: d[:, i0:i1], repeat)
         back = d[...]
@@ -149,7 +156,8 @@ def main():
     plain = os.path.join(work, "plain.h5")
     with h5py.File(plain, "w") as f:
         f.create_dataset("n", data=data, chunks=(1, chunk, 3))
-    rows.append(hdf5_row("uncompressed (chunked)", plain, data, chunk, step_sel, subset_sel, args.repeat))
+    rows.append(hdf5_row("uncompressed (chunked)", plain, data, chunk, step_sel, subset_sel, args.repeat,
+                         filtered=False))
 
     packed = os.path.join(work, "normpack.h5")
     with h5py.File(packed, "w") as f:

@@ -18,11 +18,12 @@
 #include <hdf5.h>
 #include <normpack/h5z_normpack.h>
 
-/* Step t's normal i: a sphere's normals, turning about a tilted axis and
- * rippling in time (a field that changes every step). */
+/* Step t's normal i: a sphere's normals, turning and rippling in time, along
+ * a spiral whose consecutive points are neighbours (as a mesh's vertex order
+ * mostly keeps them). */
 static void field(unsigned t, unsigned i, unsigned n, float out[3]) {
   const double z = 1.0 - 2.0 * (i + 0.5) / n, r = sqrt(1.0 - z * z);
-  const double phi = 2.399963229728653 * i + 0.05 * t; /* golden angle spiral */
+  const double phi = 1.8 * sqrt((double)n) * acos(z) + 0.05 * t;
   double x = r * cos(phi), y = r * sin(phi), w = z + 0.1 * sin(0.3 * t + 4 * x);
   const double len = sqrt(x * x + y * y + w * w);
   out[0] = (float)(x / len), out[1] = (float)(y / len), out[2] = (float)(w / len);
