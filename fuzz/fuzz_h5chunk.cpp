@@ -25,9 +25,13 @@ void decode(std::span<const std::byte> bytes) {
   NORMPACK_FUZZ_CHECK(info.elem_size == 4 || info.elem_size == 8);
   try {
     // Codecs with tables of up to 2^20 directions keep each run small.
-    const auto codec = codec_for(info.codec_name, 20);
     std::vector<std::byte> out(info.count * 3 * info.elem_size);
-    decode_chunk(bytes, info, *codec, out);
+    if (info.mode == kChunkModeVector) {
+      NORMPACK_FUZZ_CHECK(info.elem_size == 4);
+      decode_vector_chunk(bytes, info, *vector_codec_for(info.vector_spec, 20), out);
+    } else {
+      decode_chunk(bytes, info, *codec_for(info.codec_name, 20), out);
+    }
   } catch (const ChunkError&) {
   }
 }

@@ -12,12 +12,14 @@
 #include <charconv>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <numbers>
 #include <span>
 #include <string>
 #include <vector>
 
 #include <normpack/frontier.hpp>
+#include <normpack/vector_codec.hpp>
 
 #include "chunk_codec.hpp"
 
@@ -93,6 +95,26 @@ void numbers_of(const Codec& codec, unsigned& method, unsigned& base) {
     throw ChunkError("normpack: codec " + codec.name() + " has a method or base without a number in this filter's tables");
 }
 
+// Vector mode's resolved words (H5Z_NORMPACK_BY_VECTOR_SPEC) to a spec, and
+// back.
+normpack::VectorCodecSpec vector_spec_of(const unsigned* cd) {
+  normpack::VectorCodecSpec spec;
+  const std::string direction =
+      codec_name_of(cd[H5Z_NORMPACK_CD_BITS], cd[H5Z_NORMPACK_CD_METHOD], cd[H5Z_NORMPACK_CD_BASE]);
+  const std::size_t first = direction.find(':'), last = direction.rfind(':');
+  spec.direction = {direction.substr(0, first), first == last ? "" : direction.substr(first + 1, last - first - 1),
+                    cd[H5Z_NORMPACK_CD_BITS]};
+  const unsigned scale = cd[H5Z_NORMPACK_CD_VSCALE] & 0xff;
+  if (scale != 1 && scale != 2)
+    throw ChunkError("normpack: magnitude scale " + std::to_string(scale) + " (word 8, low byte; want 1 log, 2 linear)");
+  spec.scale = static_cast<normpack::MagnitudeScale>(scale);
+  spec.magnitude_bits = cd[H5Z_NORMPACK_CD_VSCALE] >> 8;
+  spec.min_magnitude = get_double(&cd[H5Z_NORMPACK_CD_VLO]);
+  spec.max_magnitude = get_double(&cd[H5Z_NORMPACK_CD_VHI]);
+  spec.magnitude_step = get_double(&cd[H5Z_NORMPACK_CD_VSTEP]);
+  return spec;
+}
+
 // The element's float type: the type itself, or an array[3]'s base. Returns
 // a negative id (and says why in `why`) when neither is a native float.
 struct Element {
@@ -162,24 +184,23 @@ herr_t set_local(hid_t dcpl, hid_t type, hid_t /*space*/) {
   try {
     unsigned flags = 0;
     std::size_t n = 16;
-    unsigned raw[16] = {};
+    unsigned raw[16] = {};  // h5py reads at most 16 words: no layout has more
     unsigned filter_config = 0;
     if (H5Pget_filter_by_id2(dcpl, H5Z_FILTER_NORMPACK, &flags, &n, raw, 0, nullptr, &filter_config) < 0)
       throw ChunkError("normpack: cannot read the filter's cd_values");
-    if (n > H5Z_NORMPACK_CD_NELMTS)
-      throw ChunkError("normpack: " + std::to_string(n) + " cd_values; the layout has " +
-                       std::to_string(H5Z_NORMPACK_CD_NELMTS));
+    if (n > H5Z_NORMPACK_CD_NELMTS_VECTOR)
+      throw ChunkError("normpack: " + std::to_string(n) + " cd_values; the layouts have at most " +
+                       std::to_string(H5Z_NORMPACK_CD_NELMTS_VECTOR));
     std::vector<unsigned> in(raw, raw + n);
     if (in.size() < 3)
       throw ChunkError("normpack: cd_values need at least 3 words (version, mode, request kind); got " +
                        std::to_string(in.size()));
     if (in[0] != H5Z_NORMPACK_CD_VERSION)
       throw ChunkError("normpack: cd_values version " + std::to_string(in[0]) + " (word 0); this filter knows 1");
-    if (in[1] == H5Z_NORMPACK_MODE_VECTOR)
-      throw ChunkError("normpack: vector mode (word 1 = 1) is not available yet; use 0 (unit normals)");
-    if (in[1] != H5Z_NORMPACK_MODE_UNIT)
-      throw ChunkError("normpack: unknown mode " + std::to_string(in[1]) + " (word 1; want 0, unit normals)");
-    in.resize(H5Z_NORMPACK_CD_NELMTS, 0);
+    if (in[1] != H5Z_NORMPACK_MODE_UNIT && in[1] != H5Z_NORMPACK_MODE_VECTOR)
+      throw ChunkError("normpack: unknown mode " + std::to_string(in[1]) +
+                       " (word 1; want 0 unit normals, 1 vectors)");
+    in.resize(H5Z_NORMPACK_CD_NELMTS_VECTOR, 0);
 
     Element e;
     std::string why;
@@ -193,9 +214,62 @@ herr_t set_local(hid_t dcpl, hid_t type, hid_t /*space*/) {
     if (vectors == 0 || vectors > 0xffffffffu) throw ChunkError("normpack: chunk of " + std::to_string(vectors) + " vectors");
 
     constexpr double kDeg = 180.0 / std::numbers::pi;
+    const unsigned kind = in[2];
+    if (in[1] == H5Z_NORMPACK_MODE_VECTOR) {
+      if (e.size != 4)
+        throw ChunkError("normpack: vector mode codes float32 datasets only (its bounds are a float32 round trip's)");
+      normpack::VectorCodecSpec spec;
+      if (kind == H5Z_NORMPACK_BY_VECTOR_TARGETS) {
+        normpack::VectorTargets t;
+        t.min_magnitude = get_double(&in[H5Z_NORMPACK_CD_VT_LO]);
+        t.max_magnitude = get_double(&in[H5Z_NORMPACK_CD_VT_HI]);
+        t.table_free_only = true;
+        const unsigned which = in[H5Z_NORMPACK_CD_VT_WHICH];
+        const auto target = [&](unsigned bit) -> std::optional<double> {
+          if (!(which & (1u << bit))) return std::nullopt;
+          return double(std::bit_cast<float>(in[H5Z_NORMPACK_CD_VT_VALUES + bit]));
+        };
+        t.max_angle_deg = target(0);
+        t.max_rel_magnitude = target(1);
+        t.max_abs_error = target(2);
+        t.max_rel_error = target(3);
+        if ((which & 0xf) == 0 || (which & ~0xfu) != 0)
+          throw ChunkError("normpack: vector targets word 5 = " + std::to_string(which) +
+                           "; want bits 0-3 (angle, relative magnitude, absolute error, relative error), at least one");
+        std::optional<normpack::VectorCodecSpec> found;
+        try {
+          found = normpack::fewest_bits_for_vectors(t);
+        } catch (const std::invalid_argument& ex) {
+          throw ChunkError(std::string("normpack: vector targets: ") + ex.what());
+        }
+        if (!found) throw ChunkError("normpack: no vector codec of up to 64 bits meets the targets over the range");
+        spec = *found;
+      } else if (kind == H5Z_NORMPACK_BY_VECTOR_SPEC) {
+        spec = vector_spec_of(in.data());
+      } else {
+        throw ChunkError("normpack: unknown vector request kind " + std::to_string(kind) +
+                         " (word 2; want 3 targets, 4 a codec spec)");
+      }
+      const auto codec = normpack::h5::vector_codec_for(spec);
+      std::vector<unsigned> cd(H5Z_NORMPACK_CD_NELMTS_VECTOR, 0);
+      cd[0] = H5Z_NORMPACK_CD_VERSION;
+      cd[1] = H5Z_NORMPACK_MODE_VECTOR;
+      cd[2] = H5Z_NORMPACK_BY_VECTOR_SPEC;
+      cd[H5Z_NORMPACK_CD_ELEM_SIZE] = 4;
+      cd[H5Z_NORMPACK_CD_CHUNK_VECTORS] = unsigned(vectors);
+      cd[H5Z_NORMPACK_CD_BITS] = codec->direction_bits();
+      numbers_of(codec->direction(), cd[H5Z_NORMPACK_CD_METHOD], cd[H5Z_NORMPACK_CD_BASE]);
+      const auto& cs = codec->spec();
+      cd[H5Z_NORMPACK_CD_VSCALE] = unsigned(cs.scale) | cs.magnitude_bits << 8;
+      put_double(&cd[H5Z_NORMPACK_CD_VLO], cs.min_magnitude);
+      put_double(&cd[H5Z_NORMPACK_CD_VHI], cs.max_magnitude);
+      put_double(&cd[H5Z_NORMPACK_CD_VSTEP], cs.magnitude_step);
+      if (H5Pmodify_filter(dcpl, H5Z_FILTER_NORMPACK, flags, cd.size(), cd.data()) < 0)
+        throw ChunkError("normpack: cannot store the resolved cd_values");
+      return 0;
+    }
     double target_deg = 0;
     std::string name;
-    const unsigned kind = in[2];
     if (kind == H5Z_NORMPACK_BY_MAX_ERROR) {
       target_deg = get_double(&in[H5Z_NORMPACK_CD_TARGET]);
       if (!(target_deg > 0) || !std::isfinite(target_deg))
@@ -257,12 +331,68 @@ herr_t set_local(hid_t dcpl, hid_t type, hid_t /*space*/) {
   }
 }
 
+// Replaces HDF5's buffer with `bytes` (H5allocate_memory, as HDF5 frees it).
+std::size_t hand_back(std::size_t out_size, const std::function<void(std::byte*)>& fill, std::size_t* buf_size,
+                      void** buf) {
+  void* out = H5allocate_memory(out_size, false);
+  if (out == nullptr) throw ChunkError("normpack: cannot allocate " + std::to_string(out_size) + " bytes");
+  try {
+    fill(static_cast<std::byte*>(out));
+  } catch (...) {
+    H5free_memory(out);
+    throw;
+  }
+  H5free_memory(*buf);
+  *buf = out;
+  *buf_size = out_size;
+  return out_size;
+}
+
+std::size_t vector_filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_values[], std::size_t nbytes,
+                          std::size_t* buf_size, void** buf) {
+  if (cd_nelmts != H5Z_NORMPACK_CD_NELMTS_VECTOR || cd_values[2] != H5Z_NORMPACK_BY_VECTOR_SPEC ||
+      cd_values[H5Z_NORMPACK_CD_ELEM_SIZE] != 4)
+    throw ChunkError("normpack: the dataset's cd_values are not the version-1 vector layout (" +
+                     std::to_string(cd_nelmts) + " words)");
+  const auto codec = normpack::h5::vector_codec_for(vector_spec_of(cd_values));
+  const std::uint64_t vectors = cd_values[H5Z_NORMPACK_CD_CHUNK_VECTORS];
+  const auto bytes = std::span(static_cast<const std::byte*>(*buf), nbytes);
+  if (flags & H5Z_FLAG_REVERSE) {
+    const auto info = normpack::h5::inspect_chunk(bytes);
+    const auto& want = codec->spec();
+    const auto& got = info.vector_spec;
+    if (info.mode != H5Z_NORMPACK_MODE_VECTOR || info.count != vectors || info.codec_name != codec->direction().name() ||
+        got.scale != want.scale || got.magnitude_bits != want.magnitude_bits ||
+        std::bit_cast<std::uint64_t>(got.min_magnitude) != std::bit_cast<std::uint64_t>(want.min_magnitude) ||
+        std::bit_cast<std::uint64_t>(got.max_magnitude) != std::bit_cast<std::uint64_t>(want.max_magnitude) ||
+        std::bit_cast<std::uint64_t>(got.magnitude_step) != std::bit_cast<std::uint64_t>(want.magnitude_step))
+      throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors of " +
+                       (info.mode == H5Z_NORMPACK_MODE_VECTOR ? got.name() : info.codec_name) + " in a dataset of " +
+                       std::to_string(vectors) + " vectors a chunk of " + want.name());
+    const std::size_t size = info.count * 12;
+    const std::size_t n = hand_back(
+        size,
+        [&](std::byte* out) { normpack::h5::decode_vector_chunk(bytes, info, *codec, std::span(out, size)); },
+        buf_size, buf);
+    g_chunks_decoded.fetch_add(1, std::memory_order_relaxed);
+    return n;
+  }
+  if (nbytes % 12 != 0)
+    throw ChunkError("normpack: a chunk of " + std::to_string(nbytes) + " bytes is not whole float32 3-vectors");
+  const auto encoded = normpack::h5::encode_vector_chunk(*codec, *buf, nbytes / 12);
+  return hand_back(
+      encoded.size(), [&](std::byte* out) { std::memcpy(out, encoded.data(), encoded.size()); }, buf_size, buf);
+}
+
 std::size_t filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_values[], std::size_t nbytes,
                    std::size_t* buf_size, void** buf) {
   const char* func = (flags & H5Z_FLAG_REVERSE) ? "H5Z_normpack_decode" : "H5Z_normpack_encode";
   try {
-    if (cd_nelmts != H5Z_NORMPACK_CD_NELMTS || cd_values[0] != H5Z_NORMPACK_CD_VERSION)
-      throw ChunkError("normpack: the dataset's cd_values are not the version-1 layout (" +
+    if (cd_nelmts < 3 || cd_values[0] != H5Z_NORMPACK_CD_VERSION)
+      throw ChunkError("normpack: the dataset's cd_values are not the version-1 layout");
+    if (cd_values[1] == H5Z_NORMPACK_MODE_VECTOR) return vector_filter(flags, cd_nelmts, cd_values, nbytes, buf_size, buf);
+    if (cd_nelmts != H5Z_NORMPACK_CD_NELMTS || cd_values[1] != H5Z_NORMPACK_MODE_UNIT)
+      throw ChunkError("normpack: the dataset's cd_values are not the version-1 unit layout (" +
                        std::to_string(cd_nelmts) + " words)");
     const std::string name = codec_name_of(cd_values[H5Z_NORMPACK_CD_BITS], cd_values[H5Z_NORMPACK_CD_METHOD],
                                            cd_values[H5Z_NORMPACK_CD_BASE]);
@@ -378,6 +508,37 @@ __attribute__((visibility("default"))) herr_t H5Pset_normpack_codec(hid_t dcpl, 
     push_error("H5Pset_normpack_codec", H5E_BADVALUE,
                std::string("normpack: codec name '") + (codec_name ? codec_name : "(null)") +
                    "': want METHOD:BASE:BITS or METHOD:BITS with a method and base this filter knows");
+    return -1;
+  }
+  return set_filter(dcpl, cd);
+}
+
+__attribute__((visibility("default"))) herr_t H5Pset_normpack_vectors(hid_t dcpl, double min_magnitude,
+                                                                      double max_magnitude, double max_angle_deg,
+                                                                      double max_rel_magnitude, double max_abs_error,
+                                                                      double max_rel_error) {
+  std::vector<unsigned> cd(H5Z_NORMPACK_CD_NELMTS_VECTOR - 1, 0);
+  cd[0] = H5Z_NORMPACK_CD_VERSION;
+  cd[1] = H5Z_NORMPACK_MODE_VECTOR;
+  cd[2] = H5Z_NORMPACK_BY_VECTOR_TARGETS;
+  put_double(&cd[H5Z_NORMPACK_CD_VT_LO], min_magnitude);
+  put_double(&cd[H5Z_NORMPACK_CD_VT_HI], max_magnitude);
+  const double targets[4] = {max_angle_deg, max_rel_magnitude, max_abs_error, max_rel_error};
+  for (unsigned k = 0; k < 4; ++k) {
+    if (targets[k] == 0) continue;
+    if (!(targets[k] > 0) || !std::isfinite(targets[k])) {
+      push_error("H5Pset_normpack_vectors", H5E_BADVALUE,
+                 "normpack: vector target " + std::to_string(targets[k]) + "; want a positive finite number, or 0 for none");
+      return -1;
+    }
+    // Stored as float32, rounded down: never a looser target than asked.
+    float f = float(targets[k]);
+    if (double(f) > targets[k]) f = std::nextafter(f, 0.0f);
+    cd[H5Z_NORMPACK_CD_VT_WHICH] |= 1u << k;
+    cd[H5Z_NORMPACK_CD_VT_VALUES + k] = std::bit_cast<unsigned>(f);
+  }
+  if (cd[H5Z_NORMPACK_CD_VT_WHICH] == 0) {
+    push_error("H5Pset_normpack_vectors", H5E_BADVALUE, "normpack: no vector target given (all 0)");
     return -1;
   }
   return set_filter(dcpl, cd);

@@ -24,6 +24,7 @@ import os
 import struct
 
 import h5py
+import numpy as np
 from h5py.filters import FilterRefBase as _FilterRefBase
 
 __all__ = ["NormPack", "FILTER_ID", "PLUGIN_DIR", "PLUGIN_FILE", "stored_parameters", "chunks_decoded"]
@@ -34,8 +35,8 @@ FILTER_ID = 421
 PLUGIN_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "plugins")
 """The folder holding the plugin: what to put on HDF5_PLUGIN_PATH for other programs."""
 
-_MODE_UNIT = 0
-_BY_MAX_ERROR, _BY_BITS, _BY_CODEC = 0, 1, 2
+_MODE_UNIT, _MODE_VECTOR = 0, 1
+_BY_MAX_ERROR, _BY_BITS, _BY_CODEC, _BY_VECTOR_TARGETS, _BY_VECTOR_SPEC = 0, 1, 2, 3, 4
 
 
 def _find_plugin():
@@ -93,7 +94,7 @@ def _words_double(lo, hi):
 class NormPack(_FilterRefBase):
     """``h5py.Group.create_dataset``'s compression arguments for the normpack filter.
 
-    Give exactly one of:
+    Unit normals (directions): give exactly one of
 
     - ``max_error_deg``: the fewest bits whose certified bound, float rounding
       included, is at most this many degrees (codecs without a table);
@@ -101,6 +102,13 @@ class NormPack(_FilterRefBase):
       8 to 32 (codecs without a table);
     - ``codec``: a codec by name, "method:base:bits" or "method:bits"
       (``normpack.Codec(...).name``); table codecs build their table on first use.
+
+    Vectors with length (float32; normpack.VectorCodec): give the declared
+    magnitude range ``min_magnitude``, ``max_magnitude`` and at least one of
+    ``max_angle_deg``, ``max_rel_magnitude``, ``max_abs_error``,
+    ``max_rel_error`` (the fewest bits meeting them all over the range; a
+    relative target needs ``min_magnitude > 0``). Vectors outside the range,
+    NaN and infinite ones read back bit for bit.
 
     The codec is resolved when the dataset is created and stored with it
     (``stored_parameters``). Bad values raise ``ValueError`` here; a target that
@@ -111,8 +119,18 @@ class NormPack(_FilterRefBase):
     filter_name = "normpack"
     filter_id = FILTER_ID
 
-    def __init__(self, max_error_deg=None, bits=None, codec=None):
+    def __init__(self, max_error_deg=None, bits=None, codec=None, *, max_angle_deg=None, max_rel_magnitude=None,
+                 max_abs_error=None, max_rel_error=None, min_magnitude=None, max_magnitude=None):
+        vector = {k: v for k, v in (("max_angle_deg", max_angle_deg), ("max_rel_magnitude", max_rel_magnitude),
+                                    ("max_abs_error", max_abs_error), ("max_rel_error", max_rel_error))
+                  if v is not None}
         given = [k for k, v in (("max_error_deg", max_error_deg), ("bits", bits), ("codec", codec)) if v is not None]
+        if vector or min_magnitude is not None or max_magnitude is not None:
+            if given:
+                raise ValueError(f"NormPack: vector targets ({', '.join(vector) or 'a magnitude range'}) and "
+                                 f"{', '.join(given)} (unit normals) do not go together")
+            self.filter_options = self._vector_words(vector, min_magnitude, max_magnitude)
+            return
         if len(given) != 1:
             raise ValueError("NormPack: give exactly one of max_error_deg (degrees), bits (8 to 32) or codec "
                              f"('method:base:bits'); got {', '.join(given) or 'none'}")
@@ -144,6 +162,37 @@ class NormPack(_FilterRefBase):
         self.filter_options = tuple(words)
 
 
+    @staticmethod
+    def _vector_words(vector, lo, hi):
+        if not vector:
+            raise ValueError("NormPack: vector mode needs at least one of max_angle_deg, max_rel_magnitude, "
+                             "max_abs_error, max_rel_error")
+        if lo is None or hi is None:
+            raise ValueError("NormPack: vector mode needs the declared magnitude range, min_magnitude and max_magnitude")
+        try:
+            lo, hi = float(lo), float(hi)
+        except (TypeError, ValueError):
+            raise ValueError(f"NormPack: min_magnitude={lo!r}, max_magnitude={hi!r} are not numbers") from None
+        if not (math.isfinite(lo) and math.isfinite(hi) and 0 <= lo <= hi):
+            raise ValueError(f"NormPack: magnitude range [{lo}, {hi}]; want finite 0 <= min_magnitude <= max_magnitude")
+        words = [1, _MODE_VECTOR, _BY_VECTOR_TARGETS, 0, 0, 0, *_double_words(lo), *_double_words(hi), 0, 0, 0, 0]
+        for bit, key in enumerate(("max_angle_deg", "max_rel_magnitude", "max_abs_error", "max_rel_error")):
+            if key not in vector:
+                continue
+            try:
+                x = float(vector[key])
+            except (TypeError, ValueError):
+                raise ValueError(f"NormPack: {key}={vector[key]!r} is not a number") from None
+            if not (x > 0 and math.isfinite(x)):
+                raise ValueError(f"NormPack: {key}={vector[key]!r}; want a positive finite number")
+            f = struct.unpack("<f", struct.pack("<f", x))[0]
+            if f > x:  # float32 rounded down: never a looser target than asked
+                f = float(np.nextafter(np.float32(f), np.float32(0)))
+            words[5] |= 1 << bit
+            words[10 + bit] = struct.unpack("<I", struct.pack("<f", f))[0]
+        return tuple(words)
+
+
 def stored_parameters(dataset):
     """What a dataset's stored cd_values say: a dict with ``version``, ``mode``
     ("unit"), ``request`` ("max_error_deg", "bits" or "codec"), ``elem_size``,
@@ -157,6 +206,18 @@ def stored_parameters(dataset):
     if not found:
         raise ValueError(f"dataset {dataset.name} does not use the normpack filter ({FILTER_ID})")
     cd = found[0][2]
+    if len(cd) == 15 and cd[0] == 1 and cd[1] == _MODE_VECTOR:
+        method = _lib.H5Z_normpack_method_name(cd[6])
+        base = _lib.H5Z_normpack_base_name(cd[7])
+        if method is None or base is None:
+            raise ValueError(f"dataset {dataset.name}: method {cd[6]} or base {cd[7]} unknown to this filter")
+        return {
+            "version": cd[0], "mode": "vector", "elem_size": cd[3], "chunk_vectors": cd[4],
+            "direction_codec": method.decode() + (":" + base.decode() if base else "") + f":{cd[5]}",
+            "scale": {1: "log", 2: "linear"}.get(cd[8] & 0xff, cd[8] & 0xff), "magnitude_bits": cd[8] >> 8,
+            "bits": cd[5] + (cd[8] >> 8), "min_magnitude": _words_double(cd[9], cd[10]),
+            "max_magnitude": _words_double(cd[11], cd[12]), "magnitude_step": _words_double(cd[13], cd[14]),
+        }
     if len(cd) != 12 or cd[0] != 1:
         raise ValueError(f"dataset {dataset.name}: normpack cd_values of an unknown layout: {cd}")
     method = _lib.H5Z_normpack_method_name(cd[6])

@@ -144,3 +144,37 @@ def test_another_process_reads_it_with_only_the_plugin_path(tmp_path):
     env = dict(os.environ, HDF5_PLUGIN_PATH=nh5.PLUGIN_DIR, PYTHONPATH="")
     subprocess.run([sys.executable, "-c", code], check=True, env=env)
     assert np.degrees(angles(data, np.load(out)).max()) <= 0.3
+
+
+def test_vector_mode_round_trip_within_the_targets(tmp_path):
+    rng = np.random.default_rng(9)
+    dirs = random_unit(4000, seed=9)
+    mags = np.exp(rng.uniform(np.log(0.05), np.log(20), 4000)).astype(np.float32)
+    data = (dirs * mags[:, None]).astype(np.float32)
+    data[7] = [1000, 0, 0]  # outside the declared range: kept as it is
+    data[8] = [0, 0, 0]
+    path = tmp_path / "v.h5"
+    write(path, data, (1000, 3), **nh5.NormPack(max_angle_deg=0.2, max_rel_magnitude=0.005,
+                                                min_magnitude=0.05, max_magnitude=20))
+    with h5py.File(path, "r") as f:
+        back = f["n"][...]
+        p = nh5.stored_parameters(f["n"])
+    assert p["mode"] == "vector" and p["scale"] == "log" and p["min_magnitude"] == 0.05 and p["max_magnitude"] == 20
+    assert back[7].tolist() == [1000, 0, 0] and back[8].tolist() == [0, 0, 0]
+    keep = np.ones(len(data), bool)
+    keep[[7, 8]] = False
+    assert np.degrees(angles(data[keep], back[keep]).max()) <= 0.2
+    rel = np.abs(np.linalg.norm(back[keep].astype(np.float64), axis=1) / np.linalg.norm(data[keep].astype(np.float64), axis=1) - 1)
+    assert 0 < rel.max() <= 0.005
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"max_angle_deg": 0.1}, "magnitude range"),
+    ({"min_magnitude": 0.1, "max_magnitude": 1}, "at least one of"),
+    ({"max_angle_deg": 0.1, "min_magnitude": 2, "max_magnitude": 1}, "min_magnitude <= max_magnitude"),
+    ({"max_rel_error": -1, "min_magnitude": 0.1, "max_magnitude": 1}, "positive finite"),
+    ({"max_angle_deg": 0.1, "bits": 12, "min_magnitude": 0.1, "max_magnitude": 1}, "do not go together"),
+])
+def test_bad_vector_parameters_raise_value_error(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        nh5.NormPack(**kwargs)

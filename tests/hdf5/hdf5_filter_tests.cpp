@@ -25,6 +25,7 @@
 #include "normpack/codec.hpp"
 #include "normpack/frontier.hpp"
 #include "normpack/research/catalogue.hpp"
+#include "normpack/vector_codec.hpp"
 
 namespace {
 
@@ -279,7 +280,18 @@ TEST_F(Hdf5Filter, RefusesWhatItCannotCode) {
                      const unsigned cd[3] = {1, H5Z_NORMPACK_MODE_VECTOR, 0};
                      return H5Pset_filter(p, H5Z_FILTER_NORMPACK, H5Z_FLAG_MANDATORY, 3, cd);
                    })
-                .find("vector mode"),
+                .find("unknown vector request kind 0"),
+            std::string::npos);
+  EXPECT_NE(create(H5T_NATIVE_DOUBLE, 3,
+                   [](hid_t p) { return H5Pset_normpack_vectors(p, 0.1, 10, 1.0, 0, 0, 0); })
+                .find("float32 datasets only"),
+            std::string::npos);
+  EXPECT_NE(create(H5T_NATIVE_FLOAT, 3,
+                   [](hid_t p) { return H5Pset_normpack_vectors(p, 0, 10, 0, 0.01, 0, 0); })
+                .find("vector targets"),
+            std::string::npos);
+  EXPECT_NE(create(H5T_NATIVE_FLOAT, 3, [](hid_t p) { return H5Pset_normpack_vectors(p, 0.1, 10, 0, 0, 0, 0); })
+                .find("no vector target"),
             std::string::npos);
   EXPECT_NE(create(H5T_NATIVE_FLOAT, 3,
                    [](hid_t p) {
@@ -366,6 +378,70 @@ TEST_F(Hdf5Filter, HyperslabReadsDecodeOnlyTheChunksTheyTouch) {
   H5Dclose(d);
   H5Pclose(dapl);
   H5Fclose(f);
+}
+
+// Vector mode: magnitudes and directions within the stored codec's
+// certified bounds; what it cannot code kept bit for bit.
+TEST_F(Hdf5Filter, VectorModeRoundTripWithinItsBounds) {
+  const hsize_t steps = 2, n = 3000;
+  auto data = random_normals(steps * n, 10);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> logm(std::log(0.01), std::log(10.0));
+  for (std::size_t i = 0; i < steps * n; ++i) {
+    const float m = float(std::exp(logm(rng)));
+    for (int k = 0; k < 3; ++k) data[3 * i + k] *= m;
+  }
+  const std::vector<std::array<float, 3>> kept = {{0, 0, 0}, {-0.f, 0, 0}, {std::nanf(""), 0, 1}, {100, 0, 0},
+                                                  {0.001f, 0, 0}};
+  for (std::size_t k = 0; k < kept.size(); ++k) std::memcpy(&data[3 * (k * 13 + 2)], kept[k].data(), 12);
+  const auto path = temp_path("vectors.h5");
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  ASSERT_GE(H5Pset_normpack_vectors(dcpl, 0.01, 10, 0.5, 0, 0, 0.01), 0);
+  ASSERT_TRUE(write_file(path, data, steps, n, 1000, dcpl, H5T_NATIVE_FLOAT)) << error_text();
+  H5Pclose(dcpl);
+  const auto back = read_all<float>(path, H5T_NATIVE_FLOAT, data.size());
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(f, "normals", H5P_DEFAULT);
+  const auto cd = stored_cd(d);
+  H5Dclose(d);
+  H5Fclose(f);
+  ASSERT_EQ(cd.size(), std::size_t{H5Z_NORMPACK_CD_NELMTS_VECTOR});
+  EXPECT_EQ(cd[1], H5Z_NORMPACK_MODE_VECTOR);
+  EXPECT_EQ(cd[2], H5Z_NORMPACK_BY_VECTOR_SPEC);
+  EXPECT_EQ(cd[H5Z_NORMPACK_CD_CHUNK_VECTORS], 1000u);
+  normpack::VectorCodecSpec spec;
+  const std::string direction = cd_name(cd);
+  spec.direction = {direction.substr(0, direction.find(':')),
+                    direction.substr(direction.find(':') + 1, direction.rfind(':') - direction.find(':') - 1),
+                    cd[H5Z_NORMPACK_CD_BITS]};
+  spec.scale = static_cast<normpack::MagnitudeScale>(cd[H5Z_NORMPACK_CD_VSCALE] & 0xff);
+  spec.magnitude_bits = cd[H5Z_NORMPACK_CD_VSCALE] >> 8;
+  spec.min_magnitude = word_double(&cd[H5Z_NORMPACK_CD_VLO]);
+  spec.max_magnitude = word_double(&cd[H5Z_NORMPACK_CD_VHI]);
+  spec.magnitude_step = word_double(&cd[H5Z_NORMPACK_CD_VSTEP]);
+  EXPECT_EQ(spec.scale, normpack::MagnitudeScale::logarithmic);
+  EXPECT_EQ(spec.min_magnitude, 0.01);
+  EXPECT_EQ(spec.max_magnitude, 10.0);
+  const normpack::VectorCodec codec(spec);
+  const auto& b = codec.bounds();
+  EXPECT_LE(b.max_angle * 180 / M_PI, 0.5);
+  ASSERT_TRUE(b.max_rel_error.has_value());
+  EXPECT_LE(*b.max_rel_error, 0.01);
+  double worst_angle = 0, worst_rel = 0;
+  for (std::size_t i = 0; i < steps * n; ++i) {
+    if (i % 13 == 2 && i / 13 < kept.size()) {
+      EXPECT_EQ(std::memcmp(&back[3 * i], kept[i / 13].data(), 12), 0) << "vector " << i;
+      continue;
+    }
+    const std::vector<float> a(&data[3 * i], &data[3 * i] + 3), c(&back[3 * i], &back[3 * i] + 3);
+    worst_angle = std::max(worst_angle, max_angle_deg(a, c));
+    const double dx = a[0] - c[0], dy = a[1] - c[1], dz = a[2] - c[2];
+    worst_rel = std::max(worst_rel, std::sqrt(dx * dx + dy * dy + dz * dz) /
+                                        std::sqrt(double(a[0]) * a[0] + double(a[1]) * a[1] + double(a[2]) * a[2]));
+  }
+  EXPECT_LE(worst_angle, b.max_angle * 180 / M_PI);
+  EXPECT_LE(worst_rel, *b.max_rel_error);
+  EXPECT_GT(worst_rel, 0.0);
 }
 
 // Files store methods and bases by number: every method and base the library

@@ -45,7 +45,7 @@
  * H5Z_normpack_base_name (docs/hdf5.md lists them), which only ever grow. */
 #define H5Z_NORMPACK_CD_VERSION 1u     /* word 0: the layout of these words */
 #define H5Z_NORMPACK_MODE_UNIT 0u      /* word 1: unit normals (directions) */
-#define H5Z_NORMPACK_MODE_VECTOR 1u    /* word 1: vectors with length (reserved; refused today) */
+#define H5Z_NORMPACK_MODE_VECTOR 1u    /* word 1: vectors with length (float32; layout below) */
 #define H5Z_NORMPACK_BY_MAX_ERROR 0u   /* word 2: words 10,11 a target error, degrees (double) */
 #define H5Z_NORMPACK_BY_BITS 1u        /* word 2: word 5 a number of bits (8..32) */
 #define H5Z_NORMPACK_BY_CODEC 2u       /* word 2: words 5,6,7 bits, method and base numbers */
@@ -57,6 +57,33 @@
 #define H5Z_NORMPACK_CD_BOUND 8         /* words 8,9: the certified bound, degrees, float rounding included */
 #define H5Z_NORMPACK_CD_TARGET 10       /* words 10,11: the target asked for, degrees (0: asked by bits or codec) */
 #define H5Z_NORMPACK_CD_NELMTS 12
+
+/* Vector mode (word 1 = 1): a direction codec and a magnitude quantizer
+ * (normpack/vector_codec.hpp), float32 datasets only, 15 words stored.
+ * Words 0-4 as above. The writer asks by targets (word 2 = 3):
+ *   words 6,7 and 8,9: the declared magnitude range lo, hi (doubles);
+ *   word 5: which targets are set, bit 0 the largest angle (degrees), bit 1
+ *   the relative magnitude error, bit 2 the absolute error |v - v'|, bit 3
+ *   the relative error |v - v'| / |v|; words 10-13 their values, float32
+ *   bits, in that order.
+ * set_local resolves them (fewest_bits_for_vectors, direction codecs without
+ * a table) to the codec's spec, word 2 = 4, which a writer may also give:
+ *   words 5,6,7: direction bits, method and base numbers (as above);
+ *   word 8: the scale (1 logarithmic, 2 linear) | magnitude bits << 8;
+ *   words 9,10 lo, 11,12 hi, 13,14 the bins' step (doubles; 0: derived).
+ * Vectors coded 0 that are not all zero bytes (NaN, infinite, a magnitude
+ * outside the range, a signed zero) are kept bit for bit. */
+#define H5Z_NORMPACK_BY_VECTOR_TARGETS 3u
+#define H5Z_NORMPACK_BY_VECTOR_SPEC 4u
+#define H5Z_NORMPACK_CD_VT_WHICH 5
+#define H5Z_NORMPACK_CD_VT_LO 6
+#define H5Z_NORMPACK_CD_VT_HI 8
+#define H5Z_NORMPACK_CD_VT_VALUES 10
+#define H5Z_NORMPACK_CD_VSCALE 8
+#define H5Z_NORMPACK_CD_VLO 9
+#define H5Z_NORMPACK_CD_VHI 11
+#define H5Z_NORMPACK_CD_VSTEP 13
+#define H5Z_NORMPACK_CD_NELMTS_VECTOR 15
 
 #ifdef __cplusplus
 extern "C" {
@@ -80,6 +107,15 @@ int H5Z_normpack_register(void);
 herr_t H5Pset_normpack_max_error(hid_t dcpl, double max_error_deg);
 herr_t H5Pset_normpack_bits(hid_t dcpl, unsigned bits);
 herr_t H5Pset_normpack_codec(hid_t dcpl, const char* codec_name);
+
+/* Vector mode: every float32 vector whose magnitude is in [min_magnitude,
+ * max_magnitude] reads back within each target given (0: not given; at
+ * least one): the largest angle in degrees, the relative magnitude error,
+ * the absolute error |v - v'|, the relative error |v - v'| / |v| (a relative
+ * target needs min_magnitude > 0). Fewest bits; fails at dataset creation
+ * when no codec of up to 64 bits meets them. */
+herr_t H5Pset_normpack_vectors(hid_t dcpl, double min_magnitude, double max_magnitude, double max_angle_deg,
+                               double max_rel_magnitude, double max_abs_error, double max_rel_error);
 
 /* The names behind method and base numbers (NULL for a number not in the
  * table; base 0 is "", no base), and the numbers and bits of a codec name
