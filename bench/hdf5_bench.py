@@ -15,7 +15,8 @@ h5py (Debian: hdf5-filter-plugin-zfp-serial). Without it, the same chunks,
 shaped as H5Z-ZFP shapes them ((C, 3), padded by zfp to blocks of 4 x 4), go
 through zfpy in memory: bytes are zfp's, time is decompression only. A second
 zfp row codes each chunk as 3C values in one dimension (no padding), zfp's
-best at those bits.
+best at those bits; a third, the fewest whole bits a value at which zfp's
+largest angle on this field is within normpack's certified bound.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/hdf5_bench.py [--steps 32] [--normals 200000]
         [--chunk 16384] [--max-error-deg 0.1] [--repeat 7] [--markdown]
@@ -142,6 +143,8 @@ def main():
     ap.add_argument("--max-error-deg", type=float, default=0.1)
     ap.add_argument("--repeat", type=int, default=7)
     ap.add_argument("--markdown", action="store_true")
+    ap.add_argument("--no-match", dest="match", action="store_false",
+                    help="skip the search for the zfp rate that reaches normpack's bound")
     ap.add_argument("--dir", default=None, help="where to write the files (default: a temporary folder)")
     args = ap.parse_args()
 
@@ -181,6 +184,27 @@ def main():
                              bits / 4, False, step_sel, subset_sel, args.repeat))
     rows.append(zfpy_row(f"zfp 1-D rate {bits / 3:.4g} ({bits} bits/vector), zfpy in memory*", data, chunk,
                          bits / 3, True, step_sel, subset_sel, args.repeat))
+    # What zfp needs to reach normpack's certified bound on this field: the
+    # fewest whole bits a value (1-D, its best layout here) whose largest
+    # angle is within it.
+    if args.match:
+        import zfpy
+        target = p["bound_deg"]
+        flat = data.reshape(args.steps, -1)
+        for rate in range(int(np.ceil(bits / 3)), 33):
+            worst = 0.0
+            for t in range(args.steps):
+                for c0 in range(0, args.normals, chunk):
+                    block = np.ascontiguousarray(data[t, c0:c0 + chunk]).reshape(-1)
+                    back = zfpy.decompress_numpy(zfpy.compress_numpy(block, rate=rate))
+                    worst = max(worst, max_angle_deg(block, back))
+                if worst > target:
+                    break
+            if worst <= target:
+                rows.append(zfpy_row(f"zfp 1-D rate {rate} ({3 * rate} bits/vector, fewest within normpack's bound), "
+                                     "zfpy in memory*", data, chunk, rate, True, step_sel, subset_sel, args.repeat))
+                break
+        del flat
 
     raw = data.nbytes
     print(f"{args.steps} steps x {args.normals} normals (float32, {raw / 1e6:.1f} MB), chunks 1 x {chunk} x 3; "

@@ -25,6 +25,10 @@ packages=(
   python3-numcodecs python3-zarr python3-entrypoints       # its zarr filter, and the numcodecs.codecs entry point lookup
   python3-dask python3-distributed                         # python/tests: chunked encode on a dask LocalCluster
   python3-pytest                                           # the Python test suite (scripts/test.sh)
+  libhdf5-dev           # the HDF5 filter plugin (hdf5/, docs/hdf5.md): HDF5's C library and headers
+  hdf5-tools            # tests/hdf5: h5dump -pH and h5repack -f UD= with the plugin on HDF5_PLUGIN_PATH
+  python3-h5py          # normpack.h5, the h5py filter class, and its tests
+  python3-hdf5plugin python3-zfpy  # bench/hdf5_bench.py: ZFP at equal bits (hdf5plugin.Zfp; zfpy where H5Z-ZFP is absent)
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
   # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):
   glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
