@@ -331,7 +331,8 @@ herr_t set_local(hid_t dcpl, hid_t type, hid_t /*space*/) {
   }
 }
 
-// Replaces HDF5's buffer with `bytes` (H5allocate_memory, as HDF5 frees it).
+// Replaces HDF5's buffer with one of out_size bytes that `fill` writes
+// (H5allocate_memory: HDF5 frees it with H5free_memory).
 std::size_t hand_back(std::size_t out_size, const std::function<void(std::byte*)>& fill, std::size_t* buf_size,
                       void** buf) {
   void* out = H5allocate_memory(out_size, false);
@@ -399,40 +400,26 @@ std::size_t filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_valu
     const unsigned elem = cd_values[H5Z_NORMPACK_CD_ELEM_SIZE];
     const std::uint64_t vectors = cd_values[H5Z_NORMPACK_CD_CHUNK_VECTORS];
     const auto bytes = std::span(static_cast<const std::byte*>(*buf), nbytes);
-    std::vector<std::byte> encoded;
-    std::size_t out_size = 0;
-    normpack::h5::ChunkInfo info;
     if (flags & H5Z_FLAG_REVERSE) {
-      info = normpack::h5::inspect_chunk(bytes);
-      if (info.codec_name != name || info.elem_size != elem || info.count != vectors)
+      const auto info = normpack::h5::inspect_chunk(bytes);
+      if (info.mode != H5Z_NORMPACK_MODE_UNIT || info.codec_name != name || info.elem_size != elem ||
+          info.count != vectors)
         throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors of " + info.codec_name +
                          " in a dataset of " + std::to_string(vectors) + " vectors a chunk of " + name);
-      out_size = info.count * 3 * std::size_t{elem};
-    } else {
-      if (elem != 4 && elem != 8) throw ChunkError("normpack: element size " + std::to_string(elem) + " (word 3)");
-      if (nbytes % (3 * elem) != 0)
-        throw ChunkError("normpack: a chunk of " + std::to_string(nbytes) + " bytes is not whole 3-vectors");
-      encoded = normpack::h5::encode_chunk(*normpack::h5::codec_for(name), *buf, nbytes / (3 * elem), elem);
-      out_size = encoded.size();
+      const std::size_t size = info.count * 3 * std::size_t{elem};
+      const auto codec = normpack::h5::codec_for(info.codec_name);
+      const std::size_t n = hand_back(
+          size, [&](std::byte* out) { normpack::h5::decode_chunk(bytes, info, *codec, std::span(out, size)); },
+          buf_size, buf);
+      g_chunks_decoded.fetch_add(1, std::memory_order_relaxed);
+      return n;
     }
-    void* out = H5allocate_memory(out_size, false);
-    if (out == nullptr) throw ChunkError("normpack: cannot allocate " + std::to_string(out_size) + " bytes");
-    try {
-      if (flags & H5Z_FLAG_REVERSE) {
-        normpack::h5::decode_chunk(bytes, info, *normpack::h5::codec_for(info.codec_name),
-                                   std::span(static_cast<std::byte*>(out), out_size));
-        g_chunks_decoded.fetch_add(1, std::memory_order_relaxed);
-      } else {
-        std::memcpy(out, encoded.data(), out_size);
-      }
-    } catch (...) {
-      H5free_memory(out);
-      throw;
-    }
-    H5free_memory(*buf);
-    *buf = out;
-    *buf_size = out_size;
-    return out_size;
+    if (elem != 4 && elem != 8) throw ChunkError("normpack: element size " + std::to_string(elem) + " (word 3)");
+    if (nbytes % (3 * elem) != 0)
+      throw ChunkError("normpack: a chunk of " + std::to_string(nbytes) + " bytes is not whole 3-vectors");
+    const auto encoded = normpack::h5::encode_chunk(*normpack::h5::codec_for(name), *buf, nbytes / (3 * elem), elem);
+    return hand_back(
+        encoded.size(), [&](std::byte* out) { std::memcpy(out, encoded.data(), encoded.size()); }, buf_size, buf);
   } catch (const std::exception& ex) {
     push_error(func, H5E_CANTFILTER, ex.what());
     return 0;

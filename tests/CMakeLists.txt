@@ -110,10 +110,16 @@ if(TARGET h5z_normpack)
   find_program(NORMPACK_H5REPACK h5repack)
   add_executable(hdf5_filter_tests hdf5/hdf5_filter_tests.cpp)
   target_link_libraries(hdf5_filter_tests PRIVATE h5z_normpack normpack_h5_chunk GTest::gtest GTest::gtest_main)
+  foreach(tool H5DUMP H5REPACK)
+    if(NOT NORMPACK_${tool})
+      set(NORMPACK_${tool} "")  # the tests skip, naming it
+    endif()
+  endforeach()
   target_compile_definitions(hdf5_filter_tests PRIVATE
-    NORMPACK_H5DUMP="$<$<BOOL:${NORMPACK_H5DUMP}>:${NORMPACK_H5DUMP}>"
-    NORMPACK_H5REPACK="$<$<BOOL:${NORMPACK_H5REPACK}>:${NORMPACK_H5REPACK}>"
-    NORMPACK_HDF5_PLUGIN_DIR="${NORMPACK_HDF5_PLUGIN_DIR}"
-    $<$<BOOL:${NORMPACK_SANITIZE}>:NORMPACK_SANITIZED_BUILD>)
+    NORMPACK_H5DUMP="${NORMPACK_H5DUMP}" NORMPACK_H5REPACK="${NORMPACK_H5REPACK}"
+    NORMPACK_HDF5_PLUGIN_DIR="${NORMPACK_HDF5_PLUGIN_DIR}")
+  if(NORMPACK_SANITIZE)
+    target_compile_definitions(hdf5_filter_tests PRIVATE NORMPACK_SANITIZED_BUILD)
+  endif()
   gtest_discover_tests(hdf5_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()

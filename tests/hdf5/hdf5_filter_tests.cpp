@@ -506,19 +506,22 @@ std::string run(const std::string& cmd, int* status) {
   return out;
 }
 
-void skip_without_tools() {
+// Why the tool tests cannot run here, or "" (GTEST_SKIP must be in the test
+// body: in a helper it would return from the helper only).
+std::string tools_missing() {
 #ifdef NORMPACK_SANITIZED_BUILD
-  GTEST_SKIP() << "h5dump and h5repack are not instrumented: they cannot load this sanitizer build's plugin "
-                  "(the plain build runs this test)";
+  return "h5dump and h5repack are not instrumented: they cannot load this sanitizer build's plugin "
+         "(the plain build runs this test)";
 #endif
   if (std::string(NORMPACK_H5DUMP).empty() || std::string(NORMPACK_H5REPACK).empty())
-    GTEST_SKIP() << "h5dump or h5repack not found (Debian hdf5-tools)";
+    return "h5dump or h5repack not found (Debian hdf5-tools)";
+  return "";
 }
 
 const std::string kEnv = std::string("HDF5_PLUGIN_PATH=") + NORMPACK_HDF5_PLUGIN_DIR + " ";
 
 TEST_F(Hdf5Filter, H5dumpShowsTheFilterAndReadsTheData) {
-  skip_without_tools();
+  if (const std::string why = tools_missing(); !why.empty()) GTEST_SKIP() << why;
   const auto data = random_normals(2 * 300, 6);
   const auto path = temp_path("dump.h5");
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -553,7 +556,7 @@ TEST_F(Hdf5Filter, H5dumpShowsTheFilterAndReadsTheData) {
 }
 
 TEST_F(Hdf5Filter, H5repackCompressesAnUncompressedFile) {
-  skip_without_tools();
+  if (const std::string why = tools_missing(); !why.empty()) GTEST_SKIP() << why;
   const auto data = random_normals(4 * 512, 7);
   const auto plain = temp_path("plain.h5"), packed = temp_path("packed.h5");
   const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
