@@ -14,9 +14,8 @@ ZFP goes through H5Z-ZFP (hdf5plugin.Zfp) when that filter is available to
 h5py (Debian: hdf5-filter-plugin-zfp-serial). Without it, the same chunks,
 shaped as H5Z-ZFP shapes them ((C, 3), padded by zfp to blocks of 4 x 4), go
 through zfpy in memory: bytes are zfp's, time is decompression only. A second
-zfp row codes each chunk as 3C values in one dimension (no padding), zfp's
-best at those bits; a third, the fewest whole bits a value at which zfp's
-largest angle on this field is within normpack's certified bound.
+zfp row gives the fewest bits a vector at which zfp's largest angle on this
+field is within normpack's certified bound.
 
     PYTHONPATH=build/python /usr/bin/python3 bench/hdf5_bench.py [--steps 32] [--normals 200000]
         [--chunk 16384] [--max-error-deg 0.1] [--repeat 7] [--markdown]
@@ -103,14 +102,14 @@ def hdf5_row(label, path, data, chunk, step_sel, subset_sel, repeat, filtered=Tr
                 subset_time=subset_time, angle=max_angle_deg(data, back))
 
 
-def zfpy_row(label, data, chunk, rate, one_d, step_sel, subset_sel, repeat):
+def zfpy_row(label, data, chunk, rate, step_sel, subset_sel, repeat):
     import zfpy
     steps, n, _ = data.shape
     blobs = {}
     for t in range(steps):
         for c0 in range(0, n, chunk):
             block = np.ascontiguousarray(data[t, c0:c0 + chunk])
-            blobs[(t, c0)] = zfpy.compress_numpy(block.reshape(-1) if one_d else block, rate=rate)
+            blobs[(t, c0)] = zfpy.compress_numpy(block, rate=rate)
 
     def read(t_range, i_range):
         out = []
@@ -181,30 +180,27 @@ def main():
                              subset_sel, args.repeat))
     else:
         rows.append(zfpy_row(f"zfp (C, 3) rate {bits / 4:g} ({bits} bits/vector), zfpy in memory*", data, chunk,
-                             bits / 4, False, step_sel, subset_sel, args.repeat))
-    rows.append(zfpy_row(f"zfp 1-D rate {bits / 3:.4g} ({bits} bits/vector), zfpy in memory*", data, chunk,
-                         bits / 3, True, step_sel, subset_sel, args.repeat))
+                             bits / 4, step_sel, subset_sel, args.repeat))
     # What zfp needs to reach normpack's certified bound on this field: the
-    # fewest whole bits a value (1-D, its best layout here) whose largest
-    # angle is within it.
+    # fewest bits a vector (in steps of 2, rate + 0.5) at which its largest
+    # angle over the whole file is within it (measured: zfp certifies none).
     if args.match:
         import zfpy
         target = p["bound_deg"]
-        flat = data.reshape(args.steps, -1)
-        for rate in range(int(np.ceil(bits / 3)), 33):
+        for vbits in range(bits + 1, 129, 2):
+            rate = vbits / 4
             worst = 0.0
             for t in range(args.steps):
                 for c0 in range(0, args.normals, chunk):
-                    block = np.ascontiguousarray(data[t, c0:c0 + chunk]).reshape(-1)
-                    back = zfpy.decompress_numpy(zfpy.compress_numpy(block, rate=rate))
-                    worst = max(worst, max_angle_deg(block, back))
+                    block = np.ascontiguousarray(data[t, c0:c0 + chunk])
+                    worst = max(worst, max_angle_deg(block, zfpy.decompress_numpy(zfpy.compress_numpy(block, rate=rate))))
                 if worst > target:
                     break
             if worst <= target:
-                rows.append(zfpy_row(f"zfp 1-D rate {rate} ({3 * rate} bits/vector, fewest within normpack's bound), "
-                                     "zfpy in memory*", data, chunk, rate, True, step_sel, subset_sel, args.repeat))
+                rows.append(zfpy_row(f"zfp (C, 3) rate {rate:g} ({vbits} bits/vector: the fewest within normpack's "
+                                     "bound), zfpy in memory*", data, chunk, rate, step_sel, subset_sel,
+                                     args.repeat))
                 break
-        del flat
 
     raw = data.nbytes
     print(f"{args.steps} steps x {args.normals} normals (float32, {raw / 1e6:.1f} MB), chunks 1 x {chunk} x 3; "
