@@ -338,7 +338,7 @@ ChunkInfo inspect_chunk(std::span<const std::byte> chunk) {
       throw fail("a magnitude range or step that is not finite");
     bits += v.magnitude_bits;
   }
-  if (info.count > ChunkLimits{}.max_count) throw fail("vector count " + std::to_string(info.count) + " too large");
+  if (info.count > kMaxChunkVectors) throw fail("vector count " + std::to_string(info.count) + " too large");
   if (info.invalid > info.count)
     throw fail("raw count " + std::to_string(info.invalid) + " above the vector count " + std::to_string(info.count));
   if (info.zeros > info.invalid)

@@ -63,11 +63,8 @@ struct ChunkInfo {
 // its header. Throws ChunkError. O(bytes).
 ChunkInfo inspect_chunk(std::span<const std::byte> chunk);
 
-// Limits on what a chunk may ask of the decoder.
-struct ChunkLimits {
-  unsigned max_bits = 32;                       // refuse codecs of more bits (tables of 2^bits)
-  std::uint64_t max_count = std::uint64_t{1} << 32;  // vectors in one chunk
-};
+// The most vectors a chunk may hold (an HDF5 chunk is under 4 GiB).
+inline constexpr std::uint64_t kMaxChunkVectors = std::uint64_t{1} << 32;
 
 // Decodes a chunk into `out` (info.count * 3 * info.elem_size bytes, which
 // must be out.size()). `codec` is the chunk's codec (codec_for(name)). Every

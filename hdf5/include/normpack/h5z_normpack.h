@@ -1,5 +1,7 @@
-/* The normpack HDF5 filter: 3-vector datasets (unit normals) compressed with
- * a certified maximum angular error, every chunk decoding alone.
+/* The normpack HDF5 filter: datasets of 3-vectors, unit normals (directions)
+ * or, in vector mode, vectors with a length, compressed with certified
+ * bounds (the angle, in degrees, and in vector mode the magnitude and the
+ * vector's error), every chunk decoding alone.
  *
  * Readers need nothing but the plugin (libh5z_normpack.so) on
  * HDF5_PLUGIN_PATH; writers use the H5Pset_normpack_* calls below, or
@@ -11,12 +13,17 @@
  * order, whose chunks hold whole 3-vectors: the fastest-varying chunk
  * dimension is 3, or the element type is an array[3] of those floats.
  *
- * Every value read back is within the dataset's certified bound (cd_values
- * words 8 and 9, degrees: the codec's error_bound() + float_allowance()) of
- * the direction written. Only directions are kept: a vector of length 2 reads
- * back of length 1. Vectors without a direction (zero, NaN, infinite) are
- * kept bit for bit. A chunk that is corrupt or truncated fails the read with
- * an HDF5 error; it never yields data.
+ * Unit mode: every value read back is within the dataset's certified bound
+ * (cd_values words 8 and 9, degrees: the codec's error_bound() +
+ * float_allowance()) of the direction written. Only directions are kept: a
+ * vector of length 2 reads back of length 1. Vectors without a direction
+ * (zero, NaN, infinite) are kept bit for bit. Vector mode: below.
+ *
+ * A chunk that is corrupt or truncated fails the read with an HDF5 error; it
+ * never yields data.
+ *
+ * Cost: O(n) a chunk to encode or decode; a codec (and its table, for table
+ * codecs) is built on first use per process.
  *
  * Thread safety: as HDF5's (the filter keeps one codec per name for the
  * process, built once under a lock). */
@@ -28,8 +35,8 @@
 /* PROVISIONAL: an id from the range 256-511 that HDF5 sets aside for testing.
  * Files written with it are readable by this plugin only while no other
  * filter of the reader's HDF5 uses 421 (some ids of the range, 305 LZO and 307
- * BZIP2 among them, were registered before it was set aside: 421 is none of
- * those). A permanent id (32000 and up) is
+ * BZIP2 among them, were registered before it was set aside; 421 is not one of
+ * those listed). A permanent id (32000 and up) is
  * assigned by The HDF Group on request (help@hdfgroup.org, with the filter's
  * name, a contact, a short description and where its source and docs are);
  * it is then listed in their registered-filters page. When it is assigned,
