@@ -28,6 +28,7 @@ packages=(
   libhdf5-dev           # the HDF5 filter plugin (hdf5/, docs/hdf5.md): HDF5's C library and headers
   hdf5-tools            # tests/hdf5: h5dump -pH and h5repack -f UD= with the plugin on HDF5_PLUGIN_PATH
   python3-h5py          # normpack.h5, the h5py filter class, and its tests
+  hdf5-filter-plugin-zfp-serial    # bench/hdf5_bench.py: H5Z-ZFP itself, the filter that normpack's is measured against
   python3-hdf5plugin python3-zfpy  # bench/hdf5_bench.py: ZFP at equal bits (hdf5plugin.Zfp; zfpy where H5Z-ZFP is absent)
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
   # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):

@@ -57,6 +57,13 @@ std::optional<VectorCodecSpec> fewest_bits_for_vectors(const VectorTargets& t) {
     const std::optional<CodecChoice> choice = best_codec(d, t.table_free_only);
     if (!choice) continue;
     const double theta = choice->error_bound + vectors::kSearchFloatAllowance;
+    // Every bound is at least what the direction alone costs (the angle
+    // theta; |v - v'| >= 2 sin(theta / 2) |v| where the magnitude is exact):
+    // a direction that misses a target on its own needs no magnitude tried.
+    const double chord = 2 * std::sin(std::min(theta, kPi) / 2);
+    if ((t.max_angle_deg && theta > radians(*t.max_angle_deg)) || (t.max_rel_error && chord > *t.max_rel_error) ||
+        (t.max_abs_error && chord * t.max_magnitude > *t.max_abs_error))
+      continue;
     for (unsigned k = 1; k <= kMaxMagnitudeBits && d + k <= best_bits; ++k) {
       if (!meets(vectors::vector_bounds(theta, quantizer(k)), t)) continue;
       // Ties go to the larger d: the smaller direction error.
