@@ -31,3 +31,39 @@ if(Vulkan_FOUND AND NORMPACK_GLSLANG)
   target_include_directories(normpack_gpu_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests)
   target_compile_definitions(normpack_gpu_bench PRIVATE "NORMPACK_GLSLANG=\"${NORMPACK_GLSLANG}\"" "NORMPACK_SPIRV_VAL=\"\"")
 endif()
+
+# normpack's vector codec beside zfp (Debian libzfp-dev) at equal bits per
+# vector (docs/vectors-zfp.md), and its smoke test: a tiny run whose CSV
+# bench/check_vectors_zfp.py reads, every row present and normpack's measured
+# errors within its certified bounds. Without zfp the test skips, naming it.
+# By header and library, not find_package(zfp CONFIG): Debian's zfp-config
+# asks for OpenMP's C component, which a C++-only project cannot give (its
+# configure fails, QUIET or not).
+find_path(NORMPACK_ZFP_INCLUDE zfp.h)
+find_library(NORMPACK_ZFP_LIBRARY zfp)
+set(zfp_FOUND FALSE)
+if(NORMPACK_ZFP_INCLUDE AND NORMPACK_ZFP_LIBRARY)
+  set(zfp_FOUND TRUE)
+endif()
+set(NORMPACK_BUNNY ${PROJECT_SOURCE_DIR}/../shared/data/meshes/bun_zipper.ply)
+find_package(Python3 COMPONENTS Interpreter QUIET)
+if(zfp_FOUND)
+  add_executable(normpack_bench_vectors_zfp bench_vectors_zfp.cpp)
+  target_link_libraries(normpack_bench_vectors_zfp PRIVATE normpack::normpack_static ${NORMPACK_ZFP_LIBRARY})
+  target_include_directories(normpack_bench_vectors_zfp PRIVATE ${NORMPACK_ZFP_INCLUDE})
+  target_compile_definitions(normpack_bench_vectors_zfp PRIVATE "NORMPACK_DEFAULT_MESH=\"${NORMPACK_BUNNY}\"")
+else()
+  message(STATUS "zfp not found (Debian libzfp-dev): normpack_bench_vectors_zfp is not built")
+endif()
+if(NORMPACK_BUILD_TESTS)
+  if(NOT zfp_FOUND)
+    add_test(NAME vectors_zfp_smoke COMMAND sh -c "echo 'SKIPPED: zfp was not found (Debian libzfp-dev)'; exit 77")
+  elseif(NOT Python3_Interpreter_FOUND)
+    add_test(NAME vectors_zfp_smoke COMMAND sh -c "echo 'SKIPPED: no Python 3 interpreter to read the CSV'; exit 77")
+  else()
+    add_test(NAME vectors_zfp_smoke
+      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_vectors_zfp.py
+              $<TARGET_FILE:normpack_bench_vectors_zfp> ${NORMPACK_BUNNY} ${CMAKE_CURRENT_BINARY_DIR}/vectors_zfp_smoke)
+  endif()
+  set_tests_properties(vectors_zfp_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
+endif()
