@@ -21,6 +21,8 @@ packages=(
   zlib1g-dev            # CRC-32 of format version 1 files
   libtinyobjloader-dev  # OBJ reader
   libpng-dev            # frontier plot
+  libzfp-dev            # bench/bench_vectors_zfp: the vector codec beside zfp (skipped, naming it, without)
+  python3-matplotlib    # bench/plot_vectors_zfp.py: docs/figures/vectors_zfp.png
   python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python package (python/): headers, bindings, arrays
   python3-numcodecs python3-zarr python3-entrypoints       # its zarr filter, and the numcodecs.codecs entry point lookup
   python3-dask python3-distributed                         # python/tests: chunked encode on a dask LocalCluster
