@@ -318,12 +318,14 @@ Row zfp_row(const Field& f, double field_max, unsigned budget, bool fixed_rate, 
   } else {
     // zfp rounds a tolerance down to a power of two; the compressed size
     // falls as the exponent rises. Bisect for the exponent whose size per
-    // vector is nearest the budget.
+    // vector is nearest the budget. A field whose size stops growing below
+    // the budget (zfp at float32's precision) ends at the smallest exponent
+    // tried, its largest size.
     const auto bits_at = [&](int e) {
       s.minexp = e;
       return double(z.compress(s)) / n;
     };
-    int lo = -60, hi = int(std::ceil(std::log2(std::max(field_max, 1e-30)))) + 2;  // bits_at(lo) >= budget >= bits_at(hi)
+    int lo = -60, hi = int(std::ceil(std::log2(std::max(field_max, 1e-30)))) + 2;  // bits_at(hi) is the least
     while (hi - lo > 1) {
       const int mid = lo + (hi - lo) / 2;
       (bits_at(mid) > budget ? lo : hi) = mid;
@@ -468,9 +470,10 @@ std::string with_bound(double measured, double bound) {
 
 void print_markdown(const std::vector<Row>& rows) {
   std::cout << "| field | method | bits/vector | max angle deg (bound) | mean angle deg | max angle deg, |v| >= 10% max"
-               " | max rel magnitude (bound) | max |v-v'|/|v| (bound) | max |v-v'| / max|v| (bound) | zeroed"
+               " | max rel magnitude (bound) | max |v-v'|/|v| (bound) | max |v-v'| (bound) | max |v-v'| / max|v| (bound)"
+               " | zeroed"
                " | encode M/s | decode M/s |\n";
-  std::cout << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  std::cout << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     const Errors& e = r.err;
     const double mean = e.angles ? e.sum_angle / double(e.angles) : 0;
@@ -479,6 +482,7 @@ void print_markdown(const std::vector<Row>& rows) {
               << num(normpack::degrees(mean)) << " | " << num(normpack::degrees(e.max_angle_big)) << " | "
               << with_bound(e.max_rel_magnitude, r.bound_rel_magnitude) << " | "
               << with_bound(e.max_rel_error, r.bound_rel_error) << " | "
+              << with_bound(e.max_abs_error, r.bound_abs_error) << " | "
               << with_bound(e.max_abs_error / r.field_max, r.bound_abs_error / r.field_max) << " | " << e.zeroed
               << " | " << num(r.encode_mvps) << " | " << num(r.decode_mvps) << " |\n";
   }
