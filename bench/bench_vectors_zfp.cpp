@@ -469,10 +469,10 @@ std::string with_bound(double measured, double bound) {
 }
 
 void print_markdown(const std::vector<Row>& rows) {
-  std::cout << "| field | method | bits/vector | max angle deg (bound) | mean angle deg | max angle deg, |v| >= 10% max"
-               " | max rel magnitude (bound) | max |v-v'|/|v| (bound) | max |v-v'| (bound) | max |v-v'| / max|v| (bound)"
-               " | zeroed"
-               " | encode M/s | decode M/s |\n";
+  // Pipes inside a cell are escaped: Markdown would read them as cell breaks.
+  std::cout << "| field | method | bits/vector | max angle deg (bound) | mean angle deg"
+               " | max angle deg, \\|v\\| >= 10% max | max rel magnitude (bound) | max \\|v-v'\\|/\\|v\\| (bound)"
+               " | max \\|v-v'\\| (bound) | max \\|v-v'\\| / max \\|v\\| (bound) | zeroed | encode M/s | decode M/s |\n";
   std::cout << "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   for (const Row& r : rows) {
     const Errors& e = r.err;
