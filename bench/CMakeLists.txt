@@ -36,6 +36,7 @@ endif()
 # vector (docs/vectors-zfp.md), and its smoke test: a tiny run whose CSV
 # bench/check_vectors_zfp.py reads, every row present and normpack's measured
 # errors within its certified bounds. Without zfp the test skips, naming it.
+
 # By header and library, not find_package(zfp CONFIG): Debian's zfp-config
 # asks for OpenMP's C component, which a C++-only project cannot give (its
 # configure fails, QUIET or not).
@@ -46,7 +47,11 @@ if(NORMPACK_ZFP_INCLUDE AND NORMPACK_ZFP_LIBRARY)
   set(zfp_FOUND TRUE)
 endif()
 set(NORMPACK_BUNNY ${PROJECT_SOURCE_DIR}/../shared/data/meshes/bun_zipper.ply)
-find_package(Python3 COMPONENTS Interpreter QUIET)
+# The checker needs only Python's standard library. Debian's interpreter
+# first, as for the Python package; find_program rather than FindPython3,
+# whose cached result would come before python/'s choice of interpreter.
+find_program(NORMPACK_CHECK_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(NORMPACK_CHECK_PYTHON python3)
 if(zfp_FOUND)
   add_executable(normpack_bench_vectors_zfp bench_vectors_zfp.cpp)
   target_link_libraries(normpack_bench_vectors_zfp PRIVATE normpack::normpack_static ${NORMPACK_ZFP_LIBRARY})
@@ -58,11 +63,11 @@ endif()
 if(NORMPACK_BUILD_TESTS)
   if(NOT zfp_FOUND)
     add_test(NAME vectors_zfp_smoke COMMAND sh -c "echo 'SKIPPED: zfp was not found (Debian libzfp-dev)'; exit 77")
-  elseif(NOT Python3_Interpreter_FOUND)
+  elseif(NOT NORMPACK_CHECK_PYTHON)
     add_test(NAME vectors_zfp_smoke COMMAND sh -c "echo 'SKIPPED: no Python 3 interpreter to read the CSV'; exit 77")
   else()
     add_test(NAME vectors_zfp_smoke
-      COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_vectors_zfp.py
+      COMMAND ${NORMPACK_CHECK_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/check_vectors_zfp.py
               $<TARGET_FILE:normpack_bench_vectors_zfp> ${NORMPACK_BUNNY} ${CMAKE_CURRENT_BINARY_DIR}/vectors_zfp_smoke)
   endif()
   set_tests_properties(vectors_zfp_smoke PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 120)
