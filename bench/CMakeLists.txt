@@ -33,7 +33,7 @@ if(Vulkan_FOUND AND NORMPACK_GLSLANG)
 endif()
 
 # normpack's vector codec beside zfp (Debian libzfp-dev) at equal bits per
-# vector (docs/vectors-zfp.md), and its smoke test: a tiny run whose CSV
+# vector (docs/vectors.md), and its smoke test: a tiny run whose CSV
 # bench/check_vectors_zfp.py reads, every row present and normpack's measured
 # errors within its certified bounds. Without zfp the test skips, naming it.
 

@@ -13,7 +13,7 @@
 // --table-free: direction codecs without a table of codes only (they build
 // in milliseconds; the 17-bit geodesic table takes seconds). The Markdown
 // table goes to standard output; --csv writes every column.
-// docs/vectors-zfp.md reads a run of it.
+// docs/vectors.md reads a run of it.
 //
 // zfp runs on the three components as three strided scalar fields over the
 // interleaved array (3-D for the grids, 1-D in vertex order for the mesh),
