@@ -284,9 +284,10 @@ void setup_frontier(CLI::App* cmd) {
   cmd->add_option("--to", to, "Last budget (bits)")->capture_default_str();
   cmd->add_flag("--json", json, "JSON output");
   cmd->add_option("--png", png_path,
-                  "Also plot bound / floor against bits: black floor (1.0), blue normpack table-free, green "
-                  "normpack table, red fibonacci, orange octahedral-precise, purple octahedral; a grey line every "
-                  "5% above the floor");
+                  "Also plot bound / floor against bits, lines only (no text): black floor (1.0), blue normpack "
+                  "table-free, green normpack table, red fibonacci, orange octahedral-precise, purple octahedral; a "
+                  "grey line every 5% above the floor. The readable plot, with axes, a legend and every comparison "
+                  "line to 32 bits: python3 -m normpack.plots frontier -o FILE");
   cmd->add_flag("--recompute", redo, "Re-certify every candidate instead of reading the compiled table (slow: "
                                      "minutes, most of it at 30 to 32 bits)");
   cmd->add_option("--write", write, "With --recompute: the folder to write frontier_table.inc and "
@@ -388,8 +389,16 @@ void setup_frontier(CLI::App* cmd) {
     if (json) print_json(rows);
     else std::printf("(comparison codecs: convex-hull bound of every code, computed up to %u bits; n/a above)\n",
                      [] { unsigned m = 0; for (const auto& e : frontier_reference()) m = std::max(m, e.bits); return m; }());
-    if (!png_path.empty())
+    if (!png_path.empty()) {
       write_png(png_path, {floor_s, ref_s[2], ref_s[1], ref_s[0], table_s, free_s}, from, to);
+      // This image has no text (nothing here draws glyphs); the Python package
+      // draws the readable one, with every comparison line past 12 bits.
+      std::fprintf(stderr,
+                   "note: %s has the lines only (colours in --help; no axes, numbers or legend). The readable "
+                   "plot (axes with units, legend, title, every comparison line from 8 to 32 bits): "
+                   "python3 -m normpack.plots frontier -o %s (docs/bounds.md)\n",
+                   png_path.c_str(), png_path.c_str());
+    }
   });
 }
 

@@ -40,6 +40,15 @@ std::string frontier_name(unsigned bits) {
   return make_codec(c->spec)->name();
 }
 
+// frontier --png draws no text: it must say so, and where the readable plot comes from.
+TEST(CliChoices, FrontierPngNamesTheReadablePlot) {
+  const fs::path png = scratch() / "frontier.png";
+  const CliRun r = run("frontier --from 8 --to 10 --png " + q(png));
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(fs::exists(png));
+  EXPECT_NE(r.err.find("python3 -m normpack.plots frontier -o " + png.string()), std::string::npos) << r.err;
+}
+
 TEST(CliChoices, RawModeChoosesAsNpkOutputDoesAndNamesItsCodec) {
   const fs::path f32 = raw_normals("choice.f32"), u32 = scratch() / "choice.u32", npk = scratch() / "choice.npk";
   const std::string want = frontier_name(24);
