@@ -25,6 +25,8 @@ packages=(
   python3-numcodecs python3-zarr python3-entrypoints       # its zarr filter, and the numcodecs.codecs entry point lookup
   python3-dask python3-distributed                         # python/tests: chunked encode on a dask LocalCluster
   python3-pytest                                           # the Python test suite (scripts/test.sh)
+  python3-matplotlib    # normpack.plots: the readable frontier plot, code points, error maps (docs/figures/)
+  python3-scipy         # normpack.fibonacci_bound: Qhull of the polar codes, certifying Fibonacci past 24 bits
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
   # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):
   glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
