@@ -171,7 +171,7 @@ def cap_bound(points, z_c):
 def certify_fibonacci(bits, s_c=None, eps=1e-5, margin_rows=40):
     """Certified covering radius (radians) of Codec("fibonacci", "", bits)'s
     codes, and how it was reached: {"error_bound", "band", "north", "south",
-    "s_c", "cap_codes"}. Seconds at 32 bits (a hull of about 10^6 codes)."""
+    "s_c", "cap_codes"}. Seconds at 32 bits (hulls of about 1.5 10^5 codes)."""
     n = 2 ** bits
     codec = normpack.Codec("fibonacci", "", bits)
     rho = 1.6 * math.sqrt(4 * math.pi / n)  # a generous guess of the spacing, only to size things

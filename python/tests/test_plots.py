@@ -251,7 +251,8 @@ def test_fibonacci_certificate_is_never_below_the_hull_bound(b):
 
 def test_fibonacci_rows_past_the_hull_are_the_certificate():
     fb = fibonacci_bound()
-    assert row("fibonacci", 23)[2] == fb.certify_fibonacci(23)["error_bound"]
+    for b in (23, 32):
+        assert row("fibonacci", b)[2] == fb.certify_fibonacci(b)["error_bound"], b
     # and they fall as the hull rows do: about half every two bits
     for b in range(16, 31):
         ratio = row("fibonacci", b)[2] / row("fibonacci", b + 2)[2]
