@@ -32,6 +32,8 @@ packages=(
   python3-h5py          # normpack.h5, the h5py filter class, and its tests
   hdf5-filter-plugin-zfp-serial    # bench/hdf5_bench.py: H5Z-ZFP itself, the filter that normpack's is measured against
   python3-hdf5plugin python3-zfpy  # bench/hdf5_bench.py: ZFP at equal bits (hdf5plugin.Zfp; zfpy where H5Z-ZFP is absent)
+  python3-matplotlib    # normpack.plots: the readable frontier plot, code points, error maps (docs/figures/)
+  python3-scipy         # normpack.fibonacci_bound: Qhull of the polar codes, certifying Fibonacci past 24 bits
   strace                # tests/cli/test_cli_safe_writes: the order of fsync and rename (skipped without it)
   # The shader decoders' tests (tests/gpu/; each skips, naming it, without its package):
   glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
