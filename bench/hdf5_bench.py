@@ -197,9 +197,17 @@ def main():
                 if worst > target:
                     break
             if worst <= target:
-                rows.append(zfpy_row(f"zfp (C, 3) rate {rate:g} ({vbits} bits/vector: the fewest within normpack's "
-                                     "bound), zfpy in memory*", data, chunk, rate, step_sel, subset_sel,
-                                     args.repeat))
+                label = f"rate {rate:g} ({vbits} bits/vector: the fewest within normpack's bound)"
+                if h5py.h5z.filter_avail(ZFP_ID):
+                    import hdf5plugin
+                    zpath = os.path.join(work, "zfp-matched.h5")
+                    with h5py.File(zpath, "w") as f:
+                        f.create_dataset("n", data=data, chunks=(1, chunk, 3), **hdf5plugin.Zfp(rate=rate))
+                    rows.append(hdf5_row("H5Z-ZFP fixed " + label, zpath, data, chunk, step_sel, subset_sel,
+                                         args.repeat))
+                else:
+                    rows.append(zfpy_row("zfp (C, 3) " + label + ", zfpy in memory*", data, chunk, rate, step_sel,
+                                         subset_sel, args.repeat))
                 break
 
     raw = data.nbytes
