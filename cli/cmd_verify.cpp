@@ -94,15 +94,22 @@ auto read_input(const Read& read) {
 
 nlohmann::json verify_npk(const std::string& path, const NpkReadOptions& read) {
   const NpkContent c = read_input([&] { return read_npk_file(path, read_file(path), read); });
-  return {{"input", path},
-          {"kind", "npk"},
-          {"ok", true},
-          {"codec", c.info.spec.name()},
-          {"eps_max_deg", degrees(c.info.error_bound)},
-          {"normals", c.info.normal_count},
-          {"invalid_normals", c.info.invalid_count},
-          {"mesh_section", c.info.has_mesh},
-          {"sizes", sizes_json(c.info, 0)}};
+  nlohmann::json j{{"input", path},
+                   {"kind", "npk"},
+                   {"ok", true},
+                   {"codec", c.info.spec.name()},
+                   {"eps_max_deg", degrees(c.info.error_bound)},
+                   {"normals", c.info.normal_count},
+                   {"invalid_normals", c.info.invalid_count},
+                   {"mesh_section", c.info.has_mesh},
+                   {"sizes", sizes_json(c.info, 0)}};
+  if (c.info.vectors) {  // a file of vectors: its codec and bounds, checked by the reader
+    j["codec"] = c.info.vectors->name();
+    j["direction_codec"] = c.info.spec.name();
+    j["bits"] = c.info.spec.bits + c.info.vectors->magnitude_bits;
+    j.update(vector_bounds_json(c.info.vector_bounds));
+  }
+  return j;
 }
 
 // `chosen` is built once for every input: the request does not depend on
@@ -268,6 +275,13 @@ void setup_verify(CLI::App* cmd) {
         continue;
       }
       if (a.quiet && j["ok"].get<bool>()) continue;
+      if (j["kind"] == "npk" && j.contains("max_angle_deg")) {
+        std::printf("%s: OK, decodes (%s, %u bits a vector, %llu vectors; certified angle %.6g deg, |v - v'| %.6g)\n",
+                    path.c_str(), j["codec"].get<std::string>().c_str(), j["bits"].get<unsigned>(),
+                    static_cast<unsigned long long>(j["normals"].get<std::uint64_t>()),
+                    j["max_angle_deg"].get<double>(), j["max_abs_error"].get<double>());
+        continue;
+      }
       if (j["kind"] == "npk") {
         std::printf("%s: OK, decodes (%s, certified %.6f degrees, %llu normals)\n", path.c_str(),
                     j["codec"].get<std::string>().c_str(), j["eps_max_deg"].get<double>(),

@@ -95,6 +95,12 @@ TEST(CliVectors, EachModeEncodesDecodesAndReportsItsBoundsUnderTheFixedKeys) {
     }
     if (m == "--max-abs-error 1e-3") EXPECT_LE(j.at("max_abs_error").get<double>(), 1e-3);
     if (m == "--max-rel-error 1e-3") EXPECT_LE(j.at("max_rel_error").get<double>(), 1e-3);
+    // verify of the file: decoded whole, its vector bounds reported.
+    r = run("verify " + q(npk) + " --json");
+    ASSERT_EQ(r.code, 0) << r.err;
+    const nlohmann::json fj = nlohmann::json::parse(r.out).at(0);
+    EXPECT_EQ(fj.at("max_angle_deg"), j.at("max_angle_deg"));
+    EXPECT_EQ(fj.at("bits"), j.at("bits"));
     // verify measures the largest errors and prints them beside the bounds.
     r = run("verify " + q(in) + " --vectors " + m + " --json");
     ASSERT_EQ(r.code, 0) << r.err;
