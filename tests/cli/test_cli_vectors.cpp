@@ -111,6 +111,29 @@ TEST(CliVectors, EachModeEncodesDecodesAndReportsItsBoundsUnderTheFixedKeys) {
   }
 }
 
+// More than one chunk of raw vectors (2^20 a chunk): the range pass sees
+// the smallest and largest magnitudes wherever they are, and every vector
+// of the later chunk is coded.
+TEST(CliVectors, RawVectorsStreamAcrossChunks) {
+  if (normpack_test::scale() > 1) GTEST_SKIP() << "a million vectors through the instrumented tool: left to the plain build";
+  std::vector<Float3> v = field((std::size_t{1} << 20) + 4321);
+  v[(std::size_t{1} << 20) + 17] = {0, 0, 1e-3f};  // the smallest, in the second chunk
+  v[(std::size_t{1} << 20) + 18] = {0, 90, 0};     // the largest
+  const fs::path in = write_field("big.f32", v), npk = scratch() / "big.npk", back = scratch() / "big.back.f32";
+  ASSERT_EQ(run("encode " + q(in) + " --vectors --max-rel-error 1e-2 -o " + q(npk) + " --force -q").code, 0);
+  const CliRun r = run("info " + q(npk) + " --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out).at(0);
+  EXPECT_EQ(j.at("magnitude_range").at(0).get<double>(), 1e-3f);
+  EXPECT_EQ(j.at("magnitude_range").at(1).get<double>(), 90.0);
+  ASSERT_EQ(run("decode " + q(npk) + " -o " + q(back) + " --force -q").code, 0);
+  const std::vector<Float3> got = read_field(back);
+  ASSERT_EQ(got.size(), v.size());
+  EXPECT_LE(errors(v, got).rel_error, j.at("max_rel_error").get<double>());
+  fs::remove(in);
+  fs::remove(back);
+}
+
 TEST(CliVectors, AMagnitudeOutsideTheDeclaredRangeIsAnErrorNamingTheVector) {
   std::vector<Float3> v = field(1000);
   v[700] = {100, 0, 0};
