@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.22)
-project(normpack VERSION 0.6.0 LANGUAGES CXX
+project(normpack VERSION 0.7.0 LANGUAGES CXX
         DESCRIPTION "Unit-vector compression with certified maximum angular error")
 
 set(CMAKE_CXX_STANDARD 20)
