@@ -9,7 +9,8 @@ add_executable(normpack_cli ${cli_sources})
 set_target_properties(normpack_cli PROPERTIES OUTPUT_NAME normpack)
 target_compile_options(normpack_cli PRIVATE -Wall -Wextra)
 target_include_directories(normpack_cli PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(normpack_cli PRIVATE normpack::normpack_static CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb PNG::PNG)
+target_link_libraries(normpack_cli PRIVATE normpack::normpack_static CLI11::CLI11 nlohmann_json::nlohmann_json TBB::tbb PNG::PNG
+                      normpack_render)
 # CLI11 and nlohmann/json are heavy; every subcommand includes them.
 target_precompile_headers(normpack_cli PRIVATE <CLI/CLI.hpp> <nlohmann/json.hpp>)
 install(TARGETS normpack_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -19,6 +19,8 @@ void setup_table3(CLI::App* cmd);
 void setup_best(CLI::App* cmd);
 void setup_frontier(CLI::App* cmd);
 void setup_bench(CLI::App* cmd);
+void setup_render(CLI::App* cmd);
+void setup_view(CLI::App* cmd);
 
 namespace {
 
@@ -50,6 +52,8 @@ constexpr Subcommand kSubcommands[] = {
      setup_frontier},
     {"bench", "Encode/decode throughput (M normals/s) of every codec at one budget, beside meshoptimizer and Draco",
      setup_bench},
+    {"render", "The paper's Figure 1 for a mesh: shaded with its own and each codec's shader-decoded normals, with angle maps (PNG)", setup_render},
+    {"view", "A self-contained HTML page drawing a mesh or .npk with WebGL 2, normals decoded in the vertex shader", setup_view},
 };
 
 }  // namespace

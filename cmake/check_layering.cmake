@@ -28,6 +28,9 @@
 #              the codecs' public and research API: above codecs.
 #   mesh       src/mesh: mesh I/O, on the api and util only.
 #   container  src/container: the .npk format, on everything below.
+#   render     src/render: the tool's pictures (Figure 1, the browser
+#              viewer), on the public headers and util only; not part of
+#              the library (it brings EGL and FreeType).
 #   cli        cli/: everything.
 cmake_minimum_required(VERSION 3.20)
 
@@ -45,7 +48,8 @@ set(allowed_codecs api core util geometry bounds kernels codecs)
 set(allowed_gpu api core util geometry bounds kernels codecs gpu)
 set(allowed_mesh api util mesh)
 set(allowed_container api core util geometry bounds kernels codecs mesh container)
-set(allowed_cli api core util geometry bounds kernels codecs gpu mesh container cli)
+set(allowed_render api util render)
+set(allowed_cli api core util geometry bounds kernels codecs gpu mesh container render cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
@@ -62,7 +66,7 @@ function(layer_of path out)
     endforeach()
   elseif(path MATCHES "^include/normpack/[^/]+$")
     set(layer api)
-  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|mesh|container)/")
+  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|mesh|container|render)/")
     set(layer ${CMAKE_MATCH_1})
   elseif(path MATCHES "^cli/")
     set(layer cli)

@@ -16,15 +16,13 @@ add_test(NAME example_pick_codec_by_error COMMAND example_pick_codec_by_error 0.
 
 # The offscreen render of the bunny with normals decoded in the vertex shader
 # (GLSL ES 3.00) against CPU-decoded normals: OpenGL ES 3.0 through EGL
-# (Debian libegl-dev, libgles-dev; Mesa's llvmpipe renders it on the CPU).
-# Built where pkg-config finds them; the test skips (exit 77) without a display.
-find_package(PkgConfig)
-if(PkgConfig_FOUND)
-  pkg_check_modules(normpack_egl QUIET IMPORTED_TARGET egl glesv2)
-endif()
-if(normpack_egl_FOUND)
+# (Debian libegl-dev, libgles-dev; Mesa's llvmpipe renders it on the CPU),
+# its context, programs and offscreen target from normpack_gl (src/render/,
+# which `normpack render` uses too). Built where that is; the test skips
+# (exit 77) without a display.
+if(TARGET normpack_gl)
   add_executable(example_render_bunny_gpu render_bunny_gpu.cpp)
-  target_link_libraries(example_render_bunny_gpu PRIVATE normpack::normpack PkgConfig::normpack_egl)
+  target_link_libraries(example_render_bunny_gpu PRIVATE normpack::normpack normpack_gl)
   target_compile_options(example_render_bunny_gpu PRIVATE -Wall -Wextra)
   add_test(NAME example_render_bunny_gpu
            COMMAND example_render_bunny_gpu ${CMAKE_CURRENT_SOURCE_DIR}/bun_zipper_res4.ply)

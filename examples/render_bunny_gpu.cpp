@@ -13,19 +13,20 @@
 // covers under 5% of the image, 77 (CTest's skip) where EGL has no display
 // or OpenGL ES 3.0 context, 0 otherwise. With OUT_DIR it writes each image
 // there as a PPM file.
-#include <EGL/egl.h>
-#include <EGL/eglext.h>
-#include <GLES3/gl3.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <normpack/normpack.hpp>
+
+// The EGL context, programs, offscreen target and words texture, shared with
+// `normpack render` (src/render/, its normpack_gl library).
+#include "render/gl_offscreen.hpp"
 
 namespace {
 
@@ -51,60 +52,13 @@ out vec3 normal;
 void main() { normal = normpack_decode(normal_code); gl_Position = vec4(position, 1.0); }
 )";
 
-GLuint compile(GLenum type, const std::string& source) {
-  const GLuint s = glCreateShader(type);
-  const char* text = source.c_str();
-  glShaderSource(s, 1, &text, nullptr);
-  glCompileShader(s);
-  GLint ok = 0;
-  glGetShaderiv(s, GL_COMPILE_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetShaderInfoLog(s, sizeof log, nullptr, log);
-    std::fprintf(stderr, "shader did not compile:\n%s\n", log);
-    std::exit(1);
-  }
-  return s;
-}
-
 GLuint link(const std::string& vertex) {
-  const GLuint p = glCreateProgram();
-  glAttachShader(p, compile(GL_VERTEX_SHADER, vertex));
-  glAttachShader(p, compile(GL_FRAGMENT_SHADER, kFragment));
-  glLinkProgram(p);
-  GLint ok = 0;
-  glGetProgramiv(p, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[4096];
-    glGetProgramInfoLog(p, sizeof log, nullptr, log);
-    std::fprintf(stderr, "program did not link:\n%s\n", log);
+  try {
+    return normpack::render::link_program(vertex, kFragment);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
     std::exit(1);
   }
-  return p;
-}
-
-bool start_egl() {
-  auto get_display = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(eglGetProcAddress("eglGetPlatformDisplayEXT"));
-  EGLDisplay display = get_display ? get_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr) : EGL_NO_DISPLAY;
-  EGLint major = 0, minor = 0;
-  if (display == EGL_NO_DISPLAY || !eglInitialize(display, &major, &minor)) {
-    std::printf("SKIP: no EGL display (Mesa's surfaceless platform: Debian libegl-mesa0, libgl1-mesa-dri)\n");
-    return false;
-  }
-  const EGLint config_attributes[] = {EGL_SURFACE_TYPE, EGL_PBUFFER_BIT, EGL_RENDERABLE_TYPE, EGL_OPENGL_ES3_BIT,
-                                      EGL_NONE};
-  EGLConfig config;
-  EGLint configs = 0;
-  const EGLint context_attributes[] = {EGL_CONTEXT_MAJOR_VERSION, 3, EGL_CONTEXT_MINOR_VERSION, 0, EGL_NONE};
-  EGLContext context = EGL_NO_CONTEXT;
-  if (eglBindAPI(EGL_OPENGL_ES_API) && eglChooseConfig(display, config_attributes, &config, 1, &configs) && configs)
-    context = eglCreateContext(display, config, EGL_NO_CONTEXT, context_attributes);
-  if (context == EGL_NO_CONTEXT || !eglMakeCurrent(display, EGL_NO_SURFACE, EGL_NO_SURFACE, context)) {
-    std::printf("SKIP: EGL has no surfaceless OpenGL ES 3.0 context\n");
-    return false;
-  }
-  std::printf("OpenGL ES renderer: %s\n", reinterpret_cast<const char*>(glGetString(GL_RENDERER)));
-  return true;
 }
 
 struct Scene {
@@ -116,22 +70,8 @@ struct Scene {
 std::vector<unsigned char> render(const Scene& scene, GLuint program, const std::vector<std::uint32_t>* codes,
                                   const std::vector<normpack::Float3>* floats,
                                   const normpack::gpu::ShaderDecoder* decoder) {
-  GLuint fbo, color, depth;
-  glGenFramebuffers(1, &fbo);
-  glBindFramebuffer(GL_FRAMEBUFFER, fbo);
-  glGenRenderbuffers(1, &color);
-  glBindRenderbuffer(GL_RENDERBUFFER, color);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, kSize, kSize);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, color);
-  glGenRenderbuffers(1, &depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, depth);
-  glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, kSize, kSize);
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, depth);
-  if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE) {
-    std::fprintf(stderr, "framebuffer incomplete\n");
-    std::exit(1);
-  }
-  glViewport(0, 0, kSize, kSize);
+  normpack::render::OffscreenTarget target(kSize, kSize);
+  target.bind();
   glEnable(GL_DEPTH_TEST);
   glClearColor(0, 0, 0, 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
@@ -157,40 +97,27 @@ std::vector<unsigned char> render(const Scene& scene, GLuint program, const std:
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, buffers[2]);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, scene.indices.size() * 4, scene.indices.data(), GL_STATIC_DRAW);
   if (decoder && !decoder->words.empty()) {
-    // The words as an R32UI texture, kTextureWidth texels a row (docs/gpu.md).
-    const std::size_t width = normpack::gpu::kTextureWidth, rows = (decoder->words.size() + width - 1) / width;
-    std::vector<std::uint32_t> texels(width * rows, 0);
-    std::copy(decoder->words.begin(), decoder->words.end(), texels.begin());
-    glGenTextures(1, &texture);
-    glActiveTexture(GL_TEXTURE0);
-    glBindTexture(GL_TEXTURE_2D, texture);
-    glPixelStorei(GL_UNPACK_ALIGNMENT, 4);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_R32UI, static_cast<GLsizei>(width), static_cast<GLsizei>(rows), 0,
-                 GL_RED_INTEGER, GL_UNSIGNED_INT, texels.data());
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
-    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_NEAREST);
+    texture = normpack::render::upload_words_texture(decoder->words, normpack::gpu::kTextureWidth, 0);
     glUniform1i(glGetUniformLocation(program, "normpack_words"), 0);
   }
   glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(scene.indices.size()), GL_UNSIGNED_INT, nullptr);
-  std::vector<unsigned char> pixels(4 * kSize * kSize);
-  glReadPixels(0, 0, kSize, kSize, GL_RGBA, GL_UNSIGNED_BYTE, pixels.data());
-  if (glGetError() != GL_NO_ERROR) {
-    std::fprintf(stderr, "OpenGL ES error while rendering\n");
+  std::vector<unsigned char> pixels;
+  try {
+    pixels = target.read_rgba();
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "%s\n", e.what());
     std::exit(1);
   }
   if (texture) glDeleteTextures(1, &texture);
   glDeleteBuffers(3, buffers);
   glDeleteVertexArrays(1, &vao);
-  glDeleteRenderbuffers(1, &color);
-  glDeleteRenderbuffers(1, &depth);
-  glDeleteFramebuffers(1, &fbo);
   return pixels;
 }
 
 void write_ppm(const std::string& path, const std::vector<unsigned char>& rgba) {
   std::ofstream out(path, std::ios::binary);
   out << "P6\n" << kSize << " " << kSize << "\n255\n";
-  for (int y = kSize - 1; y >= 0; --y)
+  for (int y = 0; y < kSize; ++y)  // read_rgba's rows run from the top
     for (int x = 0; x < kSize; ++x) out.write(reinterpret_cast<const char*>(&rgba[4 * (y * kSize + x)]), 3);
 }
 
@@ -204,7 +131,13 @@ int main(int argc, char** argv) {
   const normpack::Mesh mesh = normpack::read_mesh(argv[1]);
   const std::vector<normpack::Float3> normals =
       mesh.has_normals() ? mesh.normals() : normpack::compute_vertex_normals(mesh).normals;
-  if (!start_egl()) return kSkip;
+  std::string why;
+  const auto context = normpack::render::GlContext::open(why);
+  if (!context) {
+    std::printf("SKIP: %s\n", why.c_str());
+    return kSkip;
+  }
+  std::printf("OpenGL ES renderer: %s\n", context->renderer().c_str());
 
   // The mesh in clip space: centred, its largest extent 1.8, z flipped so that +z faces the viewer.
   Scene scene;

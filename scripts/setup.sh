@@ -30,7 +30,9 @@ packages=(
   glslang-tools spirv-tools          # compile every shader variant to SPIR-V and validate it
   libvulkan-dev mesa-vulkan-drivers  # Vulkan loader and headers; lavapipe, a Vulkan device on the CPU
   ocl-icd-opencl-dev opencl-c-headers pocl-opencl-icd  # OpenCL loader and headers; pocl, an OpenCL device on the CPU
-  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # examples/render_bunny_gpu: OpenGL ES 3.0 offscreen on llvmpipe
+  libegl-dev libgles-dev libegl-mesa0 libgl1-mesa-dri  # normpack render, examples/render_bunny_gpu: OpenGL ES 3.0 offscreen on llvmpipe
+  libfreetype-dev fonts-dejavu-core  # normpack render: the figure's text (titles, tick labels), in DejaVu Sans
+  chromium chromium-driver python3-selenium python3-pil  # tests/render/viewer_browser.py: the viewer page in headless Chromium
 )
 
 missing=()

@@ -24,6 +24,9 @@ install(FILES ${shader_files} DESTINATION ${CMAKE_INSTALL_DATADIR}/normpack/shad
 # dependencies below, and the static normpack::normpack_static, which the
 # CLI, tests, bench and fuzzers link (they use internals under src/).
 file(GLOB_RECURSE normpack_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+# src/render/ is not the library's: the tool's pictures, with their own
+# dependencies (EGL, FreeType), built by render/CMakeLists.txt.
+list(FILTER normpack_sources EXCLUDE REGEX "^${CMAKE_CURRENT_SOURCE_DIR}/render/")
 add_library(normpack_objects OBJECT ${normpack_sources} ${embedded} ${embedded_shaders})
 set_target_properties(normpack_objects PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(normpack_objects
@@ -91,3 +94,6 @@ install(TARGETS normpack_shared EXPORT normpackTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS normpack_static EXPORT normpackStaticTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+
+# The pictures of `normpack render` and `normpack view` (docs/render.md).
+add_subdirectory(render)

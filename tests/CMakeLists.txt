@@ -100,3 +100,14 @@ if(OpenCL_FOUND)
   target_link_libraries(test_gpu_opencl PRIVATE OpenCL::OpenCL)
   target_compile_definitions(test_gpu_opencl PRIVATE NORMPACK_HAVE_OPENCL=1)
 endif()
+
+# The pictures (docs/render.md). test_cli_render reads the figure's PNG back
+# through the render layer; it skips, naming EGL, where the tool has none.
+target_link_libraries(test_cli_render PRIVATE normpack_render)
+# The viewer page in headless Chromium against the offline render, and a
+# corrupted decoder caught (tests/render/viewer_browser.py); skips (77),
+# naming what is missing, without chromium, chromedriver, selenium or PIL.
+add_test(NAME viewer_browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/viewer_browser.py $<TARGET_FILE:normpack_cli>
+          ${PROJECT_SOURCE_DIR}/examples/bun_zipper_res4.ply ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
