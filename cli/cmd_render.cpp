@@ -137,8 +137,10 @@ void run(const Args& a) {
 
   const std::size_t columns = codecs.size() + 1;
   const render::FigureLayout probe = render::figure_layout(columns, 1);
-  const int size = a.panel.empty() ? std::max(64, (a.width - probe.width + static_cast<int>(columns)) /
-                                                      static_cast<int>(columns))
+  // Panels narrower than kMinPanel would crop their titles: the figure grows past --width instead.
+  constexpr int kMinPanel = 240;
+  const int size = a.panel.empty() ? std::max(kMinPanel, (a.width - probe.width + static_cast<int>(columns)) /
+                                                             static_cast<int>(columns))
                                    : a.size;
   std::vector<render::FigureColumn> figure(1);
   nlohmann::json panels = nlohmann::json::array();
@@ -275,7 +277,7 @@ void setup_render(CLI::App* cmd) {
   cmd->add_option("--method", a->method, "Method for --bits and --max-error (see `normpack methods`)")->group("Codec");
   cmd->add_option("--base", a->base, "Base polyhedron of --method")->group("Codec");
   cmd->add_flag("--table-free", a->table_free, "Only codecs that need no table of codes")->group("Codec");
-  cmd->add_option("--width", a->width, "Width of the figure in pixels (at least 400)")->capture_default_str();
+  cmd->add_option("--width", a->width, "Width of the figure in pixels (at least 400; more where each column would be under 240)")->capture_default_str();
   cmd->add_option("--panel", a->panel,
                   "Write one panel alone, --size pixels square, with no text: original, decoded or difference")
       ->check(CLI::IsMember({"original", "decoded", "difference"}));

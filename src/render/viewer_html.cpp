@@ -250,7 +250,7 @@ std::string viewer_html(const ViewerContent& c) {
   h += "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>normpack view: " +
        html_escape(c.title) + "</title>\n<style>" + kStyle + "</style>\n</head>\n<body>\n";
   h += "<div id=\"bar\"><span id=\"codec\">" + html_escape(c.codec) + "</span>: " + std::to_string(c.bits) +
-       " bits, certified bound " + bound + "&deg;. " + html_escape(c.title) + ". Shading: ";
+       " bits, certified bound " + bound + "&deg;. " + html_escape(c.title) + ".<br>Shading: ";
   for (const char* m : {"original", "decoded", "difference"})
     h += std::string("<label><input type=\"radio\" name=\"mode\" value=\"") + m + "\"> " + m + "</label>";
   h += "<br><small>" + html_escape(c.note) +

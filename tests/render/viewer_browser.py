@@ -54,6 +54,7 @@ def main():
         skip("no PIL for Python (Debian python3-pil)")
     try:
         from selenium import webdriver
+        from selenium.webdriver.common.action_chains import ActionChains
         from selenium.webdriver.chrome.service import Service
         from selenium.webdriver.common.by import By
         from selenium.webdriver.support.ui import WebDriverWait
@@ -145,6 +146,15 @@ def main():
             for e in errors:
                 print("  console: " + e["message"])
             failed |= not ok
+        # Orbit: a drag across the canvas turns the mesh.
+        status, errors, before = shot(page, "decoded")
+        canvas = driver.find_element(By.ID, "view")
+        ActionChains(driver).move_to_element(canvas).click_and_hold().move_by_offset(80, 0).release().perform()
+        after = Image.open(io.BytesIO(canvas.screenshot_as_png)).convert("RGB")
+        far, _ = compare(before, after)
+        turned = far > 0.05 and driver.execute_script("return window.normpackStatus") == "ready"
+        print("orbit: a drag of 80 pixels changes %.1f%% of the pixels: %s" % (100 * far, "ok" if turned else "FAIL"))
+        failed |= not turned
         for mode in ("decoded", "difference"):
             status, errors, image = shot(broken, mode)
             image.save(os.path.join(work, "browser-broken-%s.png" % mode))
