@@ -20,10 +20,12 @@ using namespace cli_test;
 const std::string kBunny = std::string(NORMPACK_SOURCE_DIR) + "/examples/bun_zipper_res4.ply";
 
 // Runs render; skips the test, naming what is missing, where the tool has
-// no EGL (exit 3 and a message naming it).
-#define RUN_RENDER(result, args)                                                               \
-  const CliRun result = run("render " + std::string(args));                                   \
-  if (result.code == 3 && result.err.find("EGL") != std::string::npos) GTEST_SKIP() << result.err
+// no EGL or no font (exit 3 and a message naming it).
+#define RUN_RENDER(result, args)                                                          \
+  const CliRun result = run("render " + std::string(args));                              \
+  if (result.code == 3 && (result.err.find("EGL") != std::string::npos ||                \
+                           result.err.find("no font") != std::string::npos))             \
+  GTEST_SKIP() << result.err
 
 std::vector<std::uint8_t> bytes_of(const fs::path& p) {
   const std::string s = slurp(p);
