@@ -37,10 +37,12 @@ std::unique_ptr<GlContext> GlContext::open(std::string& why) {
   return c;
 }
 
+// The display is left initialised: eglTerminate unloads Mesa's driver,
+// which leaves allocations behind that LeakSanitizer reports (and cannot
+// name, the driver being gone); EGL shares one display per process anyway.
 GlContext::~GlContext() {
   eglMakeCurrent(display_, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
   eglDestroyContext(display_, context_);
-  eglTerminate(display_);
 }
 
 std::string GlContext::renderer() const { return reinterpret_cast<const char*>(glGetString(GL_RENDERER)); }
