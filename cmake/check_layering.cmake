@@ -30,6 +30,9 @@
 #              direction codec and a magnitude quantizer: above codecs.
 #   mesh       src/mesh: mesh I/O, on the api and util only.
 #   container  src/container: the .npk format, on everything below.
+#   render     src/render: the tool's pictures (Figure 1, the browser
+#              viewer), on the public headers and util only; not part of
+#              the library (it brings EGL and FreeType).
 #   cli        cli/: everything.
 cmake_minimum_required(VERSION 3.20)
 
@@ -48,7 +51,8 @@ set(allowed_gpu api core util geometry bounds kernels codecs gpu)
 set(allowed_vectors api core util geometry bounds kernels codecs vectors)
 set(allowed_mesh api util mesh)
 set(allowed_container api core util geometry bounds kernels codecs vectors mesh container)
-set(allowed_cli api core util geometry bounds kernels codecs gpu vectors mesh container cli)
+set(allowed_render api util render)
+set(allowed_cli api core util geometry bounds kernels codecs gpu vectors mesh container render cli)
 
 set(research_geometry polyhedron refine hull solids criteria covering catalogue)
 set(research_bounds bounds certificate hull_certificate encoder_error)
@@ -65,7 +69,7 @@ function(layer_of path out)
     endforeach()
   elseif(path MATCHES "^include/normpack/[^/]+$")
     set(layer api)
-  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|vectors|mesh|container)/")
+  elseif(path MATCHES "^src/(core|util|geometry|bounds|kernels|codecs|gpu|vectors|mesh|container|render)/")
     set(layer ${CMAKE_MATCH_1})
   elseif(path MATCHES "^cli/")
     set(layer cli)

@@ -3,6 +3,7 @@
 # build tree that has the Python package (default: build/, as scripts/build.sh
 # makes it) and Debian's matplotlib (python3-matplotlib, scripts/setup.sh).
 # Usage: scripts/make-figures.sh [BUILD_DIR]. About a minute on 2 cores.
+# The renders need OpenGL ES 3.0 through EGL (llvmpipe) and DejaVu Sans.
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 build="${1:-$root/build}"
@@ -27,9 +28,10 @@ plots codes --codec octahedral --bits 8,10,12 -o "$fig/codes-octahedral.png"
 plots errormap --bits 12 -o "$fig/errormap-12.png"
 plots histogram --bits 12 -o "$fig/histogram-12.png"
 
-# ---- normpack render (issue 29, part A) -------------------------------------
-# The Figure 1 renders of the bunny go here, e.g.
-#   "$build/cli/normpack" render "$root/examples/bun_zipper_res4.ply" --bits 8,12,16 -o "$fig/render-bunny.png"
-# ---- end of normpack render ---------------------------------------------------
+# The paper's Figure 1 for the bunny at 8, 12 and 16 bits (README, docs/render.md).
+"$root/scripts/figures-render.sh" "$build"
+# The vector codec against zfp (docs/vectors.md), replotted from the committed run; rerun the
+# run itself with build/bench/normpack_bench_vectors_zfp --csv docs/figures/vectors_zfp.csv.
+"$py" "$root/bench/plot_vectors_zfp.py" "$fig/vectors_zfp.csv"
 
 ls -l "$fig"

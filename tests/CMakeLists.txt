@@ -123,3 +123,13 @@ if(TARGET h5z_normpack)
   endif()
   gtest_discover_tests(hdf5_filter_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endif()
+# The pictures (docs/render.md). test_cli_render reads the figure's PNG back
+# through the render layer; it skips, naming EGL, where the tool has none.
+target_link_libraries(test_cli_render PRIVATE normpack_render)
+# The viewer page in headless Chromium against the offline render, and a
+# corrupted decoder caught (tests/render/viewer_browser.py); skips (77),
+# naming what is missing, without chromium, chromedriver, selenium or PIL.
+add_test(NAME viewer_browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/render/viewer_browser.py $<TARGET_FILE:normpack_cli>
+          ${PROJECT_SOURCE_DIR}/examples/bun_zipper_res4.ply ${CMAKE_CURRENT_BINARY_DIR}/viewer_browser)
+set_tests_properties(viewer_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
