@@ -10,6 +10,7 @@
 #include <cmath>
 #include <cstring>
 #include <map>
+#include <vector>
 #include <mutex>
 
 #include <normpack/container.hpp>  // xxh3_64
@@ -394,16 +395,32 @@ void decode_vector_chunk(std::span<const std::byte> chunk, const ChunkInfo& info
   scatter(s, info, vecs, out);
 }
 
+// The caches are never destroyed: HDF5 closes a file left open at exit()
+// from its own exit handler, which runs after function-local statics are
+// gone, and that close flushes chunks through this filter. They are bounded
+// (kCachedCodecs each, the oldest entry dropped): a file naming many codecs
+// must not pin them all (a chunk being decoded keeps its own shared_ptr).
+constexpr std::size_t kCachedCodecs = 8;
+
+template <class Map>
+void make_room(Map& cache, std::vector<typename Map::key_type>& order) {
+  while (cache.size() >= kCachedCodecs && !order.empty()) {
+    cache.erase(order.front());
+    order.erase(order.begin());
+  }
+}
+
 std::shared_ptr<const Codec> codec_for(const std::string& name, unsigned max_bits) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const Codec>> cache;
+  static auto* mutex = new std::mutex;
+  static auto* cache = new std::map<std::string, std::shared_ptr<const Codec>>;
+  static auto* order = new std::vector<std::string>;
   const auto spec = parse_name(name);
   if (!spec) throw ChunkError("normpack: malformed codec name '" + name + "' (want METHOD:BASE:BITS or METHOD:BITS)");
   if (spec->bits > max_bits)
     throw ChunkError("normpack: codec " + name + " has " + std::to_string(spec->bits) + " bits, above the limit of " +
                      std::to_string(max_bits));
-  std::lock_guard lock(mutex);
-  if (auto it = cache.find(name); it != cache.end()) return it->second;
+  std::lock_guard lock(*mutex);
+  if (auto it = cache->find(name); it != cache->end()) return it->second;
   std::shared_ptr<const Codec> codec;
   try {
     codec = make_codec(*spec);
@@ -413,20 +430,23 @@ std::shared_ptr<const Codec> codec_for(const std::string& name, unsigned max_bit
   // A name that builds a codec of another name (a base given to a method
   // without one) is refused: the chunk names its codec exactly.
   if (codec->name() != name) throw ChunkError("normpack: codec name '" + name + "' is not canonical (" + codec->name() + ")");
-  cache.emplace(name, codec);
+  make_room(*cache, *order);
+  cache->emplace(name, codec);
+  order->push_back(name);
   return codec;
 }
 
 std::shared_ptr<const VectorCodec> vector_codec_for(const VectorCodecSpec& spec, unsigned max_bits) {
-  static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const VectorCodec>> cache;
+  static auto* mutex = new std::mutex;
+  static auto* cache = new std::map<std::string, std::shared_ptr<const VectorCodec>>;
+  static auto* order = new std::vector<std::string>;
   if (spec.direction.bits > max_bits)
     throw ChunkError("normpack: direction codec " + spec.direction.name() + " above the limit of " +
                      std::to_string(max_bits) + " bits");
   // The step is part of the key: bins are rebuilt from the stored step.
   const std::string key = spec.name() + "/" + std::to_string(std::bit_cast<std::uint64_t>(spec.magnitude_step));
-  std::lock_guard lock(mutex);
-  if (auto it = cache.find(key); it != cache.end()) return it->second;
+  std::lock_guard lock(*mutex);
+  if (auto it = cache->find(key); it != cache->end()) return it->second;
   std::shared_ptr<const VectorCodec> codec;
   try {
     codec = std::make_shared<const VectorCodec>(spec);
@@ -435,7 +455,9 @@ std::shared_ptr<const VectorCodec> vector_codec_for(const VectorCodecSpec& spec,
   }
   if (codec->direction().name() != spec.direction.name())
     throw ChunkError("normpack: codec name '" + spec.direction.name() + "' is not canonical");
-  cache.emplace(key, codec);
+  make_room(*cache, *order);
+  cache->emplace(key, codec);
+  order->push_back(key);
   return codec;
 }
 

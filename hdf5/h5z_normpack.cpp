@@ -152,7 +152,10 @@ bool element_of(hid_t type, Element& e, std::string& why) {
 // Refusals return -1, an error, not 0: HDF5 silently drops an optional
 // filter whose can_apply says 0, and h5py adds every plugin filter as
 // optional; the dataset would be written uncompressed without a word.
-htri_t can_apply(hid_t dcpl, hid_t type, hid_t /*space*/) {
+// HDF5 hands can_apply (and set_local) a dataspace of the chunk's shape,
+// not the dataset's: a chunk of 3 across a wider last dimension cannot be
+// told from whole 3-vectors here (docs/hdf5.md, "Limits").
+htri_t can_apply(hid_t dcpl, hid_t type, hid_t /*chunk_space*/) {
   try {
     Element e;
     std::string why;
@@ -242,7 +245,7 @@ herr_t set_local(hid_t dcpl, hid_t type, hid_t /*space*/) {
         } catch (const std::invalid_argument& ex) {
           throw ChunkError(std::string("normpack: vector targets: ") + ex.what());
         }
-        if (!found) throw ChunkError("normpack: no vector codec of up to 64 bits meets the targets over the range");
+        if (!found) throw ChunkError("normpack: no vector codec (up to 32 direction and 20 magnitude bits) meets the targets over the range");
         spec = *found;
       } else if (kind == H5Z_NORMPACK_BY_VECTOR_SPEC) {
         spec = vector_spec_of(in.data());
@@ -370,6 +373,8 @@ std::size_t vector_filter(unsigned flags, std::size_t cd_nelmts, const unsigned 
       throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors of " +
                        (info.mode == H5Z_NORMPACK_MODE_VECTOR ? got.name() : info.codec_name) + " in a dataset of " +
                        std::to_string(vectors) + " vectors a chunk of " + want.name());
+    if (info.count > (std::uint64_t{1} << 32) / 12)
+      throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors is over HDF5's 4 GiB chunks");
     const std::size_t size = info.count * 12;
     const std::size_t n = hand_back(
         size,
@@ -406,6 +411,8 @@ std::size_t filter(unsigned flags, std::size_t cd_nelmts, const unsigned cd_valu
           info.count != vectors)
         throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors of " + info.codec_name +
                          " in a dataset of " + std::to_string(vectors) + " vectors a chunk of " + name);
+      if (info.count > (std::uint64_t{1} << 32) / (3 * std::uint64_t{elem}))
+        throw ChunkError("normpack: a chunk of " + std::to_string(info.count) + " vectors is over HDF5's 4 GiB chunks");
       const std::size_t size = info.count * 3 * std::size_t{elem};
       const auto codec = normpack::h5::codec_for(info.codec_name);
       const std::size_t n = hand_back(

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "chunk_codec.hpp"
@@ -231,6 +232,40 @@ TEST_F(Hdf5Filter, VectorsWithoutDirectionComeBackBitForBit) {
   const auto back = read_all<float>(path, H5T_NATIVE_FLOAT, data.size());
   for (std::size_t k = 0; k < odd.size(); ++k)
     EXPECT_EQ(std::memcmp(&back[3 * (k * 11 + 1)], odd[k].data(), 12), 0) << "vector " << k * 11 + 1;
+}
+
+// A program that exits with the file still open: HDF5's exit handler closes
+// it and flushes its chunks through the filter, after the program's static
+// objects are gone. It must still write them, not crash.
+TEST_F(Hdf5Filter, AFileLeftOpenAtExitIsWrittenNotCrashed) {
+  const auto path = temp_path("left-open.h5");
+  const pid_t child = fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    const hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+    const hsize_t dims[2] = {64, 3}, chunk[2] = {16, 3};
+    const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+    H5Pset_chunk(dcpl, 2, chunk);
+    H5Pset_normpack_bits(dcpl, 16);
+    const hid_t space = H5Screate_simple(2, dims, nullptr);
+    const hid_t d = H5Dcreate2(f, "n", H5T_NATIVE_FLOAT, space, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    std::vector<float> v(64 * 3, 0.0f);
+    for (std::size_t i = 0; i < 64; ++i) v[3 * i + i % 3] = 1;
+    H5Dwrite(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, v.data());
+    std::exit(0);  // d, f open
+  }
+  int status = 0;
+  waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status)) << "the writer died of signal " << (WIFSIGNALED(status) ? WTERMSIG(status) : 0);
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  const hid_t d = H5Dopen2(f, "n", H5P_DEFAULT);
+  std::vector<float> back(64 * 3);
+  EXPECT_GE(H5Dread(d, H5T_NATIVE_FLOAT, H5S_ALL, H5S_ALL, H5P_DEFAULT, back.data()), 0);
+  EXPECT_NEAR(back[3 * 5 + 2], 1.0f, 1e-2f);
+  H5Dclose(d);
+  H5Fclose(f);
 }
 
 TEST_F(Hdf5Filter, RefusesWhatItCannotCode) {

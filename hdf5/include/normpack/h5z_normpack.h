@@ -120,7 +120,7 @@ herr_t H5Pset_normpack_codec(hid_t dcpl, const char* codec_name);
  * least one): the largest angle in degrees, the relative magnitude error,
  * the absolute error |v - v'|, the relative error |v - v'| / |v| (a relative
  * target needs min_magnitude > 0). Fewest bits; fails at dataset creation
- * when no codec of up to 64 bits meets them. */
+ * when no codec (up to 32 direction and 20 magnitude bits) meets them. */
 herr_t H5Pset_normpack_vectors(hid_t dcpl, double min_magnitude, double max_magnitude, double max_angle_deg,
                                double max_rel_magnitude, double max_abs_error, double max_rel_error);
 
