@@ -40,11 +40,11 @@ __all__ = [
 #: The frontier's lines beside normpack's own two, in drawing order: key in
 #: ``frontier_data()["lines"]`` -> legend label.
 COMPARISON_LINES = {
-    "barycentric": "paper: barycentric (best base)",
-    "subdivision": "paper: subdivision (best base; the method stops at 24 bits)",
-    "fibonacci": "spherical Fibonacci",
-    "octahedral": "octahedral (meshoptimizer, Draco)",
-    "octahedral-precise": "octahedral, precise encoder (dashed: the same codes, so the same bound)",
+    "barycentric": "paper: barycentric (best base tried)",
+    "subdivision": "paper: subdivision (best base tried; the method stops at 24 bits)",
+    "fibonacci": "spherical Fibonacci (code set's bound*)",
+    "octahedral": "octahedral (meshoptimizer, Draco; code set's bound*)",
+    "octahedral-precise": "octahedral, precise encoder (dashed: the same codes, so the same bound*)",
 }
 _OWN_LINES = {"table-free": "normpack, table-free", "table": "normpack, with a table"}
 _COLOURS = {
@@ -135,13 +135,15 @@ def frontier_figure(path=None, data=None):
     deg.set_xlabel("code size (bits per normal)")
     ax.set_ylabel("certified maximum error / Fejes Toth's floor (ratio)")
     deg.set_ylabel("certified maximum error (degrees, log scale)")
-    ax.set_title("Certified worst-case angular error over the floor, %d to %d bits (lower is better)"
+    ax.set_title("Certified bound over Fejes Toth's floor, %d to %d bits (lower is better)"
                  % (data["bits"][0], data["bits"][-1]))
     deg.set_title("The same bounds in degrees", fontsize=10)
     ax.legend(loc="upper right", fontsize=9, framealpha=0.95)
     deg.legend(loc="upper right", fontsize=7, ncol=2, framealpha=0.95)
-    fig.text(0.01, -0.01, "Every point is a certified bound (docs/bounds.md). Octahedral codes leave the top bit "
-             "of an odd budget unused, hence their steps.", fontsize=8, color="#444444")
+    fig.text(0.01, -0.045, "Every point is a certified bound (docs/bounds.md). * The code set's bound, which a nearest "
+             "encoder reaches: these methods' own encoders\nare not nearest and err more (plain octahedral rounding, "
+             "measured: 0.94 deg at 16 bits against 0.64). Octahedral codes leave the top bit\nof an odd budget "
+             "unused, hence their steps.", fontsize=8, color="#444444")
     return _save(fig, path)
 
 
