@@ -136,6 +136,11 @@ struct Parsed {
   std::vector<std::span<const std::byte>> payloads;
 };
 Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options);
+// The checks of the header's common fields (bits, flags, counts, bound,
+// names, fingerprint) in the order every version's parser makes them, each
+// failure an NpkError at the field; sets has_mesh and normals_computed.
+// info's version, spec, counts, fingerprint and bound must be read already.
+void check_header_fields(NpkInfo& info, std::uint32_t flags);
 
 // A stored payload as raw bytes (decompressed if need be).
 std::vector<std::byte> section_raw(const NpkSection& s, std::span<const std::byte> payload);

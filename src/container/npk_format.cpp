@@ -402,6 +402,31 @@ void check_memory(NpkInfo& info, const NpkReadOptions& options) {
 
 }  // namespace
 
+void check_header_fields(NpkInfo& info, std::uint32_t flags) {
+  const unsigned bits = info.spec.bits;
+  if (bits < 1 || bits > 32) throw NpkError(9, "bits " + std::to_string(bits) + " is outside 1..32");
+  if (info.version == kNpkVectorVersion && flags != 0)
+    throw NpkError(12, "a file of vectors (version 3) has no flags; these are " + std::to_string(flags));
+  if (flags & ~kKnownFlags) throw NpkError(12, "unknown flags " + hex32(flags & ~kKnownFlags));
+  info.has_mesh = flags & kFlagMesh;
+  info.normals_computed = flags & kFlagNormalsComputed;
+  if (info.normals_computed && !info.has_mesh)
+    throw NpkError(12, "flag 'normals computed' is set without a mesh section");
+  constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 56;
+  if (info.normal_count > kMaxCount)
+    throw NpkError(16, "normal count " + std::to_string(info.normal_count) + " is over 2^56");
+  if (info.invalid_count > info.normal_count)
+    throw NpkError(24, "invalid count " + std::to_string(info.invalid_count) + " is over the normal count " +
+                           std::to_string(info.normal_count));
+  if (!(std::isfinite(info.error_bound) && info.error_bound >= 0 && info.error_bound <= kPi))
+    throw NpkError(40, "error bound is not a number in [0, pi]");
+  if (!is_name(info.spec.method)) throw NpkError(kHeaderFixed, "method name is not printable ASCII");
+  if (!is_name(info.spec.base))
+    throw NpkError(kHeaderFixed + info.spec.method.size(), "base name is not printable ASCII");
+  if (info.spec.base.empty() && info.base_fingerprint != 0)
+    throw NpkError(32, "base fingerprint is not 0 for a codec without a base");
+}
+
 Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   Parsed p;
   NpkInfo& info = p.info;
@@ -442,24 +467,7 @@ Parsed parse(std::span<const std::byte> bytes, const NpkReadOptions& options) {
   info.spec.base = r.text(lb, "base name");
   info.spec.bits = bits;
   r.u32("header checksum");
-  if (bits < 1 || bits > 32) throw NpkError(9, "bits " + std::to_string(bits) + " is outside 1..32");
-  if (flags & ~kKnownFlags) throw NpkError(12, "unknown flags " + hex32(flags & ~kKnownFlags));
-  info.has_mesh = flags & kFlagMesh;
-  info.normals_computed = flags & kFlagNormalsComputed;
-  if (info.normals_computed && !info.has_mesh)
-    throw NpkError(12, "flag 'normals computed' is set without a mesh section");
-  constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 56;
-  if (info.normal_count > kMaxCount)
-    throw NpkError(16, "normal count " + std::to_string(info.normal_count) + " is over 2^56");
-  if (info.invalid_count > info.normal_count)
-    throw NpkError(24, "invalid count " + std::to_string(info.invalid_count) + " is over the normal count " +
-                           std::to_string(info.normal_count));
-  if (!(std::isfinite(info.error_bound) && info.error_bound >= 0 && info.error_bound <= kPi))
-    throw NpkError(40, "error bound is not a number in [0, pi]");
-  if (!is_name(info.spec.method)) throw NpkError(kHeaderFixed, "method name is not printable ASCII");
-  if (!is_name(info.spec.base)) throw NpkError(kHeaderFixed + lm, "base name is not printable ASCII");
-  if (info.spec.base.empty() && info.base_fingerprint != 0)
-    throw NpkError(32, "base fingerprint is not 0 for a codec without a base");
+  check_header_fields(info, flags);
 
   // Sections, in their fixed order.
   std::vector<std::string> tags{"CODE"};

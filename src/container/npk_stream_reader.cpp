@@ -29,10 +29,6 @@ std::uint64_t le64(const std::byte* p) {
   return v;
 }
 
-bool is_name(const std::string& s) {
-  return std::all_of(s.begin(), s.end(), [](char c) { return c > 0x20 && c < 0x7f; });
-}
-
 // Reads [offset, offset + n) of the source, which the caller has checked
 // lies within it.
 std::vector<std::byte> read_bytes(const NpkSource& source, std::uint64_t offset, std::uint64_t n) {
@@ -229,30 +225,7 @@ NpkInfo parse_v2(const NpkSource& source, const NpkReadOptions& options) {
     info.vectors = v;
   }
   info.chunk_normals = r.u32("chunk normals");
-  if (bits < 1 || bits > 32) throw NpkError(9, "bits " + std::to_string(bits) + " is outside 1..32");
-  if (vectors && flags != 0) throw NpkError(12, "a file of vectors (version 3) has no flags; these are " +
-                                                    std::to_string(flags));
-  if (flags & ~kKnownFlags) {
-    char b[16];
-    std::snprintf(b, sizeof b, "0x%08x", flags & ~kKnownFlags);
-    throw NpkError(12, std::string("unknown flags ") + b);
-  }
-  info.has_mesh = flags & kFlagMesh;
-  info.normals_computed = flags & kFlagNormalsComputed;
-  if (info.normals_computed && !info.has_mesh)
-    throw NpkError(12, "flag 'normals computed' is set without a mesh section");
-  constexpr std::uint64_t kMaxCount = std::uint64_t{1} << 56;
-  if (info.normal_count > kMaxCount)
-    throw NpkError(16, "normal count " + std::to_string(info.normal_count) + " is over 2^56");
-  if (info.invalid_count > info.normal_count)
-    throw NpkError(24, "invalid count " + std::to_string(info.invalid_count) + " is over the normal count " +
-                           std::to_string(info.normal_count));
-  if (!(std::isfinite(info.error_bound) && info.error_bound >= 0 && info.error_bound <= kPi))
-    throw NpkError(40, "error bound is not a number in [0, pi]");
-  if (!is_name(info.spec.method)) throw NpkError(kHeaderFixed, "method name is not printable ASCII");
-  if (!is_name(info.spec.base)) throw NpkError(kHeaderFixed + lm, "base name is not printable ASCII");
-  if (info.spec.base.empty() && info.base_fingerprint != 0)
-    throw NpkError(32, "base fingerprint is not 0 for a codec without a base");
+  check_header_fields(info, flags);
   if (info.chunk_normals < 1 || info.chunk_normals > kMaxChunkNormals)
     throw NpkError(hashed - 4, "chunk size " + std::to_string(info.chunk_normals) +
                                                " normals is outside 1..2^24");
