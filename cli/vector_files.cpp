@@ -22,16 +22,15 @@ namespace {
 
 constexpr std::size_t kRawChunk = std::size_t{1} << 20;
 
-std::string extension(const std::string& path) {
-  const auto dot = path.find_last_of('.');
-  const auto slash = path.find_last_of('/');
-  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
-  std::string e = path.substr(dot);
-  for (char& c : e) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return e;
+// Raw vectors in a file: how many, or input_error for a partial one.
+std::size_t raw_vector_count(const InputFile& input, const std::string& in) {
+  if (input.size() % 12 != 0)
+    throw input_error(in + ": " + std::to_string(input.size()) + " bytes is not a whole number of 12-byte vectors" +
+                      " (a partial vector starts at byte " + std::to_string(input.size() / 12 * 12) + ")");
+  return static_cast<std::size_t>(input.size() / 12);
 }
 
-std::vector<std::string> split3(const std::string& s, const char* what) {
+std::vector<std::string> split_commas(const std::string& s) {
   std::vector<std::string> parts;
   std::size_t at = 0;
   for (;;) {
@@ -40,12 +39,11 @@ std::vector<std::string> split3(const std::string& s, const char* what) {
     if (comma == std::string::npos) break;
     at = comma + 1;
   }
-  (void)what;
   return parts;
 }
 
 std::pair<double, double> parse_range(const std::string& text) {
-  const std::vector<std::string> p = split3(text, "range");
+  const std::vector<std::string> p = split_commas(text);
   double v[2];
   if (p.size() != 2) throw usage_error("--magnitude-range " + quote_token(text) + ": give LO,HI");
   for (int i = 0; i < 2; ++i) {
@@ -66,20 +64,17 @@ std::pair<double, double> parse_range(const std::string& text) {
 // The vectors of a file, all in memory (a mesh's property, or raw .f32 for
 // verify and for the range pass of small files).
 std::vector<Float3> read_vectors(const std::string& in, const VectorRequest& r) {
-  if (extension(in) == ".f32") {
+  if (extension_of(in) == ".f32") {
     if (r.property) throw usage_error("--vector-property is for a mesh input, not raw .f32 vectors");
     InputFile input(in);
-    if (input.size() % 12 != 0)
-      throw input_error(in + ": " + std::to_string(input.size()) + " bytes is not a whole number of 12-byte vectors" +
-                        " (a partial vector starts at byte " + std::to_string(input.size() / 12 * 12) + ")");
-    std::vector<Float3> v(static_cast<std::size_t>(input.size() / 12));
+    std::vector<Float3> v(raw_vector_count(input, in));
     input.read_next(std::as_writable_bytes(std::span(v)));
     return v;
   }
   if (!r.property)
     throw usage_error(in + ": name the mesh's per-vertex vector with --vector-property X,Y,Z (for example "
                            "vx,vy,vz); raw vectors are .f32 files");
-  const std::vector<std::string> names = split3(*r.property, "property");
+  const std::vector<std::string> names = split_commas(*r.property);
   if (names.size() != 3) throw usage_error("--vector-property " + quote_token(*r.property) + ": give three names X,Y,Z");
   Mesh mesh;
   try {
@@ -120,7 +115,7 @@ void check_in_range(std::span<const Float3> vectors, std::size_t first, double l
                     bool raw) {
   for (std::size_t i = 0; i < vectors.size(); ++i) {
     const Float3 v = vectors[i];
-    const double m = std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z);
+    const double m = vector_magnitude(v);
     if (m > 0 && std::isfinite(m) && (m < lo || m > hi)) {
       char what[200];
       char at[48] = "";
@@ -239,9 +234,9 @@ std::string describe_vector_bounds(const VectorBounds& b) {
 }
 
 void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeOutput& o) {
-  if (extension(o.path) != ".npk") throw usage_error(o.path + ": vectors are encoded into an .npk file");
+  if (extension_of(o.path) != ".npk") throw usage_error(o.path + ": vectors are encoded into an .npk file");
   Progress progress(o.quiet);
-  const bool raw = extension(in) == ".f32";
+  const bool raw = extension_of(in) == ".f32";
   std::optional<InputFile> raw_input;
   std::vector<Float3> vectors;
   std::size_t count = 0;
@@ -249,26 +244,24 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
   if (raw) {
     // Two passes a chunk at a time (the range, then the codes): memory of a chunk.
     raw_input.emplace(in);
-    if (raw_input->size() % 12 != 0)
-      throw input_error(in + ": " + std::to_string(raw_input->size()) + " bytes is not a whole number of 12-byte vectors" +
-                        " (a partial vector starts at byte " + std::to_string(raw_input->size() / 12 * 12) + ")");
-    count = static_cast<std::size_t>(raw_input->size() / 12);
+    count = raw_vector_count(*raw_input, in);
+    const std::optional<std::pair<double, double>> declared =
+        r.range ? std::optional(parse_range(*r.range)) : std::nullopt;
     std::vector<Float3> chunk(std::min(kRawChunk, count));
     std::vector<Float3> extremes;  // the chunks' smallest and largest vectors stand for them in the choice
     progress.stage("reading the magnitudes of " + in);
     for (std::size_t at = 0; at < count; at += chunk.size()) {
       const std::size_t m = std::min(chunk.size(), count - at);
       raw_input->read(at * 12, std::as_writable_bytes(std::span(chunk).first(m)));
-      if (r.range) {
-        const auto [lo, hi] = parse_range(*r.range);
-        check_in_range(std::span<const Float3>(chunk).first(m), at, lo, hi, in, true);
+      if (declared) {
+        check_in_range(std::span<const Float3>(chunk).first(m), at, declared->first, declared->second, in, true);
         continue;
       }
       std::size_t lo = SIZE_MAX, hi = SIZE_MAX;
       double mlo = INFINITY, mhi = 0;
       for (std::size_t i = 0; i < m; ++i) {
         const Float3 v = chunk[i];
-        const double mag = std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z);
+        const double mag = vector_magnitude(v);
         if (!(mag > 0) || !std::isfinite(mag)) continue;
         if (mag > FLT_MAX) check_in_range(std::span<const Float3>(chunk).first(m), at, 0, FLT_MAX, in, true);
         if (mag < mlo) mlo = mag, lo = i;
@@ -327,7 +320,7 @@ void encode_vectors(const std::string& in, const VectorRequest& r, const EncodeO
 
 bool verify_vectors(const std::string& in, const VectorRequest& r, bool quiet, nlohmann::json* json) {
   const std::vector<Float3> vectors = read_vectors(in, r);
-  const VectorCodec codec(choose(r, vectors, in, extension(in) == ".f32"));
+  const VectorCodec codec(choose(r, vectors, in, extension_of(in) == ".f32"));
   const std::vector<std::byte> bytes = write_npk(codec, vectors);
   NpkContent back;
   try {

@@ -164,6 +164,11 @@ struct VectorTargets {
 // tries (bins up to 2^20: milliseconds); thread-safe.
 std::optional<VectorCodecSpec> fewest_bits_for_vectors(const VectorTargets& targets);
 
+// |v| in double precision, the magnitude every vector call measures (the
+// squares of float components are exact; the sum and the square root round).
+// O(1); NaN or infinite for a NaN or infinite vector.
+double vector_magnitude(Float3 v);
+
 // The smallest and largest non-zero magnitude among the finite vectors of
 // `in` (nullopt when there is none): the range a caller without a declared
 // one can use. O(n).

@@ -323,7 +323,7 @@ class StreamWriter {
       char what[160];
       std::snprintf(what, sizeof what, "vector %llu (%.9g %.9g %.9g): its magnitude %.9g is outside the codec's range [%.9g, %.9g]",
                     static_cast<unsigned long long>(normal_count + r.first_out_of_range), v.x, v.y, v.z,
-                    std::sqrt(double{v.x} * v.x + double{v.y} * v.y + double{v.z} * v.z),
+                    vector_magnitude(v),
                     vectors->spec().min_magnitude, vectors->spec().max_magnitude);
       throw std::invalid_argument(what);
     }

@@ -19,13 +19,6 @@ std::string shortest(double v) {
   return std::string(buf, r.ptr);
 }
 
-// |v| in double: the squares of floats are exact, so this is within 1.5
-// double ulps of the true length, however small or large v is.
-double magnitude_of(Float3 v) {
-  const double x = v.x, y = v.y, z = v.z;
-  return std::sqrt(x * x + y * y + z * z);
-}
-
 constexpr std::size_t kBlock = 2048;
 
 }  // namespace
@@ -54,7 +47,7 @@ double VectorCodec::bin_edge(std::uint32_t i) const { return quantizer_->edges.a
 float VectorCodec::bin_value(std::uint32_t c) const { return quantizer_->values.at(c - 1); }
 
 std::optional<std::uint64_t> VectorCodec::encode(Float3 v) const {
-  const double m = magnitude_of(v);
+  const double m = vector_magnitude(v);
   if (m == 0) return 0;
   if (!std::isfinite(m) || m < spec_.min_magnitude || m > spec_.max_magnitude) return std::nullopt;
   const std::optional<std::uint32_t> d = direction_->encode(v);
@@ -93,7 +86,7 @@ VectorEncodeReport VectorCodec::encode(std::span<const Float3> in, std::span<std
       const std::size_t m = std::min(kBlock, e - at);
       direction_->encode(in.subspan(at, m), std::span<std::uint32_t>(dirs, m));
       for (std::size_t i = 0; i < m; ++i) {
-        const double mag = magnitude_of(in[at + i]);
+        const double mag = vector_magnitude(in[at + i]);
         std::uint64_t code = 0;
         if (mag == 0) {
         } else if (!std::isfinite(mag)) {
@@ -161,10 +154,17 @@ DecodeReport VectorCodec::decode(std::span<const std::uint64_t> in, std::span<Fl
   return report;
 }
 
+// The squares of floats are exact, so this is within 1.5 double ulps of the
+// true length, however small or large v is.
+double vector_magnitude(Float3 v) {
+  const double x = v.x, y = v.y, z = v.z;
+  return std::sqrt(x * x + y * y + z * z);
+}
+
 std::optional<std::pair<double, double>> magnitude_range(std::span<const Float3> in) {
   double lo = INFINITY, hi = 0;
   for (const Float3& v : in) {
-    const double m = magnitude_of(v);
+    const double m = vector_magnitude(v);
     if (m > 0 && std::isfinite(m)) {
       lo = std::min(lo, m);
       hi = std::max(hi, m);
