@@ -91,19 +91,6 @@ namespace {
 
 std::atomic<unsigned> g_batch_threads{0};
 
-// The chunks' reports merged in order: identical to one thread's.
-template <class Report, class Body>
-Report run_batch(std::size_t count, Body body) {
-  const std::vector<Report> reports = run_batch_chunks<Report>(count, body);
-  Report report;
-  for (std::size_t c = 0; c < reports.size(); ++c) {
-    if (reports[c].invalid_count == 0) continue;
-    if (report.invalid_count == 0) report.first_invalid = batch_chunk_begin(c) + reports[c].first_invalid;
-    report.invalid_count += reports[c].invalid_count;
-  }
-  return report;
-}
-
 }  // namespace
 
 void set_batch_threads(unsigned threads) { g_batch_threads.store(threads, std::memory_order_relaxed); }

@@ -48,4 +48,19 @@ std::vector<Report> run_batch_chunks(std::size_t count, Body body) {
 // Index of chunk c's first item in a batch that run_batch_chunks split.
 inline std::size_t batch_chunk_begin(std::size_t c) { return c * kBatchChunk; }
 
+// run_batch_chunks for a report of invalid items (invalid_count,
+// first_invalid): the chunks' reports merged in order, identical to one
+// thread's.
+template <class Report, class Body>
+Report run_batch(std::size_t count, Body body) {
+  const std::vector<Report> reports = run_batch_chunks<Report>(count, body);
+  Report report;
+  for (std::size_t c = 0; c < reports.size(); ++c) {
+    if (reports[c].invalid_count == 0) continue;
+    if (report.invalid_count == 0) report.first_invalid = batch_chunk_begin(c) + reports[c].first_invalid;
+    report.invalid_count += reports[c].invalid_count;
+  }
+  return report;
+}
+
 }  // namespace normpack

@@ -144,14 +144,7 @@ DecodeReport VectorCodec::decode(std::span<const std::uint64_t> in, std::span<Fl
       }
     }
   };
-  const std::vector<DecodeReport> parts = run_batch_chunks<DecodeReport>(in.size(), body);
-  DecodeReport report;
-  for (std::size_t c = 0; c < parts.size(); ++c) {
-    if (parts[c].invalid_count && !report.invalid_count)
-      report.first_invalid = batch_chunk_begin(c) + parts[c].first_invalid;
-    report.invalid_count += parts[c].invalid_count;
-  }
-  return report;
+  return run_batch<DecodeReport>(in.size(), body);
 }
 
 // The squares of floats are exact, so this is within 1.5 double ulps of the
