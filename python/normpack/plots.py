@@ -263,7 +263,9 @@ def error_map_figure(bits=12, path=None, codecs=None, width=240, height=120, sam
     for k, (c, (lon, lat, worst)) in enumerate(zip(codecs, maps)):
         ax = fig.add_subplot(rows, cols, k + 1, projection="mollweide")
         mesh = ax.pcolormesh(lon, lat, worst, cmap="viridis", vmin=0, vmax=vmax, shading="flat", rasterized=True)
-        ax.set_title("%s\nmeasured max %.3g deg, certified bound %.3g deg" % (c.name, worst.max(), c.error_bound_deg),
+        # A method whose encoder is not nearest has the code set's bound only.
+        bound = "certified bound" if c.bound_covers_encoder else "code set's bound (its encoder is not nearest)"
+        ax.set_title("%s\nmeasured max %.3g deg, %s %.3g deg" % (c.name, worst.max(), bound, c.error_bound_deg),
                      fontsize=9)
         ax.set_xlabel("longitude (meridians every 30 degrees)", fontsize=8)
         ax.set_ylabel("latitude (degrees)", fontsize=8)
